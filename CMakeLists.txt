@@ -1,0 +1,74 @@
+# aerolin: symbolic-to-C code generator for aircraft flight dynamics (top-level build).
+cmake_minimum_required(VERSION 3.20)
+project(aerolin VERSION 0.1.0 LANGUAGES C CXX)
+
+option(AEROLIN_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+option(AEROLIN_BUILD_TESTS "Build the test suite" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(AEROLIN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+pkg_check_modules(GINAC IMPORTED_TARGET ginac)
+pkg_check_modules(NETTLE IMPORTED_TARGET nettle)
+
+set(AEROLIN_TEMPLATE_DIR ${PROJECT_SOURCE_DIR}/templates)
+set(AEROLIN_GENERATED_DIR ${PROJECT_SOURCE_DIR}/generated)
+
+# ---- runtime: permissive licence, no GiNaC ---------------------------------
+file(GLOB AEROLIN_RT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runtime/src/*.c)
+add_library(aerolin_rt STATIC ${AEROLIN_RT_SOURCES})
+target_include_directories(aerolin_rt PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include ${AEROLIN_TEMPLATE_DIR})
+target_link_libraries(aerolin_rt PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
+set_target_properties(aerolin_rt PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---- generator: needs GiNaC; without it the build uses generated/ ----------
+if(GINAC_FOUND AND NETTLE_FOUND)
+  set(AEROLIN_HAVE_GENERATOR ON)
+  file(GLOB AEROLIN_GEN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.c)
+  list(REMOVE_ITEM AEROLIN_GEN_SOURCES ${PROJECT_SOURCE_DIR}/generator/main.c)
+  add_library(aerolin_gen STATIC ${AEROLIN_GEN_SOURCES} ${PROJECT_SOURCE_DIR}/generator/shim.cpp)
+  target_include_directories(aerolin_gen PUBLIC ${PROJECT_SOURCE_DIR}/generator)
+  target_compile_definitions(aerolin_gen PUBLIC AEROLIN_TEMPLATE_DIR="${AEROLIN_TEMPLATE_DIR}")
+  target_link_libraries(aerolin_gen PUBLIC PkgConfig::GINAC PkgConfig::NETTLE m)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/generator/main.c)
+    add_executable(aerolin ${PROJECT_SOURCE_DIR}/generator/main.c)
+    target_link_libraries(aerolin PRIVATE aerolin_gen aerolin_rt ${CMAKE_DL_LIBS})
+    target_compile_definitions(aerolin PRIVATE AEROLIN_C_COMPILER="${CMAKE_C_COMPILER}")
+  endif()
+else()
+  set(AEROLIN_HAVE_GENERATOR OFF)
+  message(STATUS "aerolin: GiNaC or nettle not found; building models from ${AEROLIN_GENERATED_DIR}")
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(AerolinModel)
+
+# ---- the bundled models ----------------------------------------------------
+aerolin_add_model(navion MODEL models/navion.aero)
+
+if(AEROLIN_BUILD_TESTS)
+  enable_testing()
+  file(GLOB AEROLIN_TEST_DIRS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*/CMakeLists.txt)
+  foreach(t ${AEROLIN_TEST_DIRS})
+    get_filename_component(d ${t} DIRECTORY)
+    add_subdirectory(${d})
+  endforeach()
+endif()
+if(EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,201 @@
+/* model.h - the generator's intermediate form and the interface of each pass.
+ *
+ * Passes, each in its own file:
+ *   parse.c    model text -> aero_model (names, locations, expression text)
+ *   symbols.c  creates GiNaC symbols in file order, parses every expression,
+ *              checks names, cycles, equations; orders definitions
+ *   diff.c     chain-rule differentiation -> aero_derived
+ *   dag.c      GiNaC trees -> hash-consed DAG in canonical order (the CSE)
+ *   lower.c    DAG -> per-function assignment lists, op counts
+ *   cprint.c   assignment lists -> C text
+ *   emit.c     fills templates/ and writes the files reproducibly
+ * Diagnostics (diag.c) are collected, not fatal: a pass reports as many errors
+ * as it can, and the driver stops after the pass if any were reported.
+ */
+#ifndef AEROLIN_GEN_MODEL_H
+#define AEROLIN_GEN_MODEL_H
+
+#include <stddef.h>
+#include <stdio.h>
+#include "shim.h"
+
+#define AEROLIN_VERSION "0.1.0"
+
+/* ---- diagnostics (diag.c) ---------------------------------------------- */
+typedef struct aero_loc {
+    const char *file; /* as given on the command line (never made absolute) */
+    int line, col;    /* 1-based; 0 = unknown */
+} aero_loc;
+
+typedef struct aero_diag {
+    FILE *out;        /* where messages go (stderr by default) */
+    int errors, warnings;
+} aero_diag;
+
+void aero_diag_init(aero_diag *d, FILE *out);
+/* "file:line:col: error: message\n" (printf-style message). */
+void aero_error(aero_diag *d, aero_loc loc, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+void aero_warning(aero_diag *d, aero_loc loc, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+void aero_note(aero_diag *d, aero_loc loc, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* ---- the model (parse.c fills, symbols.c completes) --------------------- */
+typedef enum aero_role {
+    AERO_ROLE_STATE = 0,
+    AERO_ROLE_XDOT,   /* der(state): index = state index */
+    AERO_ROLE_INPUT,
+    AERO_ROLE_PARAM,
+    AERO_ROLE_DEF,    /* a named intermediate (let or output) */
+    AERO_ROLE_DTEMP   /* a derivative temporary created by diff.c */
+} aero_role;
+
+typedef struct aero_symref {
+    aero_role role;
+    int index;        /* index in its list (state, input, param, def, dtemp) */
+} aero_symref;
+
+typedef struct aero_var {
+    char *name;
+    char *unit;       /* "" if none given */
+    aero_loc loc;     /* of the name */
+    double value;     /* parameters: default value */
+    gx_ex sym;        /* its GiNaC symbol (set by symbols.c) */
+} aero_var;
+
+typedef struct aero_expr_src {
+    char *text;       /* expression text as written (after line joining) */
+    aero_loc loc;     /* of its first character */
+    /* byte offset in text -> location, for diagnostics inside the expression:
+     * line_starts[k] is the offset in text where model line (loc.line + k)
+     * continues; the column of an offset on the first line is loc.col + off. */
+    int nlines;
+    int *line_starts;
+    int *line_cols;   /* column in the model file where that line's part starts */
+} aero_expr_src;
+
+typedef struct aero_def {
+    aero_var var;     /* name, unit, loc */
+    aero_expr_src src;
+    gx_ex ex;         /* parsed expression (symbols.c) */
+    int is_output;    /* declared with 'output' */
+} aero_def;
+
+typedef struct aero_eqn {
+    int state;        /* index of the state it defines */
+    aero_loc loc;     /* of 'der' */
+    aero_expr_src src;
+    gx_ex ex;
+} aero_eqn;
+
+typedef struct aero_point_entry {
+    char *name;
+    aero_loc loc;
+    aero_expr_src src; /* a constant expression (may use parameters, pi) */
+    aero_symref target; /* state, input or param (symbols.c) */
+    double value;       /* evaluated (symbols.c) */
+} aero_point_entry;
+
+typedef struct aero_point {
+    char *name;
+    aero_loc loc;
+    int n;
+    aero_point_entry *entries;
+} aero_point;
+
+typedef struct aero_model {
+    char *name;             /* identifier, the C prefix */
+    char *description;
+    char *file;             /* path as given */
+    char *text;             /* whole file, as read (for the hash) */
+    size_t text_len;
+
+    int nx, nu, np, ndef, neqn, npoint;
+    aero_var *states, *inputs, *params;
+    aero_var *xdots;        /* nx: the der(x) symbols (name "der__x") */
+    aero_def *defs;         /* after symbols.c: in dependency order */
+    aero_eqn *eqns;         /* after symbols.c: eqns[i].state == i */
+    aero_point *points;
+
+    /* outputs, in declaration order: index into defs (after ordering) */
+    int ny;
+    int *outputs;
+
+    /* symbol id (gx_symbol_id) -> what it is; grows as diff.c adds temps */
+    int nsyms;
+    aero_symref *roles;
+
+    gx_ctx *gx;
+} aero_model;
+
+/* parse.c: read and parse a model file. Returns NULL only on I/O or memory
+ * failure (reported); syntax errors are reported to d and counted. */
+aero_model *aero_parse_file(const char *path, aero_diag *d);
+aero_model *aero_parse_text(const char *file, const char *text, size_t len,
+                            aero_diag *d);
+void aero_model_free(aero_model *m); /* NULL-safe */
+
+/* symbols.c: returns 0 if no errors were found. */
+int aero_symbols(aero_model *m, aero_diag *d);
+
+/* Map a byte offset inside an expression to a file location. */
+aero_loc aero_expr_loc(const aero_expr_src *src, int offset);
+
+/* ---- derivatives (diff.c) ------------------------------------------------ */
+typedef struct aero_derived {
+    /* Derivative temporaries: dtemp_sym[k] stands for dtemp_ex[k]; listed in an
+     * order where each one's expression only uses earlier temporaries, defs,
+     * states, xdots, inputs and params. */
+    int ntemp;
+    gx_ex *dtemp_sym, *dtemp_ex;
+    /* Column-major blocks; an entry that is structurally zero is the handle of
+     * the integer 0 (gx_is_zero true). Expressions may use defs and temps. */
+    gx_ex *f;    /* nx */
+    gx_ex *fx;   /* nx*nx */
+    gx_ex *fxd;  /* nx*nx */
+    gx_ex *fu;   /* nx*nu */
+    gx_ex *y;    /* ny */
+    gx_ex *yx;   /* ny*nx */
+    gx_ex *yxd;  /* ny*nx */
+    gx_ex *yu;   /* ny*nu */
+} aero_derived;
+
+aero_derived *aero_differentiate(aero_model *m, aero_diag *d);
+void aero_derived_free(aero_derived *dv); /* NULL-safe */
+
+/* The total derivative of an expression with respect to a state, xdot, input
+ * or parameter symbol, with every def and temp substituted away (for reports
+ * and tests; slow, exact). */
+gx_ex aero_total_derivative(aero_model *m, gx_ex e, gx_ex var);
+/* e with every def (recursively) substituted by its expression. */
+gx_ex aero_expand_defs(aero_model *m, gx_ex e);
+
+/* ---- back end (dag.c, lower.c, cprint.c, emit.c) ------------------------- */
+typedef struct aero_gen_options {
+    const char *outdir;        /* where to write NAME.c, NAME.h, aerolin_model.h */
+    const char *template_dir;  /* templates/ */
+    int print_stats;           /* op counts and phase times to stderr */
+    /* Fault injection for testing the build-time check: add `perturb_amount`
+     * (relative, plus the same absolute) to the named derivative (e.g.
+     * "M_w") in the generated Jacobian. NULL: off. */
+    const char *perturb;
+    double perturb_amount;
+} aero_gen_options;
+
+/* Generate and write the C files. Returns 0 on success; on failure nothing is
+ * left half-written (files are written to a temporary and renamed, and only
+ * replaced when their content changes). */
+int aero_emit(aero_model *m, aero_derived *dv, const aero_gen_options *opt,
+              aero_diag *d);
+
+/* The whole pipeline from a file (parse, symbols, differentiate, emit). */
+int aero_generate(const char *model_path, const aero_gen_options *opt,
+                  aero_diag *d);
+
+/* Named derivative of equation i with respect to variable (state/xdot/input)
+ * per the naming rule (X_u, M_wdot, L_da ...); caller frees. */
+char *aero_derivative_name(const aero_model *m, int row, aero_role col_role,
+                           int col);
+
+#endif /* AEROLIN_GEN_MODEL_H */

@@ -1,0 +1,108 @@
+/* shim.h - the C interface to GiNaC; shim.cpp is the only file that includes GiNaC.
+ *
+ * Expressions live in a context (gx_ctx) and are referred to by integer
+ * handles (gx_ex, >= 0); they are freed all at once with the context. No C++
+ * exception crosses this interface: a failing call returns a negative handle
+ * or status and leaves a message (and, for parse errors, the 1-based line and
+ * column inside the parsed text) retrievable with gx_last_error().
+ *
+ * Symbols must be created in model-file order: GiNaC orders terms partly by
+ * creation, and the printer imposes its own canonical order on top.
+ *
+ * Functions the parser knows (name/arity): sin cos tan asin acos atan exp log
+ * sqrt (1), atan2 (2; atan2(y, x)), abs (1, real: d|x|/dx = sign(x)),
+ * sign (1), min max (2), and the conditionals ifpos(c, a, b) = (c > 0 ? a : b)
+ * and ifnonneg(c, a, b) = (c >= 0 ? a : b). Inside GiNaC they are the
+ * built-ins, or shim-registered functions named
+ *   "fabs" "sign" "fmin" "fmax" "ifpos" "ifnonneg"
+ * which gx_func_name() reports so the C printer can map them.
+ * The constant pi is a numeric, not a symbol.
+ */
+#ifndef AEROLIN_SHIM_H
+#define AEROLIN_SHIM_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct gx_ctx gx_ctx;
+typedef int gx_ex; /* handle; negative means error */
+
+typedef enum gx_kind {
+    GX_NUMERIC = 0, /* a number (exact rational or float) */
+    GX_SYMBOL,
+    GX_ADD,         /* n-ary sum, operands via gx_op */
+    GX_MUL,         /* n-ary product */
+    GX_POWER,       /* op 0 ^ op 1 */
+    GX_FUNCTION,    /* gx_func_name(), operands are the arguments */
+    GX_OTHER        /* anything the printer must refuse */
+} gx_kind;
+
+gx_ctx *gx_new(void);
+void gx_free(gx_ctx *ctx); /* NULL-safe */
+
+/* Message of the last failure ("" if none); *line/*col (may be NULL) get the
+ * 1-based position inside the parsed text when the failure was a parse error,
+ * else 0. */
+const char *gx_last_error(const gx_ctx *ctx, int *line, int *col);
+
+/* Create a new symbol. name is what the parser's symbol table knows it by
+ * (and how it prints); latex is its TeX form (NULL: same as name). Returns its
+ * handle; gx_symbol_id() of that handle is the creation index 0,1,2,... */
+gx_ex gx_symbol(gx_ctx *ctx, const char *name, const char *latex);
+int gx_symbol_id(const gx_ctx *ctx, gx_ex sym); /* -1 if not a symbol */
+int gx_symbol_count(const gx_ctx *ctx);
+gx_ex gx_symbol_by_id(const gx_ctx *ctx, int id);
+
+/* Parse text with GiNaC's parser, strict, over the symbols created so far and
+ * the function table above. Returns a handle or -1 (see gx_last_error). */
+gx_ex gx_parse(gx_ctx *ctx, const char *text);
+
+/* Builders. */
+gx_ex gx_number(gx_ctx *ctx, double v);
+gx_ex gx_integer(gx_ctx *ctx, long v);
+gx_ex gx_add(gx_ctx *ctx, gx_ex a, gx_ex b);
+gx_ex gx_sub(gx_ctx *ctx, gx_ex a, gx_ex b);
+gx_ex gx_mul(gx_ctx *ctx, gx_ex a, gx_ex b);
+gx_ex gx_div(gx_ctx *ctx, gx_ex a, gx_ex b);
+gx_ex gx_pow(gx_ctx *ctx, gx_ex a, gx_ex b);
+
+/* Calculus and algebra. */
+gx_ex gx_diff(gx_ctx *ctx, gx_ex e, gx_ex sym);
+/* Substitute syms[k] -> vals[k] simultaneously (one pass, not recursive). */
+gx_ex gx_subs(gx_ctx *ctx, gx_ex e, int n, const gx_ex *syms, const gx_ex *vals);
+gx_ex gx_expand(gx_ctx *ctx, gx_ex e);
+gx_ex gx_normal(gx_ctx *ctx, gx_ex e);  /* rational normal form */
+int gx_is_zero(gx_ctx *ctx, gx_ex e);   /* 1 if e is literally 0 */
+/* 1 if e depends on symbol sym. */
+int gx_has(gx_ctx *ctx, gx_ex e, gx_ex sym);
+/* The symbol ids e depends on, sorted ascending, without repeats; writes at
+ * most max ids, returns how many there are in total (or -1 on error). */
+int gx_symbols_in(gx_ctx *ctx, gx_ex e, int *ids, int max);
+/* Numeric value of e after evalf; returns 0 and sets *v when e is a finite
+ * real number, -1 otherwise (e still has symbols, or is complex/non-finite). */
+int gx_to_double(gx_ctx *ctx, gx_ex e, double *v);
+
+/* Inspection (for the CSE and the C printer). */
+gx_kind gx_kind_of(const gx_ctx *ctx, gx_ex e);
+int gx_nops(const gx_ctx *ctx, gx_ex e);
+gx_ex gx_op(gx_ctx *ctx, gx_ex e, int i);
+const char *gx_func_name(const gx_ctx *ctx, gx_ex e); /* GX_FUNCTION only */
+const char *gx_symbol_name(const gx_ctx *ctx, gx_ex e); /* GX_SYMBOL only */
+/* GX_NUMERIC: the value as a double; *is_int set when it is an integer that
+ * fits in a long (then *ival holds it); *num/*den (may be NULL) get the
+ * rational's parts when it is an exact rational that fits in longs, else 0/0. */
+int gx_numeric(const gx_ctx *ctx, gx_ex e, double *v, int *is_int, long *ival,
+               long *num, long *den);
+
+/* Text forms for reports (caller frees with free()). NULL on error. */
+char *gx_to_text(gx_ctx *ctx, gx_ex e);
+char *gx_to_latex(gx_ctx *ctx, gx_ex e);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AEROLIN_SHIM_H */

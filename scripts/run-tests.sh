@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# run-tests.sh - set up, build and run the whole test suite; with --sanitize, under ASan+UBSan.
+# Usage: scripts/run-tests.sh [--sanitize]
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build="$here/build"
+args=()
+if [ "${1:-}" = "--sanitize" ]; then
+  build="$here/build-sanitize"
+  args=(-DAEROLIN_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug)
+fi
+"$here/scripts/setup.sh" "$build" "${args[@]}"
+ctest --test-dir "$build" --output-on-failure -j"$(nproc)"
