@@ -1,0 +1,9 @@
+# bench - aerolin_bench: generated f / jac / eval of the Navion against central differences (see README.md).
+add_executable(aerolin_bench bench.c)
+target_link_libraries(aerolin_bench PRIVATE navion_model m)
+target_compile_options(aerolin_bench PRIVATE -O2)
+# The figures are only meaningful with an optimised navion_model: it takes the build type's flags.
+if(NOT CMAKE_BUILD_TYPE MATCHES "^(RelWithDebInfo|Release)$")
+  message(STATUS "aerolin_bench: build type '${CMAKE_BUILD_TYPE}' - navion_model is not optimised; "
+                 "use RelWithDebInfo (-O2, the default) for figures")
+endif()

@@ -1,0 +1,328 @@
+/* bench.c - times the generated Navion f, jac and eval against a central-difference Jacobian of f, in one run. */
+/*
+ * Method (see bench/README.md): NPOINTS input points scattered around the model's "reference"
+ * operating point are cycled through so no call sees the inputs of the previous one; each kernel
+ * runs in batches calibrated to about BATCH_NS; the kernels are interleaved within every
+ * repetition (rotating which goes first) and the figure reported is the median over the
+ * repetitions. One element of every result goes into a volatile sink so no call can be dropped.
+ * Usage: aerolin_bench [repetitions]   (default 31)
+ */
+#define _POSIX_C_SOURCE 199309L
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "navion.h"
+
+#define NPOINTS 64          /* a power of two: the index is i & (NPOINTS - 1) */
+#define BATCH_NS 2.0e6      /* aim for 2 ms per timed batch */
+#define DEFAULT_REPS 31
+#define MAX_REPS 1001
+
+static volatile double sink;
+
+typedef struct workspace {
+    const aerolin_model *m;
+    int nx, nu, ny, np;
+    double *x, *xd, *u;     /* NPOINTS points, each nx / nx / nu long */
+    double *p;              /* np, the defaults with the point's overrides */
+    double *f, *fx, *fxd, *fu, *y, *yx, *yxd, *yu;   /* outputs */
+    double *fd_x, *fd_u;    /* FD Jacobian, nx*nx and nx*nu */
+    double *xw, *uw, *fp, *fm; /* FD scratch */
+} workspace;
+
+enum kernel { K_F, K_JAC, K_EVAL, K_FD, NKERNELS };
+static const char *const kernel_names[NKERNELS] = {"f", "jac (fx fxd fu)", "eval (all)",
+                                                   "central-diff jac"};
+
+static double now_ns(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
+}
+
+/* The usual central-difference step: cbrt(eps) relative, made exactly representable. */
+static double fd_step(double v) {
+    double h = cbrt(DBL_EPSILON) * fmax(1.0, fabs(v));
+    volatile double t = v + h;
+    return t - v;
+}
+
+/* df/dx and df/du at fixed xd by central differences: 2*(nx+nu) evaluations of f. */
+static int fd_jacobian(const workspace *w, const double *x, const double *xd, const double *u) {
+    const aerolin_model *m = w->m;
+    int nx = w->nx, nu = w->nu, rc = 0;
+    memcpy(w->xw, x, (size_t)nx * sizeof *x);
+    memcpy(w->uw, u, (size_t)nu * sizeof *u);
+    for (int j = 0; j < nx + nu; j++) {
+        double *v = j < nx ? &w->xw[j] : &w->uw[j - nx];
+        double *col = j < nx ? w->fd_x + (size_t)j * nx : w->fd_u + (size_t)(j - nx) * nx;
+        double v0 = *v, h = fd_step(v0);
+        *v = v0 + h;
+        rc |= m->f(w->xw, xd, w->uw, w->p, w->fp);
+        *v = v0 - h;
+        rc |= m->f(w->xw, xd, w->uw, w->p, w->fm);
+        *v = v0;
+        for (int i = 0; i < nx; i++)
+            col[i] = (w->fp[i] - w->fm[i]) / (2 * h);
+    }
+    return rc;
+}
+
+static int run_kernel(const workspace *w, int k, long i) {
+    long pt = i & (NPOINTS - 1);
+    const double *x = w->x + pt * w->nx, *xd = w->xd + pt * w->nx, *u = w->u + pt * w->nu;
+    int rc;
+    switch (k) {
+    case K_F:
+        rc = w->m->f(x, xd, u, w->p, w->f);
+        sink += w->f[i % w->nx];
+        break;
+    case K_JAC:
+        rc = w->m->jac(x, xd, u, w->p, w->fx, w->fxd, w->fu);
+        sink += w->fx[i % (w->nx * w->nx)] + w->fu[i % (w->nx * w->nu)];
+        break;
+    case K_EVAL:
+        rc = w->m->eval(x, xd, u, w->p, w->f, w->fx, w->fxd, w->fu, w->y, w->yx, w->yxd, w->yu);
+        sink += w->fx[i % (w->nx * w->nx)] + w->y[i % w->ny];
+        break;
+    default:
+        rc = fd_jacobian(w, x, xd, u);
+        sink += w->fd_x[i % (w->nx * w->nx)];
+        break;
+    }
+    return rc;
+}
+
+/* ns per call over one batch of n calls. */
+static double time_batch(const workspace *w, int k, long n, int *rc) {
+    double t0 = now_ns();
+    for (long i = 0; i < n; i++)
+        *rc |= run_kernel(w, k, i);
+    return (now_ns() - t0) / (double)n;
+}
+
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* xorshift64*: a fixed, portable sequence so every run times the same inputs. */
+static unsigned long long rng_state = 0x9E3779B97F4A7C15ull;
+static double uniform_pm1(void) {
+    rng_state ^= rng_state >> 12;
+    rng_state ^= rng_state << 25;
+    rng_state ^= rng_state >> 27;
+    unsigned long long r = rng_state * 2685821657736338717ull;
+    return (double)(r >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+}
+
+/* The spread of the scattered points, by state/input name (others: 0.05 of their unit). */
+static double spread(const char *name) {
+    static const struct { const char *name; double half_width; } table[] = {
+        {"u", 10}, {"v", 5}, {"w", 5}, {"p", 0.2}, {"q", 0.2}, {"r", 0.2},
+        {"phi", 0.2}, {"theta", 0.1}, {"thrust", 50}, {"de", 0.05}, {"da", 0.05}, {"dr", 0.05}};
+    for (size_t k = 0; k < sizeof table / sizeof table[0]; k++)
+        if (strcmp(table[k].name, name) == 0)
+            return table[k].half_width;
+    return 0.05;
+}
+
+static double *alloc(size_t n) {
+    double *v = calloc(n ? n : 1, sizeof *v);
+    if (!v) {
+        fprintf(stderr, "aerolin_bench: out of memory\n");
+        exit(1);
+    }
+    return v;
+}
+
+static int all_finite(const double *v, int n) {
+    for (int i = 0; i < n; i++)
+        if (!isfinite(v[i]))
+            return 0;
+    return 1;
+}
+
+int main(int argc, char **argv) {
+    int reps = DEFAULT_REPS;
+    if (argc > 2) {
+        fprintf(stderr, "usage: aerolin_bench [repetitions]\n");
+        return 2;
+    }
+    if (argc == 2) {
+        char *end;
+        errno = 0;
+        long r = strtol(argv[1], &end, 10);
+        if (errno || *end || end == argv[1] || r < 1 || r > MAX_REPS) {
+            fprintf(stderr, "aerolin_bench: repetitions must be an integer in 1..%d, got '%s'\n",
+                    MAX_REPS, argv[1]);
+            return 2;
+        }
+        reps = (int)r;
+    }
+
+    workspace w = {0};
+    const aerolin_model *m = w.m = &navion_model;
+    if (m->abi_version != AEROLIN_ABI_VERSION) {
+        fprintf(stderr, "aerolin_bench: model ABI %d, built for %d\n", m->abi_version,
+                AEROLIN_ABI_VERSION);
+        return 1;
+    }
+    int nx = w.nx = m->nx, nu = w.nu = m->nu, ny = w.ny = m->ny, np = w.np = m->np;
+    if (nx < 1 || nu < 1 || ny < 1) {
+        fprintf(stderr, "aerolin_bench: the model needs states, inputs and outputs\n");
+        return 1;
+    }
+    w.x = alloc((size_t)NPOINTS * nx);
+    w.xd = alloc((size_t)NPOINTS * nx);
+    w.u = alloc((size_t)NPOINTS * nu);
+    w.p = alloc((size_t)np);
+    w.f = alloc((size_t)nx);
+    w.fx = alloc((size_t)nx * nx);
+    w.fxd = alloc((size_t)nx * nx);
+    w.fu = alloc((size_t)nx * nu);
+    w.y = alloc((size_t)ny);
+    w.yx = alloc((size_t)ny * nx);
+    w.yxd = alloc((size_t)ny * nx);
+    w.yu = alloc((size_t)ny * nu);
+    w.fd_x = alloc((size_t)nx * nx);
+    w.fd_u = alloc((size_t)nx * nu);
+    w.xw = alloc((size_t)nx);
+    w.uw = alloc((size_t)nu);
+    w.fp = alloc((size_t)nx);
+    w.fm = alloc((size_t)nx);
+
+    /* The reference point (states, inputs, parameter overrides) ... */
+    const aerolin_point *ref = NULL;
+    for (int k = 0; k < m->npoints; k++)
+        if (strcmp(m->points[k].name, "reference") == 0)
+            ref = &m->points[k];
+    if (!ref) {
+        fprintf(stderr, "aerolin_bench: the model has no operating point 'reference'\n");
+        return 1;
+    }
+    double *x0 = alloc((size_t)nx), *u0 = alloc((size_t)nu);
+    memcpy(w.p, m->param_defaults, (size_t)np * sizeof *w.p);
+    for (int k = 0; k < ref->nvalues; k++) {
+        const aerolin_point_value *pv = &ref->values[k];
+        int n = pv->kind == 0 ? nx : pv->kind == 1 ? nu : np;
+        if (pv->kind < 0 || pv->kind > 2 || pv->index < 0 || pv->index >= n) {
+            fprintf(stderr, "aerolin_bench: invalid value in point 'reference'\n");
+            return 1;
+        }
+        (pv->kind == 0 ? x0 : pv->kind == 1 ? u0 : w.p)[pv->index] = pv->value;
+    }
+    /* ... and NPOINTS points scattered around it, each with a consistent xd = f(x, xd, u, p). */
+    for (int k = 0; k < NPOINTS; k++) {
+        double *x = w.x + (size_t)k * nx, *xd = w.xd + (size_t)k * nx, *u = w.u + (size_t)k * nu;
+        for (int i = 0; i < nx; i++)
+            x[i] = x0[i] + spread(m->state_names[i]) * uniform_pm1();
+        for (int i = 0; i < nu; i++)
+            u[i] = u0[i] + spread(m->input_names[i]) * uniform_pm1();
+        for (int it = 0; it < 20; it++) {
+            if (m->f(x, xd, u, w.p, w.f) != 0 || !all_finite(w.f, nx)) {
+                fprintf(stderr, "aerolin_bench: f failed or is not finite at point %d\n", k);
+                return 1;
+            }
+            memcpy(xd, w.f, (size_t)nx * sizeof *xd);
+        }
+    }
+
+    /* Accuracy: FD against the generated Jacobian at every point. Element-wise relative
+     * difference over the entries that are not negligible in their column (|J| >= 1e-6 of the
+     * column's largest), and the column-wise norm-wise relative difference. */
+    double max_rel = 0, max_col = 0;
+    int rc = 0;
+    for (int k = 0; k < NPOINTS; k++) {
+        const double *x = w.x + (size_t)k * nx, *xd = w.xd + (size_t)k * nx;
+        const double *u = w.u + (size_t)k * nu;
+        rc |= m->jac(x, xd, u, w.p, w.fx, w.fxd, w.fu);
+        rc |= fd_jacobian(&w, x, xd, u);
+        for (int j = 0; j < nx + nu; j++) {
+            const double *a = j < nx ? w.fx + (size_t)j * nx : w.fu + (size_t)(j - nx) * nx;
+            const double *b = j < nx ? w.fd_x + (size_t)j * nx : w.fd_u + (size_t)(j - nx) * nx;
+            double colmax = 0, diffmax = 0;
+            for (int i = 0; i < nx; i++) {
+                colmax = fmax(colmax, fabs(a[i]));
+                diffmax = fmax(diffmax, fabs(a[i] - b[i]));
+            }
+            if (!isfinite(colmax) || !isfinite(diffmax)) {
+                fprintf(stderr, "aerolin_bench: non-finite Jacobian at point %d\n", k);
+                return 1;
+            }
+            if (colmax > 0) {
+                max_col = fmax(max_col, diffmax / colmax);
+                for (int i = 0; i < nx; i++)
+                    if (fabs(a[i]) >= 1e-6 * colmax)
+                        max_rel = fmax(max_rel, fabs(a[i] - b[i]) / fabs(a[i]));
+            } else {
+                max_col = fmax(max_col, diffmax); /* an all-zero column: FD must be ~0 too */
+            }
+        }
+    }
+    if (rc) {
+        fprintf(stderr, "aerolin_bench: a model function returned non-zero\n");
+        return 1;
+    }
+
+    /* Calibrate each kernel's batch length, then interleave the repetitions. */
+    long batch[NKERNELS];
+    for (int k = 0; k < NKERNELS; k++) {
+        long n = 16;
+        while (n < (1L << 26) && time_batch(&w, k, n, &rc) * (double)n < BATCH_NS)
+            n *= 2;
+        batch[k] = n;
+    }
+    double *samples = alloc((size_t)NKERNELS * reps);
+    for (int r = 0; r < reps; r++)
+        for (int s = 0; s < NKERNELS; s++) {
+            int k = (r + s) % NKERNELS;
+            samples[(size_t)k * reps + r] = time_batch(&w, k, batch[k], &rc);
+        }
+    if (rc) {
+        fprintf(stderr, "aerolin_bench: a model function returned non-zero\n");
+        return 1;
+    }
+    double med[NKERNELS], lo[NKERNELS], hi[NKERNELS];
+    for (int k = 0; k < NKERNELS; k++) {
+        double *v = samples + (size_t)k * reps;
+        qsort(v, (size_t)reps, sizeof *v, cmp_double);
+        med[k] = reps % 2 ? v[reps / 2] : 0.5 * (v[reps / 2 - 1] + v[reps / 2]);
+        lo[k] = v[0];
+        hi[k] = v[reps - 1];
+    }
+
+    printf("aerolin_bench: model %s (%s), from %s\n", m->name, m->generator, m->model_file);
+    printf("nx %d, nu %d, ny %d, np %d; %d input points; %d interleaved repetitions, medians\n",
+           nx, nu, ny, np, NPOINTS, reps);
+    printf("%-18s %12s %12s %12s %10s\n", "kernel", "ns/call", "min", "max", "calls/rep");
+    for (int k = 0; k < NKERNELS; k++)
+        printf("%-18s %12.1f %12.1f %12.1f %10ld\n", kernel_names[k], med[k], lo[k], hi[k],
+               batch[k]);
+    printf("central differences use %d evaluations of f\n", 2 * (nx + nu));
+    printf("ratios: jac/f %.2f   eval/jac %.2f   fd/jac %.2f   fd/f %.2f\n", med[K_JAC] / med[K_F],
+           med[K_EVAL] / med[K_JAC], med[K_FD] / med[K_JAC], med[K_FD] / med[K_F]);
+    printf("accuracy of FD against jac over %d points: max rel. %.2e (entries >= 1e-6 of their "
+           "column), max column-wise %.2e\n",
+           NPOINTS, max_rel, max_col);
+
+    free(samples);
+    free(x0);
+    free(u0);
+    double *bufs[] = {w.x, w.xd, w.u, w.p, w.f, w.fx, w.fxd, w.fu, w.y, w.yx, w.yxd, w.yu,
+                      w.fd_x, w.fd_u, w.xw, w.uw, w.fp, w.fm};
+    for (size_t k = 0; k < sizeof bufs / sizeof bufs[0]; k++)
+        free(bufs[k]);
+    /* Central differences with this step are good to about 1e-8 here; far worse means the
+     * generated Jacobian and f disagree, and the timings would be of a wrong program. */
+    if (max_col > 1e-5) {
+        fprintf(stderr, "aerolin_bench: jac and the FD Jacobian disagree (%.2e)\n", max_col);
+        return 1;
+    }
+    return 0;
+}

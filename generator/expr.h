@@ -1,0 +1,43 @@
+/* expr.h - the front end's expression checker/rewriter (expr.c) and its small shared helpers. */
+#ifndef AEROLIN_GEN_EXPR_H
+#define AEROLIN_GEN_EXPR_H
+
+#include <stddef.h>
+#include "model.h"
+
+/* A name used in an expression. */
+typedef struct expr_ident {
+    int off, len; /* where it is in the expression text */
+    int in_der;   /* written as der(name) */
+} expr_ident;
+
+typedef struct expr_info {
+    /* The expression for gx_parse: fully parenthesised (GiNaC's own parser
+     * mis-reads a unary minus after an operator: it takes a*-b+c as
+     * a*(-b+c)), der(s) -> der__s, if(a < b, x, y) -> ifpos((b)-(a),x,y). */
+    char *gx_text;
+    int nids;
+    expr_ident *ids; /* every name, in order of appearance (pi excluded) */
+} expr_info;
+
+/* Check the syntax of src->text: operands and operators, parentheses, number
+ * literals (finite as doubles), known functions and their arities, der() of a
+ * single name, comparisons only as the first argument of if(). Each problem is
+ * reported to d at its exact location (d NULL: silently). Returns the number
+ * of errors; when 0 and info is non-NULL, fills *info (free with
+ * expr_info_free). Names are not resolved here (symbols.c does that). */
+int expr_check(const aero_expr_src *src, aero_diag *d, expr_info *info);
+void expr_info_free(expr_info *info);
+
+/* 1 if name (len bytes) is a function name, der, if, pi or a statement
+ * keyword, which a model may not declare. */
+int expr_is_reserved(const char *name, size_t len);
+
+/* Allocation for the front end: memory exhaustion prints a message and
+ * aborts (a model is small; there is nothing sensible to continue with). */
+void *fe_alloc(size_t size);               /* zeroed */
+void *fe_grow(void *p, size_t size);       /* realloc */
+char *fe_strndup(const char *s, size_t n); /* always NUL-terminated */
+void fe_src_free(aero_expr_src *src);      /* frees text and line tables */
+
+#endif /* AEROLIN_GEN_EXPR_H */

@@ -1,0 +1,386 @@
+/* main.c - the `aerolin` command: gen, linearize and check subcommands. */
+#define _POSIX_C_SOURCE 200809L
+#include <dirent.h>
+#include <dlfcn.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "aerolin.h"
+#include "model.h"
+
+#ifndef AEROLIN_C_COMPILER
+#define AEROLIN_C_COMPILER "cc"
+#endif
+
+enum { EXIT_FAIL = 1, EXIT_USAGE = 2 };
+
+static const char *usage_main =
+    "usage: aerolin <command> [options]\n"
+    "\n"
+    "Symbolic-to-C code generation for aircraft flight dynamics.\n"
+    "\n"
+    "commands:\n"
+    "  gen MODEL -o DIR        write the generated C for MODEL into DIR\n"
+    "  linearize MODEL ...     generate, compile, load and print f, A, B, C, D and\n"
+    "                          the named derivatives at an operating point\n"
+    "  check MODEL ...         compare symbolic and numeric Jacobians\n"
+    "\n"
+    "`aerolin <command> --help` describes each command. `aerolin --version`.\n";
+
+static const char *usage_gen =
+    "usage: aerolin gen MODEL -o DIR [--stats] [--templates DIR] [--perturb NAME[=REL]]\n"
+    "\n"
+    "Writes DIR/NAME.c, DIR/NAME.h and DIR/aerolin_model.h for the model NAME in\n"
+    "MODEL. Files are replaced only when their content changes; on any error no\n"
+    "file is written and the exit status is 1.\n"
+    "  -o DIR            output directory (must exist)\n"
+    "  --stats           print phase times and operation counts to stderr\n"
+    "  --templates DIR   template directory (default: the installed templates/)\n"
+    "  --perturb NAME[=REL]  testing only: make the generated Jacobian entry of\n"
+    "                    derivative NAME wrong by REL (default 1e-3) relative, so\n"
+    "                    the derivative check must fail\n";
+
+static const char *usage_linearize =
+    "usage: aerolin linearize MODEL [--point NAME] [--set NAME=VALUE ...]\n"
+    "                         [--format text|json]\n"
+    "\n"
+    "Generates MODEL, compiles it with the system C compiler ($CC, default cc),\n"
+    "loads it and linearises at an operating point: the model's first named\n"
+    "point unless --point names another, with --set overriding states, inputs\n"
+    "and parameters. Implicit der() terms are resolved, then\n"
+    "A = (I - df/dxdot)^-1 df/dx, B = (I - df/dxdot)^-1 df/du, C, D.\n"
+    "  --point NAME      named operating point from the model file\n"
+    "  --set NAME=VALUE  set a state, input or parameter (repeatable)\n"
+    "  --format FORMAT   text (default) or json (schema in docs/json.md)\n";
+
+static const char *usage_check =
+    "usage: aerolin check MODEL [--rtol X] [--samples N] [--seed N] [--verbose]\n"
+    "\n"
+    "Generates, compiles and loads MODEL, then compares its symbolic Jacobians\n"
+    "with central differences at every named operating point and at N random\n"
+    "points around each (default 10). Prints the worst entries by name; exit\n"
+    "status 0 if all agree within tolerance, 1 if not.\n";
+
+static const char *template_dir_default(void)
+{
+    const char *env = getenv("AEROLIN_TEMPLATES");
+    return env && *env ? env : AEROLIN_TEMPLATE_DIR;
+}
+
+static int wants_help(int argc, char **argv)
+{
+    for (int i = 0; i < argc; i++)
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h"))
+            return 1;
+    return 0;
+}
+
+/* Runs parse -> symbols -> differentiate -> emit. On success *model_out holds
+ * the model (caller frees) when model_out is not NULL. */
+static int generate(const char *path, const aero_gen_options *opt, aero_model **model_out)
+{
+    aero_diag d;
+    aero_diag_init(&d, stderr);
+    aero_model *m = aero_parse_file(path, &d);
+    aero_derived *dv = NULL;
+    int rc = EXIT_FAIL;
+    if (!m || d.errors)
+        goto done;
+    if (aero_symbols(m, &d) != 0 || d.errors)
+        goto done;
+    dv = aero_differentiate(m, &d);
+    if (!dv || d.errors)
+        goto done;
+    if (aero_emit(m, dv, opt, &d) != 0 || d.errors)
+        goto done;
+    rc = 0;
+done:
+    if (d.errors)
+        fprintf(stderr, "%d error%s generated.\n", d.errors, d.errors == 1 ? "" : "s");
+    aero_derived_free(dv);
+    if (rc == 0 && model_out)
+        *model_out = m;
+    else
+        aero_model_free(m);
+    return rc;
+}
+
+static int cmd_gen(int argc, char **argv)
+{
+    aero_gen_options opt = {0};
+    opt.template_dir = template_dir_default();
+    opt.perturb_amount = 1e-3;
+    const char *model = NULL;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-o") && i + 1 < argc) {
+            opt.outdir = argv[++i];
+        } else if (!strcmp(a, "--stats")) {
+            opt.print_stats = 1;
+        } else if (!strcmp(a, "--templates") && i + 1 < argc) {
+            opt.template_dir = argv[++i];
+        } else if (!strcmp(a, "--perturb") && i + 1 < argc) {
+            static char name[256];
+            snprintf(name, sizeof name, "%s", argv[++i]);
+            char *eq = strchr(name, '=');
+            if (eq) {
+                *eq = '\0';
+                char *end;
+                opt.perturb_amount = strtod(eq + 1, &end);
+                if (*end || end == eq + 1) {
+                    fprintf(stderr, "aerolin gen: bad --perturb amount '%s'\n", eq + 1);
+                    return EXIT_USAGE;
+                }
+            }
+            opt.perturb = name;
+        } else if (a[0] == '-') {
+            fprintf(stderr, "aerolin gen: unknown option '%s'\n%s", a, usage_gen);
+            return EXIT_USAGE;
+        } else if (!model) {
+            model = a;
+        } else {
+            fprintf(stderr, "aerolin gen: more than one model given ('%s')\n", a);
+            return EXIT_USAGE;
+        }
+    }
+    if (!model || !opt.outdir) {
+        fprintf(stderr, "aerolin gen: %s\n%s", !model ? "no model file given" : "no -o DIR given",
+                usage_gen);
+        return EXIT_USAGE;
+    }
+    return generate(model, &opt, NULL);
+}
+
+/* A generated model compiled into a temporary shared object and loaded. */
+typedef struct loaded_model {
+    char dir[64];
+    void *handle;
+    const aerolin_model *model;
+} loaded_model;
+
+static void remove_tree(const char *dir)
+{
+    DIR *dp = opendir(dir);
+    if (!dp)
+        return;
+    struct dirent *e;
+    char path[512];
+    while ((e = readdir(dp))) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
+            continue;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        unlink(path);
+    }
+    closedir(dp);
+    rmdir(dir);
+}
+
+static int run_compiler(const char *cc, const char *src, const char *so)
+{
+    pid_t pid = fork();
+    if (pid < 0)
+        return -1;
+    if (pid == 0) {
+        execlp(cc, cc, "-std=c99", "-O2", "-fPIC", "-shared", "-o", so, src, "-lm", (char *)NULL);
+        fprintf(stderr, "aerolin: cannot run the C compiler '%s': %s\n", cc, strerror(errno));
+        _exit(127);
+    }
+    int status;
+    if (waitpid(pid, &status, 0) < 0)
+        return -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/* Generates MODEL into a fresh temporary directory, compiles and loads it. */
+static int load_model(const char *path, loaded_model *lm)
+{
+    memset(lm, 0, sizeof *lm);
+    const char *tmp = getenv("TMPDIR");
+    snprintf(lm->dir, sizeof lm->dir, "%s/aerolin-XXXXXX",
+             tmp && *tmp && strlen(tmp) < 40 ? tmp : "/tmp");
+    if (!mkdtemp(lm->dir)) {
+        fprintf(stderr, "aerolin: cannot create a temporary directory: %s\n", strerror(errno));
+        lm->dir[0] = '\0';
+        return EXIT_FAIL;
+    }
+    aero_gen_options opt = {0};
+    opt.outdir = lm->dir;
+    opt.template_dir = template_dir_default();
+    aero_model *m = NULL;
+    if (generate(path, &opt, &m) != 0)
+        return EXIT_FAIL;
+
+    char src[512], so[512], sym[300];
+    snprintf(src, sizeof src, "%s/%s.c", lm->dir, m->name);
+    snprintf(so, sizeof so, "%s/%s.so", lm->dir, m->name);
+    snprintf(sym, sizeof sym, "%s_model", m->name);
+    aero_model_free(m);
+
+    const char *cc = getenv("CC");
+    if (!cc || !*cc)
+        cc = AEROLIN_C_COMPILER;
+    if (run_compiler(cc, src, so) != 0) {
+        fprintf(stderr, "aerolin: compiling the generated code with '%s' failed\n", cc);
+        return EXIT_FAIL;
+    }
+    lm->handle = dlopen(so, RTLD_NOW | RTLD_LOCAL);
+    if (!lm->handle) {
+        fprintf(stderr, "aerolin: cannot load the compiled model: %s\n", dlerror());
+        return EXIT_FAIL;
+    }
+    lm->model = (const aerolin_model *)dlsym(lm->handle, sym);
+    if (!lm->model) {
+        fprintf(stderr, "aerolin: the compiled model has no symbol '%s'\n", sym);
+        return EXIT_FAIL;
+    }
+    return 0;
+}
+
+static void unload_model(loaded_model *lm)
+{
+    if (lm->handle)
+        dlclose(lm->handle);
+    if (lm->dir[0])
+        remove_tree(lm->dir);
+}
+
+static int cmd_linearize(int argc, char **argv)
+{
+    const char *model = NULL, *point = NULL, *format = "text";
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    int nsets = 0, rc = EXIT_USAGE;
+    if (!sets)
+        return EXIT_FAIL;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--point") && i + 1 < argc)
+            point = argv[++i];
+        else if (!strcmp(a, "--set") && i + 1 < argc)
+            sets[nsets++] = argv[++i];
+        else if (!strcmp(a, "--format") && i + 1 < argc)
+            format = argv[++i];
+        else if (a[0] == '-') {
+            fprintf(stderr, "aerolin linearize: unknown or incomplete option '%s'\n%s", a,
+                    usage_linearize);
+            goto out;
+        } else if (!model)
+            model = a;
+        else {
+            fprintf(stderr, "aerolin linearize: more than one model given ('%s')\n", a);
+            goto out;
+        }
+    }
+    if (!model) {
+        fprintf(stderr, "aerolin linearize: no model file given\n%s", usage_linearize);
+        goto out;
+    }
+    if (strcmp(format, "text") && strcmp(format, "json")) {
+        fprintf(stderr, "aerolin linearize: unknown format '%s' (text or json)\n", format);
+        goto out;
+    }
+
+    loaded_model lm;
+    rc = load_model(model, &lm);
+    aerolin_ws *ws = NULL;
+    if (rc == 0) {
+        rc = EXIT_FAIL;
+        ws = aerolin_ws_create(lm.model);
+        if (!ws) {
+            fprintf(stderr, "aerolin: invalid model descriptor or out of memory\n");
+            goto unload;
+        }
+        int st = 0;
+        if (point)
+            st = aerolin_ws_use_point(ws, point);
+        else if (lm.model->npoints > 0)
+            st = aerolin_ws_apply_point(ws, &lm.model->points[0]);
+        for (int k = 0; st == 0 && k < nsets; k++)
+            st = aerolin_ws_set_assignment(ws, sets[k]);
+        aerolin_linear lin;
+        if (st == 0)
+            st = aerolin_linearize(ws, &lin);
+        if (st == 0)
+            st = !strcmp(format, "json") ? aerolin_print_linear_json(ws, &lin, stdout)
+                                         : aerolin_print_linear_text(ws, &lin, stdout);
+        if (st != 0) {
+            fprintf(stderr, "aerolin linearize: %s: %s\n", aerolin_status_string(st),
+                    aerolin_ws_message(ws));
+            goto unload;
+        }
+        rc = 0;
+    }
+unload:
+    aerolin_ws_free(ws);
+    unload_model(&lm);
+out:
+    free(sets);
+    return rc;
+}
+
+static int cmd_check(int argc, char **argv)
+{
+    const char *model = NULL;
+    char **rest = calloc((size_t)argc + 2, sizeof *rest);
+    int nrest = 0;
+    if (!rest)
+        return EXIT_FAIL;
+    rest[nrest++] = "aerolin check";
+    for (int i = 0; i < argc; i++) {
+        if (argv[i][0] != '-' && !model) {
+            model = argv[i];
+            continue;
+        }
+        rest[nrest++] = argv[i];
+        /* Options with a value: keep the value with its option. */
+        if ((!strcmp(argv[i], "--rtol") || !strcmp(argv[i], "--samples") ||
+             !strcmp(argv[i], "--seed")) && i + 1 < argc)
+            rest[nrest++] = argv[++i];
+    }
+    if (!model) {
+        fprintf(stderr, "aerolin check: no model file given\n%s", usage_check);
+        free(rest);
+        return EXIT_USAGE;
+    }
+    loaded_model lm;
+    int rc = load_model(model, &lm);
+    if (rc == 0)
+        rc = aerolin_check_main(lm.model, nrest, rest);
+    unload_model(&lm);
+    free(rest);
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+        fputs(usage_main, argc < 2 ? stderr : stdout);
+        return argc < 2 ? EXIT_USAGE : 0;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("aerolin %s\n", AEROLIN_VERSION);
+        return 0;
+    }
+    const struct {
+        const char *name, *usage;
+        int (*run)(int, char **);
+    } commands[] = {
+        {"gen", usage_gen, cmd_gen},
+        {"linearize", usage_linearize, cmd_linearize},
+        {"check", usage_check, cmd_check},
+    };
+    for (size_t k = 0; k < sizeof commands / sizeof commands[0]; k++) {
+        if (strcmp(argv[1], commands[k].name))
+            continue;
+        if (wants_help(argc - 2, argv + 2)) {
+            fputs(commands[k].usage, stdout);
+            return 0;
+        }
+        return commands[k].run(argc - 2, argv + 2);
+    }
+    fprintf(stderr, "aerolin: unknown command '%s'\n%s", argv[1], usage_main);
+    return EXIT_USAGE;
+}

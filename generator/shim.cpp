@@ -1,0 +1,617 @@
+// shim.cpp - the C API of shim.h over GiNaC: handles, parser, real-valued piecewise functions.
+#include "shim.h"
+
+#include <ginac/ginac.h>
+
+#include <algorithm>
+#include <climits>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+using GiNaC::ex;
+using GiNaC::ex_to;
+using GiNaC::is_a;
+using GiNaC::numeric;
+
+// ---- real-valued functions the model language adds -------------------------------------------
+// Declared in their own namespace: the C++ function `fabs` must not collide with <cmath>.
+namespace aero_fn {
+DECLARE_FUNCTION_1P(fabs)
+DECLARE_FUNCTION_1P(sign)
+DECLARE_FUNCTION_2P(fmin)
+DECLARE_FUNCTION_2P(fmax)
+DECLARE_FUNCTION_3P(ifpos)
+DECLARE_FUNCTION_3P(ifnonneg)
+
+static bool real_number(const ex &e) {
+    return is_a<numeric>(e) && ex_to<numeric>(e).is_real();
+}
+static const numeric &num(const ex &e) { return ex_to<numeric>(e); }
+
+static ex fabs_eval(const ex &x) {
+    if (real_number(x)) return GiNaC::abs(num(x));
+    return fabs(x).hold();
+}
+static ex sign_eval(const ex &x) {
+    if (real_number(x)) return num(x).is_zero() ? 0 : (num(x).is_positive() ? 1 : -1);
+    return sign(x).hold();
+}
+static ex fmin_eval(const ex &a, const ex &b) {
+    if (real_number(a) && real_number(b)) return num(b) < num(a) ? b : a;
+    if (a.is_equal(b)) return a;
+    return fmin(a, b).hold();
+}
+static ex fmax_eval(const ex &a, const ex &b) {
+    if (real_number(a) && real_number(b)) return num(b) > num(a) ? b : a;
+    if (a.is_equal(b)) return a;
+    return fmax(a, b).hold();
+}
+static ex ifpos_eval(const ex &c, const ex &a, const ex &b) {
+    if (real_number(c)) return num(c).is_positive() ? a : b;
+    if (a.is_equal(b)) return a;
+    return ifpos(c, a, b).hold();
+}
+static ex ifnonneg_eval(const ex &c, const ex &a, const ex &b) {
+    if (real_number(c)) return num(c).is_negative() ? b : a;
+    if (a.is_equal(b)) return a;
+    return ifnonneg(c, a, b).hold();
+}
+
+// evalf receives already evalf'd arguments; without an evalf_func GiNaC would keep the call held.
+static ex fabs_evalf(const ex &x) { return fabs_eval(x); }
+static ex sign_evalf(const ex &x) { return sign_eval(x); }
+static ex fmin_evalf(const ex &a, const ex &b) { return fmin_eval(a, b); }
+static ex fmax_evalf(const ex &a, const ex &b) { return fmax_eval(a, b); }
+static ex ifpos_evalf(const ex &c, const ex &a, const ex &b) { return ifpos_eval(c, a, b); }
+static ex ifnonneg_evalf(const ex &c, const ex &a, const ex &b) { return ifnonneg_eval(c, a, b); }
+
+// Real semantics: d|x| = sign(x); the derivative of a selector follows the selected branch.
+static ex fabs_deriv(const ex &x, unsigned) { return sign(x); }
+static ex sign_deriv(const ex &, unsigned) { return 0; }
+static ex fmin_deriv(const ex &a, const ex &b, unsigned i) {
+    return i == 0 ? ex(ifnonneg(b - a, 1, 0)) : ex(ifpos(b - a, 0, 1));
+}
+static ex fmax_deriv(const ex &a, const ex &b, unsigned i) {
+    return i == 0 ? ex(ifnonneg(a - b, 1, 0)) : ex(ifpos(a - b, 0, 1));
+}
+static ex ifpos_deriv(const ex &c, const ex &, const ex &, unsigned i) {
+    return i == 0 ? ex(0) : i == 1 ? ex(ifpos(c, 1, 0)) : ex(ifpos(c, 0, 1));
+}
+static ex ifnonneg_deriv(const ex &c, const ex &, const ex &, unsigned i) {
+    return i == 0 ? ex(0) : i == 1 ? ex(ifnonneg(c, 1, 0)) : ex(ifnonneg(c, 0, 1));
+}
+
+// Text forms in the model language's names, so gx_to_text output parses back with gx_parse.
+static void call_print(const char *name, std::initializer_list<const ex *> args,
+                       const GiNaC::print_context &c) {
+    c.s << name << '(';
+    const char *sep = "";
+    for (const ex *a : args) { c.s << sep; a->print(c); sep = ", "; }
+    c.s << ')';
+}
+static void fabs_print(const ex &x, const GiNaC::print_context &c) { call_print("abs", {&x}, c); }
+static void sign_print(const ex &x, const GiNaC::print_context &c) { call_print("sign", {&x}, c); }
+static void fmin_print(const ex &a, const ex &b, const GiNaC::print_context &c) {
+    call_print("min", {&a, &b}, c);
+}
+static void fmax_print(const ex &a, const ex &b, const GiNaC::print_context &c) {
+    call_print("max", {&a, &b}, c);
+}
+static void ifpos_print(const ex &p, const ex &a, const ex &b, const GiNaC::print_context &c) {
+    call_print("ifpos", {&p, &a, &b}, c);
+}
+static void ifnonneg_print(const ex &p, const ex &a, const ex &b, const GiNaC::print_context &c) {
+    call_print("ifnonneg", {&p, &a, &b}, c);
+}
+static void fabs_latex(const ex &x, const GiNaC::print_context &c) {
+    c.s << "\\left|"; x.print(c); c.s << "\\right|";
+}
+static void sign_latex(const ex &x, const GiNaC::print_context &c) {
+    c.s << "\\operatorname{sign}\\left("; x.print(c); c.s << "\\right)";
+}
+static void minmax_latex(const char *op, const ex &a, const ex &b, const GiNaC::print_context &c) {
+    c.s << op << "\\left("; a.print(c); c.s << ", "; b.print(c); c.s << "\\right)";
+}
+static void fmin_latex(const ex &a, const ex &b, const GiNaC::print_context &c) {
+    minmax_latex("\\min", a, b, c);
+}
+static void fmax_latex(const ex &a, const ex &b, const GiNaC::print_context &c) {
+    minmax_latex("\\max", a, b, c);
+}
+static void cases_latex(const char *rel, const ex &p, const ex &a, const ex &b,
+                        const GiNaC::print_context &c) {
+    c.s << "\\begin{cases} "; a.print(c); c.s << " & "; p.print(c);
+    c.s << ' ' << rel << " 0 \\\\ "; b.print(c); c.s << " & \\text{otherwise} \\end{cases}";
+}
+static void ifpos_latex(const ex &p, const ex &a, const ex &b, const GiNaC::print_context &c) {
+    cases_latex(">", p, a, b, c);
+}
+static void ifnonneg_latex(const ex &p, const ex &a, const ex &b, const GiNaC::print_context &c) {
+    cases_latex("\\ge", p, a, b, c);
+}
+
+#define AERO_FN_OPTIONS(NAME)                                                               \
+    eval_func(NAME##_eval).evalf_func(NAME##_evalf).derivative_func(NAME##_deriv).          \
+        print_func<GiNaC::print_dflt>(NAME##_print).print_func<GiNaC::print_latex>(NAME##_latex)
+REGISTER_FUNCTION(fabs, AERO_FN_OPTIONS(fabs))
+REGISTER_FUNCTION(sign, AERO_FN_OPTIONS(sign))
+REGISTER_FUNCTION(fmin, AERO_FN_OPTIONS(fmin))
+REGISTER_FUNCTION(fmax, AERO_FN_OPTIONS(fmax))
+REGISTER_FUNCTION(ifpos, AERO_FN_OPTIONS(ifpos))
+REGISTER_FUNCTION(ifnonneg, AERO_FN_OPTIONS(ifnonneg))
+
+// The parser's table maps a name/arity to a reader. GiNaC tells its own registered functions from
+// real reader pointers by the low bit ((serial << 1) | 1, see its default_reader.cpp); our readers
+// would be plain functions whose addresses need not be even, so ours are given as serials too.
+static GiNaC::reader_func serial_reader(unsigned serial) {
+    return reinterpret_cast<GiNaC::reader_func>((static_cast<std::uintptr_t>(serial) << 1) | 1u);
+}
+
+static GiNaC::prototype_table make_prototypes() {
+    const GiNaC::prototype_table &builtin = GiNaC::get_builtin_reader();
+    GiNaC::prototype_table t;
+    const struct { const char *name; std::size_t n; } builtins[] = {
+        {"sin", 1}, {"cos", 1}, {"tan", 1}, {"asin", 1}, {"acos", 1},
+        {"atan", 1}, {"exp", 1}, {"log", 1}, {"sqrt", 1}, {"atan2", 2},
+    };
+    for (const auto &b : builtins) {
+        auto it = builtin.find(GiNaC::prototype(b.name, b.n));
+        if (it == builtin.end()) throw std::logic_error(std::string("GiNaC lacks ") + b.name);
+        t[it->first] = it->second;
+    }
+    t[GiNaC::prototype("abs", 1)] = serial_reader(fabs_SERIAL::serial);
+    t[GiNaC::prototype("sign", 1)] = serial_reader(sign_SERIAL::serial);
+    t[GiNaC::prototype("min", 2)] = serial_reader(fmin_SERIAL::serial);
+    t[GiNaC::prototype("max", 2)] = serial_reader(fmax_SERIAL::serial);
+    t[GiNaC::prototype("ifpos", 3)] = serial_reader(ifpos_SERIAL::serial);
+    t[GiNaC::prototype("ifnonneg", 3)] = serial_reader(ifnonneg_SERIAL::serial);
+    return t;
+}
+
+static bool is_parser_function(const std::string &name) {
+    static const std::set<std::string> names = {
+        "sin", "cos", "tan", "asin", "acos", "atan", "exp", "log", "sqrt", "atan2",
+        "abs", "sign", "min", "max", "ifpos", "ifnonneg"};
+    return names.count(name) != 0;
+}
+} // namespace aero_fn
+
+// ---- parse positions and checks ---------------------------------------------------------------
+// GiNaC's lexer counts lines from 0 and never advances its column, so positions are recomputed
+// from a scan that mirrors its token rules: identifiers [A-Za-z][A-Za-z0-9_]*, numbers [0-9.]+
+// with an optional exponent (the character after E is taken unconditionally), '#' comments,
+// anything else one character.
+struct text_token {
+    std::size_t start, end;
+    bool ident;
+};
+
+static bool is_ginac_literal(const std::string &w) {
+    return w == "I" || w == "Pi" || w == "Euler" || w == "Catalan";
+}
+
+static std::vector<text_token> tokenize(const std::string &s) {
+    std::vector<text_token> out;
+    const std::size_t n = s.size();
+    auto at = [&](std::size_t k) { return k < n ? static_cast<unsigned char>(s[k]) : 0; };
+    for (std::size_t i = 0; i < n;) {
+        int c = at(i);
+        std::size_t j = i + 1;
+        if (std::isspace(c)) { i = j; continue; }
+        if (c == '#') {
+            while (j < n && at(j) != '\n' && at(j) != '\r') ++j;
+            i = j;
+            continue;
+        }
+        bool ident = std::isalpha(c) != 0;
+        if (ident) {
+            while (j < n && (std::isalnum(at(j)) || at(j) == '_')) ++j;
+        } else if (std::isdigit(c) || c == '.') {
+            while (j < n && (std::isdigit(at(j)) || at(j) == '.')) ++j;
+            if (j < n && (at(j) == 'e' || at(j) == 'E')) {
+                j += j + 1 < n ? 2 : 1;
+                while (j < n && std::isdigit(at(j))) ++j;
+            }
+        }
+        out.push_back({i, j, ident});
+        i = j;
+    }
+    return out;
+}
+
+[[noreturn]] static void throw_at(const std::string &s, std::size_t off, const std::string &msg) {
+    std::size_t line = 1, col = 1;
+    for (std::size_t k = 0; k < off && k < s.size(); ++k) {
+        if (s[k] == '\n') { ++line; col = 1; } else { ++col; }
+    }
+    throw GiNaC::parse_error(msg, line, col);
+}
+
+// "GiNaC: parse error at line 0, column 0: expected EOF, got: \"y\"\n[where]" -> the middle part.
+static std::string clean_message(const std::string &what) {
+    std::string m = what.substr(0, what.find('\n'));
+    std::size_t p = m.find("column ");
+    if (m.rfind("GiNaC: parse error", 0) == 0 && p != std::string::npos) {
+        std::size_t q = m.find(": ", p);
+        if (q != std::string::npos) m = m.substr(q + 2);
+    }
+    if (m.find("power should have exactly 2 operands") != std::string::npos)
+        m = "chained '^' is ambiguous: add parentheses";
+    return m;
+}
+
+static bool is_real_valued(const ex &e) {
+    for (auto it = e.preorder_begin(); it != e.preorder_end(); ++it) {
+        if (is_a<GiNaC::constant>(*it)) return false;
+        if (is_a<numeric>(*it) && (!ex_to<numeric>(*it).is_real() ||
+                                   !std::isfinite(ex_to<numeric>(*it).to_double())))
+            return false;
+    }
+    return true;
+}
+
+// ---- the context ------------------------------------------------------------------------------
+struct gx_ctx {
+    std::vector<ex> exs;                         // handle -> expression
+    std::vector<ex> syms;                        // symbol id -> symbol, creation order
+    std::vector<std::string> sym_names;          // symbol id -> name
+    std::map<ex, int, GiNaC::ex_is_less> sym_id; // symbol -> id (ordered by GiNaC serial)
+    std::unique_ptr<GiNaC::parser> reader;       // strict, knows exactly our symbols
+    std::set<std::string> func_names;            // stable storage for gx_func_name
+    mutable std::string err;
+    mutable int err_line = 0, err_col = 0;
+
+    gx_ex put(const ex &e) {
+        exs.push_back(e);
+        return static_cast<gx_ex>(exs.size() - 1);
+    }
+    const ex &get(gx_ex h) const {
+        if (h < 0 || static_cast<std::size_t>(h) >= exs.size())
+            throw std::invalid_argument("invalid expression handle " + std::to_string(h));
+        return exs[static_cast<std::size_t>(h)];
+    }
+    const GiNaC::symbol &get_sym(gx_ex h) const {
+        const ex &e = get(h);
+        if (!is_a<GiNaC::symbol>(e)) throw std::invalid_argument("expression is not a symbol");
+        return ex_to<GiNaC::symbol>(e);
+    }
+};
+
+static void set_error(const gx_ctx *ctx, const char *msg, int line, int col) {
+    if (!ctx) return;
+    ctx->err = msg;
+    ctx->err_line = line;
+    ctx->err_col = col;
+}
+
+// Every entry point: no exception may cross into C. bad_alloc included.
+#define GX_TRY(ctx, failval)                                  \
+    if (!(ctx)) return failval;                               \
+    try {
+#define GX_CATCH(ctx, failval)                                                    \
+    }                                                                             \
+    catch (const GiNaC::parse_error &e) {                                         \
+        set_error(ctx, e.what(), static_cast<int>(e.line), static_cast<int>(e.column)); \
+        return failval;                                                           \
+    }                                                                             \
+    catch (const std::exception &e) {                                             \
+        set_error(ctx, e.what(), 0, 0);                                           \
+        return failval;                                                           \
+    }                                                                             \
+    catch (...) {                                                                 \
+        set_error(ctx, "unknown error in GiNaC", 0, 0);                           \
+        return failval;                                                           \
+    }
+
+static char *dup_string(const std::string &s) {
+    char *p = static_cast<char *>(std::malloc(s.size() + 1));
+    if (!p) throw std::bad_alloc();
+    std::memcpy(p, s.c_str(), s.size() + 1);
+    return p;
+}
+
+extern "C" {
+
+gx_ctx *gx_new(void) {
+    try {
+        std::unique_ptr<gx_ctx> ctx(new gx_ctx);
+        GiNaC::symtab table;
+        table["pi"] = GiNaC::Pi.evalf();
+        ctx->reader.reset(new GiNaC::parser(table, true, aero_fn::make_prototypes()));
+        return ctx.release();
+    } catch (...) {
+        return nullptr;
+    }
+}
+
+void gx_free(gx_ctx *ctx) { delete ctx; }
+
+const char *gx_last_error(const gx_ctx *ctx, int *line, int *col) {
+    if (line) *line = ctx ? ctx->err_line : 0;
+    if (col) *col = ctx ? ctx->err_col : 0;
+    return ctx ? ctx->err.c_str() : "no context";
+}
+
+gx_ex gx_symbol(gx_ctx *ctx, const char *name, const char *latex) {
+    GX_TRY(ctx, -1)
+    if (!name) throw std::invalid_argument("no symbol name");
+    const std::string word(name);
+    std::vector<text_token> toks = tokenize(word);
+    if (toks.size() != 1 || !toks[0].ident || toks[0].start != 0 || toks[0].end != word.size())
+        throw std::invalid_argument("'" + word + "' is not an identifier the parser can read");
+    if (is_ginac_literal(word) || aero_fn::is_parser_function(word))
+        throw std::invalid_argument("'" + word + "' is reserved by the expression parser");
+    GiNaC::symtab &table = ctx->reader->get_syms();
+    if (table.count(name)) throw std::invalid_argument(std::string("duplicate symbol '") + name + "'");
+    ex s = latex ? GiNaC::realsymbol(name, latex) : GiNaC::realsymbol(name);
+    int id = static_cast<int>(ctx->syms.size());
+    ctx->syms.push_back(s);
+    ctx->sym_names.push_back(name);
+    ctx->sym_id[s] = id;
+    table[name] = s;
+    return ctx->put(s);
+    GX_CATCH(ctx, -1)
+}
+
+int gx_symbol_id(const gx_ctx *ctx, gx_ex sym) {
+    GX_TRY(ctx, -1)
+    auto it = ctx->sym_id.find(ctx->get(sym));
+    return it == ctx->sym_id.end() ? -1 : it->second;
+    GX_CATCH(ctx, -1)
+}
+
+int gx_symbol_count(const gx_ctx *ctx) { return ctx ? static_cast<int>(ctx->syms.size()) : 0; }
+
+gx_ex gx_symbol_by_id(const gx_ctx *ctx, int id) {
+    GX_TRY(ctx, -1)
+    if (id < 0 || static_cast<std::size_t>(id) >= ctx->syms.size())
+        throw std::invalid_argument("invalid symbol id " + std::to_string(id));
+    return const_cast<gx_ctx *>(ctx)->put(ctx->syms[static_cast<std::size_t>(id)]);
+    GX_CATCH(ctx, -1)
+}
+
+gx_ex gx_parse(gx_ctx *ctx, const char *text) {
+    GX_TRY(ctx, -1)
+    if (!text) throw std::invalid_argument("no text to parse");
+    const std::string s(text);
+    const std::vector<text_token> toks = tokenize(s);
+    const GiNaC::symtab &table = ctx->reader->get_syms();
+    // Names are checked here, not by GiNaC: its strict mode gives no position, and it would
+    // silently read I, Pi, Euler and Catalan as its own constants.
+    for (std::size_t k = 0; k < toks.size(); ++k) {
+        const text_token &t = toks[k];
+        const std::string word = s.substr(t.start, t.end - t.start);
+        if (!t.ident) {
+            if (word == "{" || word == "}") throw_at(s, t.start, "unexpected '" + word + "'");
+            continue;
+        }
+        bool call = k + 1 < toks.size() && s[toks[k + 1].start] == '(';
+        if (call && !aero_fn::is_parser_function(word))
+            throw_at(s, t.start, "unknown function '" + word + "'");
+        if (!call && (is_ginac_literal(word) || !table.count(word)))
+            throw_at(s, t.start, "unknown symbol '" + word + "'");
+    }
+    std::istringstream in(s);
+    ex e;
+    try {
+        e = (*ctx->reader)(in);
+    } catch (const std::exception &err) {
+        // The lexer has read one character past the current token; a failed stream means it
+        // reached the end. Point at the start of the token just before that look-ahead.
+        std::string msg = clean_message(err.what());
+        std::streamoff pos = in.tellg();
+        std::size_t look = pos < 0 ? s.size() : static_cast<std::size_t>(pos) - 1;
+        std::size_t off = look;
+        if (msg.find("got: EOF") != std::string::npos) {
+            off = toks.empty() ? 0 : toks.back().end;
+        } else {
+            for (const text_token &t : toks)
+                if (t.end == look) off = t.start;
+        }
+        throw_at(s, off, msg);
+    }
+    if (!is_real_valued(e))
+        throw std::invalid_argument("expression is not a real double (complex, out of range, or a constant)");
+    return ctx->put(e);
+    GX_CATCH(ctx, -1)
+}
+
+gx_ex gx_number(gx_ctx *ctx, double v) {
+    GX_TRY(ctx, -1)
+    if (!std::isfinite(v)) throw std::invalid_argument("non-finite number");
+    return ctx->put(numeric(v));
+    GX_CATCH(ctx, -1)
+}
+
+gx_ex gx_integer(gx_ctx *ctx, long v) {
+    GX_TRY(ctx, -1)
+    return ctx->put(numeric(v));
+    GX_CATCH(ctx, -1)
+}
+
+// Binary builders share one shape; GiNaC evaluates (and may throw on 1/0) while building.
+#define GX_BINARY(NAME, EXPR)                                  \
+    gx_ex NAME(gx_ctx *ctx, gx_ex ha, gx_ex hb) {              \
+        GX_TRY(ctx, -1)                                        \
+        const ex &a = ctx->get(ha), &b = ctx->get(hb);         \
+        return ctx->put(EXPR);                                 \
+        GX_CATCH(ctx, -1)                                      \
+    }
+GX_BINARY(gx_add, a + b)
+GX_BINARY(gx_sub, a - b)
+GX_BINARY(gx_mul, a * b)
+GX_BINARY(gx_div, a / b)
+GX_BINARY(gx_pow, GiNaC::pow(a, b))
+
+gx_ex gx_diff(gx_ctx *ctx, gx_ex e, gx_ex sym) {
+    GX_TRY(ctx, -1)
+    return ctx->put(ctx->get(e).diff(ctx->get_sym(sym)));
+    GX_CATCH(ctx, -1)
+}
+
+gx_ex gx_subs(gx_ctx *ctx, gx_ex e, int n, const gx_ex *syms, const gx_ex *vals) {
+    GX_TRY(ctx, -1)
+    if (n < 0 || (n > 0 && (!syms || !vals))) throw std::invalid_argument("bad substitution list");
+    GiNaC::exmap map;
+    for (int k = 0; k < n; ++k) map[ctx->get(syms[k])] = ctx->get(vals[k]);
+    return ctx->put(ctx->get(e).subs(map, GiNaC::subs_options::no_pattern));
+    GX_CATCH(ctx, -1)
+}
+
+gx_ex gx_expand(gx_ctx *ctx, gx_ex e) {
+    GX_TRY(ctx, -1)
+    return ctx->put(ctx->get(e).expand());
+    GX_CATCH(ctx, -1)
+}
+
+gx_ex gx_normal(gx_ctx *ctx, gx_ex e) {
+    GX_TRY(ctx, -1)
+    return ctx->put(ctx->get(e).normal());
+    GX_CATCH(ctx, -1)
+}
+
+int gx_is_zero(gx_ctx *ctx, gx_ex e) {
+    GX_TRY(ctx, -1)
+    return ctx->get(e).is_zero() ? 1 : 0;
+    GX_CATCH(ctx, -1)
+}
+
+int gx_has(gx_ctx *ctx, gx_ex e, gx_ex sym) {
+    GX_TRY(ctx, -1)
+    return ctx->get(e).has(ctx->get_sym(sym)) ? 1 : 0;
+    GX_CATCH(ctx, -1)
+}
+
+// Walks shared subtrees once (the visited set only de-duplicates; the result is sorted by id).
+static void collect_ids(const gx_ctx *ctx, const ex &e, std::unordered_set<const GiNaC::basic *> &seen,
+                        std::vector<int> &ids) {
+    if (!seen.insert(&ex_to<GiNaC::basic>(e)).second) return;
+    if (is_a<GiNaC::symbol>(e)) {
+        auto it = ctx->sym_id.find(e);
+        if (it == ctx->sym_id.end()) throw std::invalid_argument("symbol outside this context");
+        ids.push_back(it->second);
+        return;
+    }
+    for (std::size_t i = 0; i < e.nops(); ++i) collect_ids(ctx, e.op(i), seen, ids);
+}
+
+int gx_symbols_in(gx_ctx *ctx, gx_ex e, int *ids, int max) {
+    GX_TRY(ctx, -1)
+    std::unordered_set<const GiNaC::basic *> seen;
+    std::vector<int> found;
+    collect_ids(ctx, ctx->get(e), seen, found);
+    std::sort(found.begin(), found.end());
+    found.erase(std::unique(found.begin(), found.end()), found.end());
+    for (std::size_t k = 0; k < found.size() && static_cast<int>(k) < max; ++k) ids[k] = found[k];
+    return static_cast<int>(found.size());
+    GX_CATCH(ctx, -1)
+}
+
+int gx_to_double(gx_ctx *ctx, gx_ex e, double *v) {
+    GX_TRY(ctx, -1)
+    ex r = ctx->get(e).evalf();
+    if (!is_a<numeric>(r)) throw std::invalid_argument("expression is not a constant");
+    const numeric &n = ex_to<numeric>(r);
+    if (!n.is_real()) throw std::invalid_argument("expression has a complex value");
+    double d = n.to_double();
+    if (!std::isfinite(d)) throw std::invalid_argument("expression has a non-finite value");
+    if (v) *v = d;
+    return 0;
+    GX_CATCH(ctx, -1)
+}
+
+gx_kind gx_kind_of(const gx_ctx *ctx, gx_ex h) {
+    GX_TRY(ctx, GX_OTHER)
+    const ex &e = ctx->get(h);
+    if (is_a<numeric>(e)) return GX_NUMERIC;
+    if (is_a<GiNaC::symbol>(e)) return GX_SYMBOL;
+    if (is_a<GiNaC::add>(e)) return GX_ADD;
+    if (is_a<GiNaC::mul>(e)) return GX_MUL;
+    if (is_a<GiNaC::power>(e)) return GX_POWER;
+    if (is_a<GiNaC::function>(e)) return GX_FUNCTION;
+    return GX_OTHER;
+    GX_CATCH(ctx, GX_OTHER)
+}
+
+int gx_nops(const gx_ctx *ctx, gx_ex e) {
+    GX_TRY(ctx, -1)
+    return static_cast<int>(ctx->get(e).nops());
+    GX_CATCH(ctx, -1)
+}
+
+gx_ex gx_op(gx_ctx *ctx, gx_ex h, int i) {
+    GX_TRY(ctx, -1)
+    const ex &e = ctx->get(h);
+    if (i < 0 || static_cast<std::size_t>(i) >= e.nops())
+        throw std::invalid_argument("operand index out of range");
+    return ctx->put(e.op(static_cast<std::size_t>(i)));
+    GX_CATCH(ctx, -1)
+}
+
+const char *gx_func_name(const gx_ctx *ctx, gx_ex h) {
+    GX_TRY(ctx, nullptr)
+    const ex &e = ctx->get(h);
+    if (!is_a<GiNaC::function>(e)) throw std::invalid_argument("expression is not a function");
+    auto &names = const_cast<gx_ctx *>(ctx)->func_names;
+    return names.insert(ex_to<GiNaC::function>(e).get_name()).first->c_str();
+    GX_CATCH(ctx, nullptr)
+}
+
+const char *gx_symbol_name(const gx_ctx *ctx, gx_ex h) {
+    GX_TRY(ctx, nullptr)
+    auto it = ctx->sym_id.find(ctx->get_sym(h));
+    if (it == ctx->sym_id.end()) throw std::invalid_argument("symbol outside this context");
+    return ctx->sym_names[static_cast<std::size_t>(it->second)].c_str();
+    GX_CATCH(ctx, nullptr)
+}
+
+// A numeric fits a long when it is an integer within [LONG_MIN, LONG_MAX].
+static bool fits_long(const numeric &n) {
+    return n.is_integer() && n >= numeric(LONG_MIN) && n <= numeric(LONG_MAX);
+}
+
+int gx_numeric(const gx_ctx *ctx, gx_ex h, double *v, int *is_int, long *ival, long *num,
+               long *den) {
+    GX_TRY(ctx, -1)
+    const ex &e = ctx->get(h);
+    if (!is_a<numeric>(e)) throw std::invalid_argument("expression is not a number");
+    const numeric &n = ex_to<numeric>(e);
+    if (!n.is_real()) throw std::invalid_argument("number is not real");
+    bool whole = fits_long(n);
+    bool ratio = n.is_rational() && fits_long(n.numer()) && fits_long(n.denom());
+    if (v) *v = n.to_double();
+    if (is_int) *is_int = whole ? 1 : 0;
+    if (ival) *ival = whole ? n.to_long() : 0;
+    if (num) *num = ratio ? n.numer().to_long() : 0;
+    if (den) *den = ratio ? n.denom().to_long() : 0;
+    return 0;
+    GX_CATCH(ctx, -1)
+}
+
+char *gx_to_text(gx_ctx *ctx, gx_ex e) {
+    GX_TRY(ctx, nullptr)
+    std::ostringstream os;
+    os << ctx->get(e);
+    return dup_string(os.str());
+    GX_CATCH(ctx, nullptr)
+}
+
+char *gx_to_latex(gx_ctx *ctx, gx_ex e) {
+    GX_TRY(ctx, nullptr)
+    std::ostringstream os;
+    os << GiNaC::latex << ctx->get(e);
+    return dup_string(os.str());
+    GX_CATCH(ctx, nullptr)
+}
+
+} // extern "C"

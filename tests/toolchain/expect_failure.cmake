@@ -1,0 +1,10 @@
+# expect_failure.cmake - run PROG; pass only if it exits non-zero and its output mentions EXPECT.
+execute_process(COMMAND ${PROG} OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+message("${out}${err}")
+if(rc EQUAL 0)
+  message(FATAL_ERROR "expected ${PROG} to fail, but it exited 0")
+endif()
+string(FIND "${out}${err}" "${EXPECT}" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "the failure report does not name ${EXPECT}")
+endif()
