@@ -60,8 +60,7 @@ struct aerolin_ws {
     double *ck_tf, *ck_ty;                   /* row magnitudes T_i */
     double *ck_x, *ck_u, *ck_p, *ck_xd, *ck_cx, *ck_cu; /* sample, centre */
     aerolin_check_entry *ck_entries;         /* one point's entries */
-    aerolin_check_entry *ck_worst;           /* best-so-far worst list */
-    aerolin_check_entry *ck_merge;           /* merge scratch */
+    aerolin_check_entry *ck_worst;           /* worst distinct entries so far */
     int ck_nentries;                         /* entries per point */
 };
 

@@ -278,7 +278,6 @@ static void layout(aerolin_ws *ws, carver *c)
     size_t ne = (size_t)ws->ck_nentries;
     ws->ck_entries = carve(c, sizeof(aerolin_check_entry) * ne);
     ws->ck_worst = carve(c, sizeof(aerolin_check_entry) * ne);
-    ws->ck_merge = carve(c, sizeof(aerolin_check_entry) * ne);
 }
 
 /* dgeev's optimal workspace for an nx x nx matrix, eigenvalues only. */

@@ -1,0 +1,213 @@
+/* dag.h - the back end's internal interfaces: expression DAG, lowering, C printer, templates, units.
+ *
+ * The back end turns the GiNaC expressions of a differentiated model into C:
+ *   dag.c       one global hash-consed DAG in canonical order (the CSE)
+ *   lower.c     per generated function: reachable nodes -> assignment list
+ *   cprint.c    assignment lists -> C99 text, and the op counts
+ *   template.c  fills templates/model.{c,h}.in
+ *   emit.c      units, tables, banner, reproducible file writing (aero_emit)
+ *   driver.c    aero_generate: the whole pipeline with phase timing
+ * Nothing here is seen outside generator/ (and tests/backend/).
+ */
+#ifndef AEROLIN_GEN_DAG_H
+#define AEROLIN_GEN_DAG_H
+
+#include <stdarg.h>
+#include <stdint.h>
+#include "model.h"
+
+/* ---- growable text buffer (cprint.c) ------------------------------------ */
+typedef struct aero_buf {
+    char *s;        /* NUL-terminated while len > 0 or after any append */
+    size_t len, cap;
+    int failed;     /* an allocation failed; the content is incomplete */
+} aero_buf;
+
+void aero_buf_puts(aero_buf *b, const char *s);
+void aero_buf_putn(aero_buf *b, const char *s, size_t n);
+void aero_buf_printf(aero_buf *b, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+void aero_buf_free(aero_buf *b);
+/* s as a C string literal (with the quotes), escaping what C needs. */
+void aero_buf_c_string(aero_buf *b, const char *s);
+/* s as text safe inside a C block comment ("*" "/" broken up, controls dropped). */
+void aero_buf_comment_text(aero_buf *b, const char *s);
+
+/* ---- the DAG (dag.c) ---------------------------------------------------- */
+/* Leaf kinds come first and in this order: it is the canonical operand order
+ * (numbers, then parameters, states, state derivatives, inputs, then compound
+ * nodes). */
+typedef enum aero_nkind {
+    AN_NUM = 0,  /* a number */
+    AN_P,        /* p[leaf] */
+    AN_X,        /* x[leaf] */
+    AN_XD,       /* xd[leaf] */
+    AN_U,        /* u[leaf] */
+    AN_ADD,      /* n-ary sum */
+    AN_MUL,      /* n-ary product; a numeric coefficient is always kid 0 */
+    AN_POW,      /* kid 0 ^ kid 1 */
+    AN_CALL      /* fn(kids) */
+} aero_nkind;
+
+#define AN_IS_LEAF(k) ((k) < AN_ADD)
+
+typedef enum aero_fn {
+    AF_SIN = 0, AF_COS, AF_TAN, AF_ASIN, AF_ACOS, AF_ATAN, AF_EXP, AF_LOG,
+    AF_ATAN2, AF_FABS, AF_SIGN, AF_FMIN, AF_FMAX, AF_IFPOS, AF_IFNONNEG,
+    AF_COUNT
+} aero_fn;
+
+typedef struct aero_node {
+    uint64_t hash;   /* from content only (never from addresses or node ids) */
+    double v;        /* AN_NUM: the value */
+    long num, den;   /* AN_NUM: exact rational num/den when den > 0, else 0/0 */
+    int kind;        /* aero_nkind */
+    int fn;          /* AN_CALL: aero_fn */
+    int leaf;        /* leaves: the index into x, xd, u or p */
+    int nkids;
+    size_t kids;     /* offset of the kids in aero_dag.kids */
+} aero_node;
+
+typedef struct aero_dag {
+    aero_node *nodes;
+    int n, cap;
+    int *kids;
+    size_t nkids, kcap;
+    int *table;      /* hash-consing table of node ids, -1 = empty */
+    size_t tcap;
+    char err[512];   /* the last failure ("" if none) */
+} aero_dag;
+
+static inline const int *aero_kids(const aero_dag *g, int node)
+{
+    return g->kids + g->nodes[node].kids;
+}
+
+aero_dag *aero_dag_new(void);
+void aero_dag_free(aero_dag *g); /* NULL-safe */
+
+/* Constructors: return the id of the canonical node, or -1 with g->err set.
+ * They fold x+0, x*1, x*0, numeric sub-results, merge numeric coefficients
+ * and like terms/factors, and sort the operands of sums and products by
+ * aero_dag_compare. */
+int aero_dag_number(aero_dag *g, double v);
+int aero_dag_rational(aero_dag *g, long num, long den);
+int aero_dag_leaf(aero_dag *g, aero_nkind kind, int index);
+int aero_dag_add(aero_dag *g, int n, const int *ops);
+int aero_dag_mul(aero_dag *g, int n, const int *ops);
+int aero_dag_pow(aero_dag *g, int base, int expo);
+int aero_dag_call(aero_dag *g, aero_fn fn, int n, const int *args);
+/* Two-operand conveniences. */
+int aero_dag_add2(aero_dag *g, int a, int b);
+int aero_dag_mul2(aero_dag *g, int a, int b);
+
+/* Total order from content only: <0, 0 (same node), >0. */
+int aero_dag_compare(const aero_dag *g, int a, int b);
+
+/* C name of a function ("fabs", ...) and its arity. */
+const char *aero_fn_name(aero_fn fn);
+int aero_fn_arity(aero_fn fn);
+/* The function GiNaC calls `name` (also "abs" -> fabs); -1 if unknown. */
+int aero_fn_lookup(const char *name);
+
+/* Everything a model needs, as nodes of one DAG. Matrix blocks column-major
+ * as in aero_derived. */
+typedef struct aero_dag_model {
+    int nx, nu, ny;
+    int *f, *fx, *fxd, *fu, *y, *yx, *yxd, *yu;
+    const char **label; /* per node: the def it is (first in def order), or NULL */
+    int nlabel;
+} aero_dag_model;
+
+/* Converts the model's expressions; reports every construct it cannot
+ * generate (GX_OTHER, unknown functions, non-finite constants) to d and
+ * returns the number of errors (0 = success). */
+int aero_dag_build(aero_dag *g, aero_model *m, aero_derived *dv,
+                   aero_dag_model *dm, aero_diag *d);
+void aero_dag_model_free(aero_dag_model *dm); /* NULL-safe */
+
+/* ---- lowering (lower.c) ------------------------------------------------- */
+typedef struct aero_output {
+    const char *array;   /* C name of the output array: "f", "fx", ... */
+    int index;           /* element */
+    int node;            /* DAG node of its value */
+    const char *comment; /* printed after the assignment, or NULL */
+} aero_output;
+
+typedef enum aero_stmt_kind {
+    AERO_STMT_TEMP = 0,  /* const double t<id> = node; */
+    AERO_STMT_OUT        /* outs[id].array[outs[id].index] = node; */
+} aero_stmt_kind;
+
+typedef struct aero_stmt {
+    int kind, node, id;
+} aero_stmt;
+
+typedef struct aero_lowered {
+    int nstmt;
+    aero_stmt *stmt;
+    int ntemp;
+    int *temp_of;        /* per DAG node (g->n): its temporary, -1 = inline */
+    int uses_leaf[AN_U + 1]; /* 1 if leaves of that kind are read */
+    double ops_before;   /* + - * / and calls, as trees without sharing */
+    double ops_after;    /* the same in the printed code */
+} aero_lowered;
+
+/* Builds the assignment list of one generated function. Returns 0, or -1
+ * on allocation failure. */
+int aero_lower(const aero_dag *g, const aero_output *outs, int nout,
+               aero_lowered *L);
+void aero_lowered_free(aero_lowered *L); /* NULL-safe */
+
+/* ---- C printer (cprint.c) ----------------------------------------------- */
+/* Appends the C expression of node (hoisted nodes other than node itself
+ * print as their temporary; temp_of may be NULL). Returns 0, or -1 with a
+ * message in err (size errsz) for anything it cannot print correctly. */
+int aero_print_expr(aero_buf *b, const aero_dag *g, int node,
+                    const int *temp_of, char *err, size_t errsz);
+/* Appends the statements of L, indented by four spaces. */
+int aero_print_body(aero_buf *b, const aero_dag *g, const aero_lowered *L,
+                    const aero_output *outs, char *err, size_t errsz);
+/* Shortest "%.Ng" (N <= 17) that reads back as v, always a double literal
+ * ("2.0", "0.5", "1e-05"). Returns -1 for non-finite v. */
+int aero_format_double(char *out, size_t outsz, double v);
+/* Operations (+ - * / and calls) the printer writes for node itself, not
+ * counting its kids (but counting the powers it folds into a division). */
+double aero_node_ops(const aero_dag *g, int node, const int *temp_of);
+/* 1 if a product prints this kid as part of its denominator. */
+int aero_is_denominator(const aero_dag *g, int kid, const int *temp_of);
+/* 1 if the printer writes kid 0 of this node more than once (so it must be
+ * a leaf or a temporary: x*x, x*sqrt(x), sign). */
+int aero_repeats_base(const aero_dag *g, int node);
+
+/* ---- templates (template.c) --------------------------------------------- */
+/* A template is text with slots: a line holding only `%%slot NAME%%` is
+ * replaced by a block, `%%NAME%%` inside a line by a value. Lines starting
+ * with `%%#` are template comments, not copied; among them the contract,
+ * one `%%# slot NAME: what` line per slot. */
+typedef struct aero_slot {
+    const char *name;
+    const char *text;   /* block slots: whole lines, each ending in '\n' */
+    int is_block;
+} aero_slot;
+
+/* Fills tmpl into out. Errors (each reported to d at file:line): a slot in
+ * the template that is not filled or not in the contract, a slot in the
+ * contract that the template does not use, a block slot used twice, a slot
+ * filled twice, a filled slot the template does not use, a block slot used
+ * inline or the reverse, an unterminated `%%`. Returns the error count. */
+int aero_template_fill(const char *tmpl_name, const char *tmpl, size_t len,
+                       const aero_slot *slots, int nslots, aero_buf *out,
+                       aero_diag *d);
+
+/* ---- units (emit.c) ----------------------------------------------------- */
+/* The unit of num/den * s^time_power, where num and den are products of
+ * powers of base units ("ft/s", "slug*ft^2", "1/(ft*s)"), simplified and
+ * printed canonically (alphabetical with s last, "1" if dimensionless). Every
+ * name is its own base unit: nothing is converted (deg stays deg, lbf is not
+ * slug*ft/s^2) and rad is kept. Writes "" and returns -1 when either unit is
+ * empty (unknown) or does not parse; returns 0 otherwise. */
+int aero_unit_ratio(char *out, size_t outsz, const char *num, const char *den,
+                    int time_power);
+
+#endif /* AEROLIN_GEN_DAG_H */
