@@ -165,9 +165,11 @@ void aero_lowered_free(aero_lowered *L); /* NULL-safe */
  * message in err (size errsz) for anything it cannot print correctly. */
 int aero_print_expr(aero_buf *b, const aero_dag *g, int node,
                     const int *temp_of, char *err, size_t errsz);
-/* Appends the statements of L, indented by four spaces. */
+/* Appends the statements of L, indented by four spaces; a temporary that
+ * is a def gets its name as a comment (labels: per node or NULL). */
 int aero_print_body(aero_buf *b, const aero_dag *g, const aero_lowered *L,
-                    const aero_output *outs, char *err, size_t errsz);
+                    const aero_output *outs, const char *const *labels,
+                    char *err, size_t errsz);
 /* Shortest "%.Ng" (N <= 17) that reads back as v, always a double literal
  * ("2.0", "0.5", "1e-05"). Returns -1 for non-finite v. */
 int aero_format_double(char *out, size_t outsz, double v);

@@ -87,26 +87,27 @@ static int chain(diff_state *s, gx_ex e, int self_def, aero_loc loc)
         return -1;
     }
     gx_symbols_in(m->gx, e, ids, nids);
-    int rc = 0;
+    int rc = 0; /* -1: a GiNaC call failed (not yet reported); -2: reported */
     for (int k = 0; k < nids && rc == 0; k++) {
         if (ids[k] < 0 || ids[k] >= m->nsyms) {
             aero_error(s->d, loc, "internal: symbol %d has no role", ids[k]);
-            rc = -1;
+            rc = -2;
             break;
         }
         aero_symref r = m->roles[ids[k]];
         int col = column_of(m, r);
-        if (r.role == AERO_ROLE_PARAM || (r.role == AERO_ROLE_DEF && s->dd[r.index].n == 0))
+        if (r.role == AERO_ROLE_PARAM || (r.role == AERO_ROLE_DEF && r.index < self_def &&
+                                          s->dd[r.index].n == 0))
             continue;
         if (r.role == AERO_ROLE_DTEMP || (r.role == AERO_ROLE_DEF && r.index >= self_def)) {
-            aero_error(s->d, loc, "internal: definition uses '%s' before it is differentiated",
+            aero_error(s->d, loc, "internal: '%s' is used before it is differentiated",
                        gx_symbol_name(m->gx, gx_symbol_by_id(m->gx, ids[k])));
-            rc = -1;
+            rc = -2;
             break;
         }
         gx_ex partial = gx_diff(m->gx, e, gx_symbol_by_id(m->gx, ids[k]));
         if (partial < 0) {
-            rc = gx_failed(s, loc, "differentiation failed");
+            rc = -1;
             break;
         }
         if (gx_is_zero(m->gx, partial))
@@ -120,12 +121,12 @@ static int chain(diff_state *s, gx_ex e, int self_def, aero_loc loc)
             gx_ex term = gx_mul(m->gx, partial, dl->e[t].ex);
             rc = term < 0 ? -1 : accumulate(s, dl->e[t].col, term);
         }
-        if (rc)
-            gx_failed(s, loc, "chain rule failed");
     }
     free(ids);
     qsort(s->touched, (size_t)s->ntouched, sizeof *s->touched, cmp_int);
-    return rc;
+    if (rc == -1)
+        gx_failed(s, loc, "differentiation failed");
+    return rc ? -1 : 0;
 }
 
 static void reset(diff_state *s)
@@ -184,24 +185,26 @@ static gx_ex new_temp(diff_state *s, int def, int col, gx_ex ex)
     }
     if (sym < 0)
         return gx_failed(s, df->var.loc, "cannot create a derivative temporary");
-    aero_symref *roles = realloc(m->roles, (size_t)(m->nsyms + 1) * sizeof *roles);
     if (dv->pub.ntemp == dv->cap_temp) {
         int cap = dv->cap_temp ? 2 * dv->cap_temp : 64;
         gx_ex *ts = realloc(dv->pub.dtemp_sym, (size_t)cap * sizeof *ts);
         if (ts)
             dv->pub.dtemp_sym = ts;
-        gx_ex *te = ts ? realloc(dv->pub.dtemp_ex, (size_t)cap * sizeof *te) : NULL;
+        gx_ex *te = realloc(dv->pub.dtemp_ex, (size_t)cap * sizeof *te);
         if (te)
             dv->pub.dtemp_ex = te;
-        if (te)
-            dv->cap_temp = cap;
+        if (!ts || !te) {
+            aero_error(s->d, df->var.loc, "out of memory");
+            return -1;
+        }
+        dv->cap_temp = cap;
     }
-    if (roles)
-        m->roles = roles;
-    if (!roles || dv->pub.ntemp == dv->cap_temp) {
+    aero_symref *roles = realloc(m->roles, (size_t)(m->nsyms + 1) * sizeof *roles);
+    if (!roles) {
         aero_error(s->d, df->var.loc, "out of memory");
         return -1;
     }
+    m->roles = roles;
     m->roles[m->nsyms].role = AERO_ROLE_DTEMP;
     m->roles[m->nsyms].index = dv->pub.ntemp;
     m->nsyms++;
@@ -344,8 +347,6 @@ aero_derived *aero_differentiate(aero_model *m, aero_diag *d)
     free(s.touched);
     if (rc) {
         aero_derived_free(p);
-        if (!p)
-            free(s.dv);
         return NULL;
     }
     return p;
@@ -436,7 +437,7 @@ static gx_ex expand_symbol(aero_model *m, const aero_derived *dv, gx_ex *memo, i
     else if (r.role == AERO_ROLE_DTEMP && dv && r.index >= 0 && r.index < dv->ntemp)
         src = dv->dtemp_ex[r.index];
     else
-        return gx_symbol_by_id(m->gx, id); /* a temp of a derived set already freed */
+        return -1; /* a temp whose derived set is gone: it cannot be expanded */
     memo[id] = MEMO_BUSY;
     memo[id] = expand_in(m, dv, memo, src);
     return memo[id] >= 0 ? memo[id] : -1;

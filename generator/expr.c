@@ -23,7 +23,8 @@ void *fe_grow(void *p, size_t size) { return check_alloc(realloc(p, size ? size 
 char *fe_strndup(const char *s, size_t n)
 {
     char *r = fe_alloc(n + 1);
-    memcpy(r, s, n);
+    if (n)
+        memcpy(r, s, n);
     r[n] = '\0';
     return r;
 }

@@ -127,6 +127,10 @@ typedef struct aero_model {
     aero_symref *roles;
 
     gx_ctx *gx;
+
+    /* np: the default-value expression of each parameter (parse.c), which
+     * symbols.c evaluates into params[i].value. */
+    aero_expr_src *param_src;
 } aero_model;
 
 /* parse.c: read and parse a model file. Returns NULL only on I/O or memory

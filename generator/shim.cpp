@@ -250,6 +250,12 @@ static std::string clean_message(const std::string &what) {
     return m;
 }
 
+// GiNaC's own rules turn some numeric arguments into Pi (atan(1) = Pi/4); the printer only
+// knows numbers, so Pi becomes its value like the model language's pi.
+static ex without_pi(const ex &e) {
+    return e.has(GiNaC::Pi) ? e.subs(GiNaC::Pi == GiNaC::Pi.evalf()) : e;
+}
+
 static bool is_real_valued(const ex &e) {
     for (auto it = e.preorder_begin(); it != e.preorder_end(); ++it) {
         if (is_a<GiNaC::constant>(*it)) return false;
@@ -404,7 +410,7 @@ gx_ex gx_parse(gx_ctx *ctx, const char *text) {
     std::istringstream in(s);
     ex e;
     try {
-        e = (*ctx->reader)(in);
+        e = without_pi((*ctx->reader)(in));
     } catch (const std::exception &err) {
         // The lexer has read one character past the current token; a failed stream means it
         // reached the end. Point at the start of the token just before that look-ahead.
@@ -464,7 +470,7 @@ gx_ex gx_subs(gx_ctx *ctx, gx_ex e, int n, const gx_ex *syms, const gx_ex *vals)
     if (n < 0 || (n > 0 && (!syms || !vals))) throw std::invalid_argument("bad substitution list");
     GiNaC::exmap map;
     for (int k = 0; k < n; ++k) map[ctx->get(syms[k])] = ctx->get(vals[k]);
-    return ctx->put(ctx->get(e).subs(map, GiNaC::subs_options::no_pattern));
+    return ctx->put(without_pi(ctx->get(e).subs(map, GiNaC::subs_options::no_pattern)));
     GX_CATCH(ctx, -1)
 }
 
@@ -492,24 +498,33 @@ int gx_has(gx_ctx *ctx, gx_ex e, gx_ex sym) {
     GX_CATCH(ctx, -1)
 }
 
-// Walks shared subtrees once (the visited set only de-duplicates; the result is sorted by id).
-static void collect_ids(const gx_ctx *ctx, const ex &e, std::unordered_set<const GiNaC::basic *> &seen,
-                        std::vector<int> &ids) {
-    if (!seen.insert(&ex_to<GiNaC::basic>(e)).second) return;
-    if (is_a<GiNaC::symbol>(e)) {
-        auto it = ctx->sym_id.find(e);
-        if (it == ctx->sym_id.end()) throw std::invalid_argument("symbol outside this context");
-        ids.push_back(it->second);
-        return;
+// Walks shared subtrees once; the result is sorted by id, so the pointer set only de-duplicates.
+// op() of a sum or product may build a fresh temporary, whose address a later one could reuse:
+// every visited node is kept alive until the walk ends.
+struct id_walk {
+    const gx_ctx *ctx;
+    std::unordered_set<const GiNaC::basic *> seen;
+    std::vector<ex> alive;
+    std::vector<int> ids;
+
+    void visit(const ex &e) {
+        if (!seen.insert(&ex_to<GiNaC::basic>(e)).second) return;
+        alive.push_back(e);
+        if (is_a<GiNaC::symbol>(e)) {
+            auto it = ctx->sym_id.find(e);
+            if (it == ctx->sym_id.end()) throw std::invalid_argument("symbol outside this context");
+            ids.push_back(it->second);
+            return;
+        }
+        for (std::size_t i = 0; i < e.nops(); ++i) visit(e.op(i));
     }
-    for (std::size_t i = 0; i < e.nops(); ++i) collect_ids(ctx, e.op(i), seen, ids);
-}
+};
 
 int gx_symbols_in(gx_ctx *ctx, gx_ex e, int *ids, int max) {
     GX_TRY(ctx, -1)
-    std::unordered_set<const GiNaC::basic *> seen;
-    std::vector<int> found;
-    collect_ids(ctx, ctx->get(e), seen, found);
+    id_walk walk{ctx, {}, {}, {}};
+    walk.visit(ctx->get(e));
+    std::vector<int> &found = walk.ids;
     std::sort(found.begin(), found.end());
     found.erase(std::unique(found.begin(), found.end()), found.end());
     for (std::size_t k = 0; k < found.size() && static_cast<int>(k) < max; ++k) ids[k] = found[k];

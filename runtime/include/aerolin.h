@@ -221,7 +221,11 @@ int aerolin_modes_compute(aerolin_ws *ws, const aerolin_linear *lin, aerolin_mod
  *   D1  = (F(v + h e_j) - F(v - h e_j)) / 2h
  *   D2  = (F(v + 2h e_j) - F(v - 2h e_j)) / 4h
  * The result is D1; err = |D1 - D2| estimates its truncation plus rounding
- * error (D2's truncation error is four times D1's). F is f and y together.
+ * error (D2's truncation error is four times D1's). At a kink (abs, min, max,
+ * if), detected when the one-sided slopes D+ = (F(v+h) - F(v))/h and
+ * D- = (F(v) - F(v-h))/h differ by more than 1e-2 max(|D+|, |D-|, |F|/s_j),
+ * err = max(err, |D+ - D-|): any value between D- and D+ is then a valid
+ * derivative (the symbolic one is one-sided). F is f and y together.
  * magnitude_f[i] / magnitude_y[i]: the largest |f_i| (|y_i|) seen in any
  * evaluation, used by the check's tolerance. */
 typedef struct aerolin_numjac {
@@ -233,7 +237,7 @@ typedef struct aerolin_numjac {
     const double *step_x, *step_xd, *step_u; /* the steps h_j used */
 } aerolin_numjac;
 
-/* Evaluates 4 (2nx + nu) times f and out. Any non-finite value: AEROLIN_NONFINITE
+/* Evaluates 1 + 4 (2nx + nu) times f and out. Any non-finite value: AEROLIN_NONFINITE
  * naming the function, element and perturbed variable. */
 int aerolin_numeric_jacobians(aerolin_ws *ws, const double *x, const double *xd,
                               const double *u, const double *p, aerolin_numjac *out);

@@ -45,6 +45,28 @@ static void track_magnitude(double *mag, const double *v, int n)
             mag[i] = fabs(v[i]);
 }
 
+/* Element i of one column from the evaluations ev[0..4] (base, +h, -h, +2h,
+ * -2h): the central difference D1 and its error estimate |D1 - D2|. At a kink
+ * (abs, min, max, if) the one-sided slopes D+ and D- differ by O(1) instead of
+ * O(h f''); then any value between them is a valid derivative, so the error
+ * estimate becomes |D+ - D-|, which covers that interval around D1. */
+static void differences(double *const ev[5], int i, double d1, double d2, double hp, double hm,
+                        double s, double *value, double *err)
+{
+    double D1 = (ev[1][i] - ev[2][i]) / d1;
+    double D2 = (ev[3][i] - ev[4][i]) / d2;
+    double Dp = (ev[1][i] - ev[0][i]) / hp, Dm = (ev[0][i] - ev[2][i]) / hm;
+    double e = fabs(D1 - D2), jump = fabs(Dp - Dm);
+    double size = fabs(Dp) > fabs(Dm) ? fabs(Dp) : fabs(Dm);
+    double fsize = fabs(ev[0][i]) / s;
+    if (fsize > size)
+        size = fsize;
+    if (jump > 1e-2 * size && jump > e)
+        e = jump;
+    *value = D1;
+    *err = e;
+}
+
 /* One column j of the blocks for variable vector v (x, xd or u). */
 static int column(aerolin_ws *ws, const double *p, double *v, rt_colkind kind, int j,
                   double scale, double *h_out, double *fblock, double *efblock, double *yblock,
@@ -66,18 +88,11 @@ static int column(aerolin_ws *ws, const double *p, double *v, rt_colkind kind, i
     *h_out = h;
     const double d1 = at[0] - at[1], d2 = at[2] - at[3];
     int nx = ws->nx, ny = ws->ny;
-    for (int i = 0; i < nx; i++) {
-        double D1 = (ws->nj_fev[1][i] - ws->nj_fev[2][i]) / d1;
-        double D2 = (ws->nj_fev[3][i] - ws->nj_fev[4][i]) / d2;
-        fblock[i + j * nx] = D1;
-        efblock[i + j * nx] = fabs(D1 - D2);
-    }
-    for (int i = 0; i < ny; i++) {
-        double D1 = (ws->nj_yev[1][i] - ws->nj_yev[2][i]) / d1;
-        double D2 = (ws->nj_yev[3][i] - ws->nj_yev[4][i]) / d2;
-        yblock[i + j * ny] = D1;
-        eyblock[i + j * ny] = fabs(D1 - D2);
-    }
+    const double hp = at[0] - v0, hm = v0 - at[1], s = rt_step_scale(v0, scale);
+    for (int i = 0; i < nx; i++)
+        differences(ws->nj_fev, i, d1, d2, hp, hm, s, &fblock[i + j * nx], &efblock[i + j * nx]);
+    for (int i = 0; i < ny; i++)
+        differences(ws->nj_yev, i, d1, d2, hp, hm, s, &yblock[i + j * ny], &eyblock[i + j * ny]);
     for (int k = 1; k <= 4; k++) {
         track_magnitude(ws->nj_magf, ws->nj_fev[k], nx);
         track_magnitude(ws->nj_magy, ws->nj_yev[k], ny);

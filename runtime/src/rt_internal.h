@@ -58,6 +58,7 @@ struct aerolin_ws {
     /* check */
     double *ck_fx, *ck_fxd, *ck_fu, *ck_yx, *ck_yxd, *ck_yu; /* symbolic */
     double *ck_tf, *ck_ty;                   /* row magnitudes T_i */
+    double *ck_sx, *ck_sxd, *ck_su;          /* column step scales s_j */
     double *ck_x, *ck_u, *ck_p, *ck_xd, *ck_cx, *ck_cu; /* sample, centre */
     aerolin_check_entry *ck_entries;         /* one point's entries */
     aerolin_check_entry *ck_worst;           /* worst distinct entries so far */

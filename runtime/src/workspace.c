@@ -268,6 +268,9 @@ static void layout(aerolin_ws *ws, carver *c)
     ws->ck_yu = DOUBLES(c, ny * nu);
     ws->ck_tf = DOUBLES(c, nx);
     ws->ck_ty = DOUBLES(c, ny);
+    ws->ck_sx = DOUBLES(c, nx);
+    ws->ck_sxd = DOUBLES(c, nx);
+    ws->ck_su = DOUBLES(c, nu);
     ws->ck_x = DOUBLES(c, nx);
     ws->ck_u = DOUBLES(c, nu);
     ws->ck_p = DOUBLES(c, ws->np);

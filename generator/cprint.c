@@ -1,0 +1,582 @@
+/* cprint.c - prints DAG nodes and assignment lists as C99, and counts their operations.
+ *
+ * Table-driven and conservative: integer powers become products (x*x,
+ * (x*x)*(x*x)), half-integer powers sqrt, negative ones a division; numbers
+ * are exact double literals; anything it cannot print correctly is refused.
+ * Parentheses follow the DAG's structure, so the C evaluates exactly the
+ * operations of the DAG in the printed order; sums print their positive terms
+ * first. Operation counts: each + - * / and each call (sign and the
+ * conditionals count as one); unary minus is not counted.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "dag.h"
+
+/* ---- text buffer --------------------------------------------------------- */
+
+static int buf_reserve(aero_buf *b, size_t extra)
+{
+    if (b->failed) return -1;
+    if (b->len + extra + 1 <= b->cap) return 0;
+    size_t ncap = b->cap ? b->cap : 256;
+    while (ncap < b->len + extra + 1) ncap *= 2;
+    char *s = realloc(b->s, ncap);
+    if (!s) {
+        b->failed = 1;
+        return -1;
+    }
+    b->s = s;
+    b->cap = ncap;
+    return 0;
+}
+
+void aero_buf_putn(aero_buf *b, const char *s, size_t n)
+{
+    if (buf_reserve(b, n) < 0) return;
+    memcpy(b->s + b->len, s, n);
+    b->len += n;
+    b->s[b->len] = '\0';
+}
+
+void aero_buf_puts(aero_buf *b, const char *s)
+{
+    aero_buf_putn(b, s, strlen(s));
+}
+
+void aero_buf_printf(aero_buf *b, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    char small[256];
+    int n = vsnprintf(small, sizeof small, fmt, ap);
+    va_end(ap);
+    if (n < 0) {
+        b->failed = 1;
+        return;
+    }
+    if ((size_t)n < sizeof small) {
+        aero_buf_putn(b, small, (size_t)n);
+        return;
+    }
+    if (buf_reserve(b, (size_t)n) < 0) return;
+    va_start(ap, fmt);
+    vsnprintf(b->s + b->len, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    b->len += (size_t)n;
+}
+
+void aero_buf_free(aero_buf *b)
+{
+    free(b->s);
+    b->s = NULL;
+    b->len = b->cap = 0;
+    b->failed = 0;
+}
+
+void aero_buf_c_string(aero_buf *b, const char *s)
+{
+    aero_buf_putn(b, "\"", 1);
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        if (*p == '"' || *p == '\\') {
+            char e[2] = {'\\', (char)*p};
+            aero_buf_putn(b, e, 2);
+        } else if (*p == '\n') {
+            aero_buf_puts(b, "\\n");
+        } else if (*p == '\t') {
+            aero_buf_puts(b, "\\t");
+        } else if (*p == '?' && p[1] == '?') {
+            aero_buf_puts(b, "?\\"); /* no trigraphs (C99 has them) */
+        } else if (*p < 0x20 || *p >= 0x7f) {
+            aero_buf_printf(b, "\\%03o", (unsigned)*p);
+        } else {
+            aero_buf_putn(b, (const char *)p, 1);
+        }
+    }
+    aero_buf_putn(b, "\"", 1);
+}
+
+void aero_buf_comment_text(aero_buf *b, const char *s)
+{
+    for (const char *p = s; *p; p++) {
+        unsigned char ch = (unsigned char)*p;
+        if (ch == '*' && p[1] == '/')
+            aero_buf_puts(b, "* ");
+        else if (ch == '/' && p[1] == '*')
+            aero_buf_puts(b, "/ ");
+        else if (ch == '?' && p[1] == '?')
+            aero_buf_puts(b, "? ");
+        else if (ch < 0x20 || ch == 0x7f)
+            aero_buf_putn(b, " ", 1);
+        else
+            aero_buf_putn(b, p, 1);
+    }
+}
+
+/* ---- numbers ------------------------------------------------------------- */
+
+int aero_format_double(char *out, size_t outsz, double v)
+{
+    if (!isfinite(v) || outsz < 32) return -1;
+    if (v == 0.0) v = 0.0;
+    char tmp[40];
+    for (int prec = 1; prec <= 17; prec++) {
+        snprintf(tmp, sizeof tmp, "%.*g", prec, v);
+        if (strtod(tmp, NULL) == v) break;
+    }
+    /* A double literal needs a '.' or an exponent. */
+    if (!strpbrk(tmp, ".eE"))
+        snprintf(out, outsz, "%s.0", tmp);
+    else
+        snprintf(out, outsz, "%s", tmp);
+    return 0;
+}
+
+/* ---- layout rules shared by printing and counting ------------------------ */
+
+enum { P_ADD = 1, P_MUL = 2, P_UNARY = 3, P_ATOM = 4 };
+
+/* Powers printed without pow(): integers 1..8 and odd halves up to 7/2. */
+static int nice_power(long num, long den)
+{
+    return (den == 1 && num >= 1 && num <= 8) ||
+           (den == 2 && (num & 1) && num >= 1 && num <= 7);
+}
+
+/* Multiplications for x^k by squaring. */
+static int chain_mults(long k)
+{
+    if (k <= 1) return 0;
+    return chain_mults(k % 2 ? k - 1 : k / 2) + 1;
+}
+
+/* Ops of x^(num/den), num/den a nice power. */
+static int nice_power_ops(long num, long den)
+{
+    if (den == 1) return chain_mults(num);
+    long whole = (num - 1) / 2;
+    return chain_mults(whole) + 1 + (whole >= 1);
+}
+
+static int is_temp(const int *temp_of, int n)
+{
+    return temp_of && temp_of[n] >= 0;
+}
+
+/* The exponent of a power as an exact rational, if it is one. */
+static int exact_exponent(const aero_dag *g, int pw, long *num, long *den)
+{
+    int e = aero_kids(g, pw)[1];
+    if (g->nodes[e].kind != AN_NUM || g->nodes[e].den <= 0) return 0;
+    *num = g->nodes[e].num;
+    *den = g->nodes[e].den;
+    return 1;
+}
+
+int aero_is_denominator(const aero_dag *g, int kid, const int *temp_of)
+{
+    long num, den;
+    if (g->nodes[kid].kind != AN_POW || is_temp(temp_of, kid)) return 0;
+    return exact_exponent(g, kid, &num, &den) && num < 0 && nice_power(-num, den);
+}
+
+int aero_repeats_base(const aero_dag *g, int node)
+{
+    const aero_node *n = &g->nodes[node];
+    long num, den;
+    if (n->kind == AN_CALL) return n->fn == AF_SIGN;
+    if (n->kind != AN_POW || !exact_exponent(g, node, &num, &den)) return 0;
+    if (num < 0) num = -num;
+    return nice_power(num, den) && !(den == 2 && num == 1) && !(den == 1 && num == 1);
+}
+
+double aero_node_ops(const aero_dag *g, int node, const int *temp_of)
+{
+    const aero_node *n = &g->nodes[node];
+    const int *k = aero_kids(g, node);
+    long num, den;
+    switch (n->kind) {
+    case AN_ADD:
+        return n->nkids - 1;
+    case AN_MUL: {
+        int first = 0, nnum = 0, nden = 0;
+        double ops = 0;
+        if (g->nodes[k[0]].kind == AN_NUM) {
+            first = 1;
+            if (fabs(g->nodes[k[0]].v) != 1.0) nnum++;
+        }
+        for (int i = first; i < n->nkids; i++) {
+            if (aero_is_denominator(g, k[i], temp_of)) {
+                exact_exponent(g, k[i], &num, &den);
+                ops += nice_power_ops(-num, den);
+                nden++;
+            } else {
+                nnum++;
+            }
+        }
+        ops += nnum > 1 ? nnum - 1 : 0;
+        if (nden) ops += nden; /* one division and nden-1 products */
+        return ops;
+    }
+    case AN_POW:
+        if (exact_exponent(g, node, &num, &den)) {
+            if (num > 0 && nice_power(num, den)) return nice_power_ops(num, den);
+            if (num < 0 && nice_power(-num, den)) return nice_power_ops(-num, den) + 1;
+        }
+        return 1;
+    case AN_CALL:
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+/* ---- printing ------------------------------------------------------------ */
+
+typedef struct pctx {
+    aero_buf *b;
+    const aero_dag *g;
+    const int *temp_of;
+    char *err;
+    size_t errsz;
+    int failed;
+} pctx;
+
+static void refuse(pctx *c, const char *msg)
+{
+    if (!c->failed && c->err && c->errsz) snprintf(c->err, c->errsz, "%s", msg);
+    c->failed = 1;
+}
+
+static int is_negative_term(const pctx *c, int n)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    if (is_temp(c->temp_of, n)) return 0;
+    if (nd->kind == AN_NUM) return nd->v < 0;
+    if (nd->kind == AN_MUL) {
+        int k0 = aero_kids(c->g, n)[0];
+        return c->g->nodes[k0].kind == AN_NUM && c->g->nodes[k0].v < 0;
+    }
+    return 0;
+}
+
+/* Precedence of what print_node writes for n (negated: its absolute value,
+ * for terms that a sum subtracts). */
+static int prec_of(const pctx *c, int n, int root, int negated)
+{
+    const aero_dag *g = c->g;
+    const aero_node *nd = &g->nodes[n];
+    long num, den;
+    if (!root && is_temp(c->temp_of, n)) return P_ATOM;
+    switch (nd->kind) {
+    case AN_NUM:
+        return (negated ? -nd->v : nd->v) < 0 ? P_UNARY : P_ATOM;
+    case AN_ADD:
+        return P_ADD;
+    case AN_MUL: {
+        int k0 = aero_kids(g, n)[0];
+        double cf = g->nodes[k0].kind == AN_NUM ? g->nodes[k0].v : 1.0;
+        if (negated) cf = -cf;
+        return cf < 0 ? P_UNARY : P_MUL;
+    }
+    case AN_POW:
+        if (exact_exponent(g, n, &num, &den)) {
+            if (num > 0 && nice_power(num, den))
+                return (den == 2 && num == 1) ? P_ATOM : P_MUL;
+            if (num < 0 && nice_power(-num, den)) return P_MUL;
+        }
+        return P_ATOM;
+    default:
+        return P_ATOM;
+    }
+}
+
+static void print_node(pctx *c, int n, int root, int negated);
+
+static void print_wrapped(pctx *c, int n, int need_parens)
+{
+    if (need_parens) aero_buf_putn(c->b, "(", 1);
+    print_node(c, n, 0, 0);
+    if (need_parens) aero_buf_putn(c->b, ")", 1);
+}
+
+/* An operand that must read as one unit (x in x*x, a function argument in
+ * a comparison...). */
+static void print_atom(pctx *c, int n)
+{
+    print_wrapped(c, n, prec_of(c, n, 0, 0) < P_ATOM);
+}
+
+static void print_number(pctx *c, double v)
+{
+    char lit[40];
+    if (aero_format_double(lit, sizeof lit, v) < 0) {
+        refuse(c, "a constant is not a finite number");
+        return;
+    }
+    aero_buf_puts(c->b, lit);
+}
+
+static void print_chain(pctx *c, int base, long k)
+{
+    if (k == 1) {
+        print_atom(c, base);
+    } else if (k % 2) {
+        print_chain(c, base, k - 1);
+        aero_buf_putn(c->b, "*", 1);
+        print_atom(c, base);
+    } else if (k == 2) {
+        print_atom(c, base);
+        aero_buf_putn(c->b, "*", 1);
+        print_atom(c, base);
+    } else {
+        /* (x^(k/2))*(x^(k/2)): the compiler computes the repeated pure
+         * product once. */
+        aero_buf_putn(c->b, "(", 1);
+        print_chain(c, base, k / 2);
+        aero_buf_puts(c->b, ")*(");
+        print_chain(c, base, k / 2);
+        aero_buf_putn(c->b, ")", 1);
+    }
+}
+
+/* base^(num/den) for a nice power; returns its precedence. */
+static int print_nice_power(pctx *c, int base, long num, long den)
+{
+    if (den == 1) {
+        if (num == 1) {
+            int p = prec_of(c, base, 0, 0);
+            print_node(c, base, 0, 0);
+            return p;
+        }
+        print_chain(c, base, num);
+        return P_MUL;
+    }
+    long whole = (num - 1) / 2;
+    if (whole >= 1) {
+        print_chain(c, base, whole);
+        aero_buf_putn(c->b, "*", 1);
+    }
+    aero_buf_puts(c->b, "sqrt(");
+    print_node(c, base, 0, 0);
+    aero_buf_putn(c->b, ")", 1);
+    return whole >= 1 ? P_MUL : P_ATOM;
+}
+
+static int nice_power_prec(long num, long den)
+{
+    if (den == 1) return num == 1 ? -1 : P_MUL; /* -1: that of the base */
+    return num == 1 ? P_ATOM : P_MUL;
+}
+
+static void print_mul(pctx *c, int n, int negated)
+{
+    const aero_dag *g = c->g;
+    const aero_node *nd = &g->nodes[n];
+    const int *k = aero_kids(g, n);
+    int first = 0;
+    double cf = 1.0;
+    if (g->nodes[k[0]].kind == AN_NUM) {
+        cf = g->nodes[k[0]].v;
+        first = 1;
+    }
+    if (negated) cf = -cf;
+    if (cf < 0) aero_buf_putn(c->b, "-", 1);
+    int elements = 0;
+    if (fabs(cf) != 1.0) {
+        print_number(c, fabs(cf));
+        elements++;
+    }
+    for (int i = first; i < nd->nkids; i++) {
+        if (aero_is_denominator(g, k[i], c->temp_of)) continue;
+        int p = prec_of(c, k[i], 0, 0);
+        if (elements) aero_buf_putn(c->b, "*", 1);
+        print_wrapped(c, k[i], p == P_UNARY || (elements ? p <= P_MUL : p < P_MUL));
+        elements++;
+    }
+    int nden = 0, single_atom = 0;
+    for (int i = first; i < nd->nkids; i++) {
+        long num, den;
+        if (!aero_is_denominator(g, k[i], c->temp_of)) continue;
+        exact_exponent(g, k[i], &num, &den);
+        int p = nice_power_prec(-num, den);
+        if (p < 0) p = prec_of(c, aero_kids(g, k[i])[0], 0, 0);
+        single_atom = p == P_ATOM;
+        nden++;
+    }
+    if (!nden) return;
+    if (!elements) aero_buf_puts(c->b, "1.0");
+    aero_buf_putn(c->b, "/", 1);
+    int group = nden > 1 || !single_atom;
+    if (group) aero_buf_putn(c->b, "(", 1);
+    int items = 0;
+    for (int i = first; i < nd->nkids; i++) {
+        long num, den;
+        if (!aero_is_denominator(g, k[i], c->temp_of)) continue;
+        exact_exponent(g, k[i], &num, &den);
+        int base = aero_kids(g, k[i])[0];
+        int p = nice_power_prec(-num, den);
+        if (p < 0) p = prec_of(c, base, 0, 0);
+        if (items++) aero_buf_putn(c->b, "*", 1);
+        int wrap = nden > 1 ? (p == P_UNARY || p < P_MUL) : 0;
+        if (wrap) aero_buf_putn(c->b, "(", 1);
+        print_nice_power(c, base, -num, den);
+        if (wrap) aero_buf_putn(c->b, ")", 1);
+    }
+    if (group) aero_buf_putn(c->b, ")", 1);
+}
+
+static void print_add(pctx *c, int n)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    const int *k = aero_kids(c->g, n);
+    int printed = 0;
+    /* Positive terms first, then the subtracted ones, each in canonical order. */
+    for (int pass = 0; pass < 2; pass++) {
+        for (int i = 0; i < nd->nkids; i++) {
+            int neg = is_negative_term(c, k[i]);
+            if (neg != pass) continue;
+            if (!neg) {
+                int p = prec_of(c, k[i], 0, 0);
+                if (printed) aero_buf_puts(c->b, " + ");
+                print_wrapped(c, k[i], p == P_UNARY || (printed && p <= P_ADD));
+            } else {
+                int p = prec_of(c, k[i], 0, 1);
+                aero_buf_puts(c->b, printed ? " - " : "-");
+                if (p <= P_ADD || p == P_UNARY) aero_buf_putn(c->b, "(", 1);
+                print_node(c, k[i], 0, 1);
+                if (p <= P_ADD || p == P_UNARY) aero_buf_putn(c->b, ")", 1);
+            }
+            printed++;
+        }
+    }
+}
+
+static void print_pow(pctx *c, int n)
+{
+    const aero_dag *g = c->g;
+    int base = aero_kids(g, n)[0], expo = aero_kids(g, n)[1];
+    long num, den;
+    if (exact_exponent(g, n, &num, &den)) {
+        if (num > 0 && nice_power(num, den)) {
+            print_nice_power(c, base, num, den);
+            return;
+        }
+        if (num < 0 && nice_power(-num, den)) {
+            int p = nice_power_prec(-num, den);
+            if (p < 0) p = prec_of(c, base, 0, 0);
+            aero_buf_puts(c->b, "1.0/");
+            if (p < P_ATOM) aero_buf_putn(c->b, "(", 1);
+            print_nice_power(c, base, -num, den);
+            if (p < P_ATOM) aero_buf_putn(c->b, ")", 1);
+            return;
+        }
+    }
+    aero_buf_puts(c->b, "pow(");
+    print_node(c, base, 0, 0);
+    aero_buf_puts(c->b, ", ");
+    print_node(c, expo, 0, 0);
+    aero_buf_putn(c->b, ")", 1);
+}
+
+static void print_call(pctx *c, int n)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    const int *k = aero_kids(c->g, n);
+    if (nd->fn < 0 || nd->fn >= AF_COUNT || nd->nkids != aero_fn_arity((aero_fn)nd->fn)) {
+        refuse(c, "unknown function");
+        return;
+    }
+    switch (nd->fn) {
+    case AF_SIGN:
+        aero_buf_puts(c->b, "((double)((");
+        print_atom(c, k[0]);
+        aero_buf_puts(c->b, " > 0) - (");
+        print_atom(c, k[0]);
+        aero_buf_puts(c->b, " < 0)))");
+        return;
+    case AF_IFPOS:
+    case AF_IFNONNEG:
+        aero_buf_putn(c->b, "(", 1);
+        print_atom(c, k[0]);
+        aero_buf_puts(c->b, nd->fn == AF_IFPOS ? " > 0 ? " : " >= 0 ? ");
+        print_atom(c, k[1]);
+        aero_buf_puts(c->b, " : ");
+        print_atom(c, k[2]);
+        aero_buf_putn(c->b, ")", 1);
+        return;
+    default:
+        aero_buf_puts(c->b, aero_fn_name((aero_fn)nd->fn));
+        aero_buf_putn(c->b, "(", 1);
+        for (int i = 0; i < nd->nkids; i++) {
+            if (i) aero_buf_puts(c->b, ", ");
+            print_node(c, k[i], 0, 0);
+        }
+        aero_buf_putn(c->b, ")", 1);
+    }
+}
+
+static void print_node(pctx *c, int n, int root, int negated)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    if (c->failed) return;
+    if (!root && is_temp(c->temp_of, n)) {
+        aero_buf_printf(c->b, "t%d", c->temp_of[n]);
+        return;
+    }
+    switch (nd->kind) {
+    case AN_NUM: print_number(c, negated ? -nd->v : nd->v); return;
+    case AN_P: aero_buf_printf(c->b, "p[%d]", nd->leaf); return;
+    case AN_X: aero_buf_printf(c->b, "x[%d]", nd->leaf); return;
+    case AN_XD: aero_buf_printf(c->b, "xd[%d]", nd->leaf); return;
+    case AN_U: aero_buf_printf(c->b, "u[%d]", nd->leaf); return;
+    case AN_ADD: print_add(c, n); return;
+    case AN_MUL: print_mul(c, n, negated); return;
+    case AN_POW: print_pow(c, n); return;
+    case AN_CALL: print_call(c, n); return;
+    default: refuse(c, "unknown kind of expression node"); return;
+    }
+}
+
+int aero_print_expr(aero_buf *b, const aero_dag *g, int node, const int *temp_of,
+                    char *err, size_t errsz)
+{
+    pctx c = {b, g, temp_of, err, errsz, 0};
+    if (node < 0 || node >= g->n) {
+        refuse(&c, "bad node");
+        return -1;
+    }
+    print_node(&c, node, 1, 0);
+    if (b->failed) refuse(&c, "out of memory");
+    return c.failed ? -1 : 0;
+}
+
+int aero_print_body(aero_buf *b, const aero_dag *g, const aero_lowered *L,
+                    const aero_output *outs, const char *const *labels,
+                    char *err, size_t errsz)
+{
+    for (int i = 0; i < L->nstmt; i++) {
+        const aero_stmt *s = &L->stmt[i];
+        const char *note = NULL;
+        if (s->kind == AERO_STMT_TEMP) {
+            aero_buf_printf(b, "    const double t%d = ", s->id);
+            note = labels ? labels[s->node] : NULL;
+        } else {
+            aero_buf_printf(b, "    %s[%d] = ", outs[s->id].array, outs[s->id].index);
+            note = outs[s->id].comment;
+        }
+        if (aero_print_expr(b, g, s->node, L->temp_of, err, errsz) < 0) return -1;
+        aero_buf_putn(b, ";", 1);
+        if (note) {
+            aero_buf_puts(b, " /* ");
+            aero_buf_comment_text(b, note);
+            aero_buf_puts(b, " */");
+        }
+        aero_buf_putn(b, "\n", 1);
+    }
+    if (b->failed) {
+        if (err && errsz) snprintf(err, errsz, "out of memory");
+        return -1;
+    }
+    return 0;
+}
