@@ -27,10 +27,11 @@ function(aerolin_add_model name)
     if(AM_OUTPUT_DIR)
       set(outdir ${AM_OUTPUT_DIR})
     else()
-      set(outdir ${CMAKE_CURRENT_BINARY_DIR}/aerolin/${name})
+      set(outdir ${CMAKE_CURRENT_BINARY_DIR}/aerolin_models/${name})
     endif()
     add_custom_command(
       OUTPUT ${outdir}/${name}.c ${outdir}/${name}.h ${outdir}/aerolin_model.h
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${outdir}
       COMMAND aerolin gen ${model_rel} -o ${outdir} ${AM_GEN_ARGS}
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
       DEPENDS aerolin ${model_abs} ${AEROLIN_TEMPLATES}
@@ -50,7 +51,7 @@ function(aerolin_add_model name)
   target_compile_options(${name}_model PRIVATE -Werror)
   target_link_libraries(${name}_model PUBLIC m)
 
-  set(main_c ${CMAKE_CURRENT_BINARY_DIR}/aerolin/${name}_check_main.c)
+  set(main_c ${CMAKE_CURRENT_BINARY_DIR}/aerolin_models/${name}_check_main.c)
   file(CONFIGURE OUTPUT ${main_c} CONTENT
 "/* ${name}_check_main.c - build-time derivative check for model ${name} (made by CMake). */
 #include \"${name}.h\"
@@ -61,7 +62,7 @@ int main(int argc, char **argv) { return aerolin_check_main(&${name}_model, argc
   target_link_libraries(${name}_check PRIVATE ${name}_model aerolin_rt)
 
   if(NOT AM_NO_BUILD_CHECK)
-    set(stamp ${CMAKE_CURRENT_BINARY_DIR}/aerolin/${name}.checked)
+    set(stamp ${CMAKE_CURRENT_BINARY_DIR}/aerolin_models/${name}.checked)
     add_custom_command(
       OUTPUT ${stamp}
       COMMAND ${name}_check ${AM_CHECK_ARGS}

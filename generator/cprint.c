@@ -150,12 +150,13 @@ static int chain_mults(long k)
     return chain_mults(k % 2 ? k - 1 : k / 2) + 1;
 }
 
-/* Ops of x^(num/den), num/den a nice power. */
-static int nice_power_ops(long num, long den)
+/* Ops of x^(num/den), num/den a nice power; with_sqrt: count the sqrt call
+ * (not when the shared sqrt(x) node supplies it). */
+static int nice_power_ops(long num, long den, int with_sqrt)
 {
     if (den == 1) return chain_mults(num);
     long whole = (num - 1) / 2;
-    return chain_mults(whole) + 1 + (whole >= 1);
+    return chain_mults(whole) + with_sqrt + (whole >= 1);
 }
 
 static int is_temp(const int *temp_of, int n)
@@ -175,7 +176,7 @@ static int exact_exponent(const aero_dag *g, int pw, long *num, long *den)
 
 int aero_is_denominator(const aero_dag *g, int kid, const int *temp_of)
 {
-    long num, den;
+    long num = 0, den = 1;
     if (g->nodes[kid].kind != AN_POW || is_temp(temp_of, kid)) return 0;
     return exact_exponent(g, kid, &num, &den) && num < 0 && nice_power(-num, den);
 }
@@ -183,7 +184,7 @@ int aero_is_denominator(const aero_dag *g, int kid, const int *temp_of)
 int aero_repeats_base(const aero_dag *g, int node)
 {
     const aero_node *n = &g->nodes[node];
-    long num, den;
+    long num = 0, den = 1;
     if (n->kind == AN_CALL) return n->fn == AF_SIGN;
     if (n->kind != AN_POW || !exact_exponent(g, node, &num, &den)) return 0;
     if (num < 0) num = -num;
@@ -194,7 +195,7 @@ double aero_node_ops(const aero_dag *g, int node, const int *temp_of)
 {
     const aero_node *n = &g->nodes[node];
     const int *k = aero_kids(g, node);
-    long num, den;
+    long num = 0, den = 1;
     switch (n->kind) {
     case AN_ADD:
         return n->nkids - 1;
@@ -208,7 +209,7 @@ double aero_node_ops(const aero_dag *g, int node, const int *temp_of)
         for (int i = first; i < n->nkids; i++) {
             if (aero_is_denominator(g, k[i], temp_of)) {
                 exact_exponent(g, k[i], &num, &den);
-                ops += nice_power_ops(-num, den);
+                ops += nice_power_ops(-num, den, g->nodes[k[i]].aux < 0);
                 nden++;
             } else {
                 nnum++;
@@ -220,8 +221,10 @@ double aero_node_ops(const aero_dag *g, int node, const int *temp_of)
     }
     case AN_POW:
         if (exact_exponent(g, node, &num, &den)) {
-            if (num > 0 && nice_power(num, den)) return nice_power_ops(num, den);
-            if (num < 0 && nice_power(-num, den)) return nice_power_ops(-num, den) + 1;
+            int with_sqrt = n->aux < 0;
+            if (num > 0 && nice_power(num, den)) return nice_power_ops(num, den, with_sqrt);
+            if (num < 0 && nice_power(-num, den))
+                return nice_power_ops(-num, den, with_sqrt) + 1;
         }
         return 1;
     case AN_CALL:
@@ -237,6 +240,7 @@ typedef struct pctx {
     aero_buf *b;
     const aero_dag *g;
     const int *temp_of;
+    const aero_lowered *L; /* shared product prefixes, or NULL */
     char *err;
     size_t errsz;
     int failed;
@@ -266,7 +270,7 @@ static int prec_of(const pctx *c, int n, int root, int negated)
 {
     const aero_dag *g = c->g;
     const aero_node *nd = &g->nodes[n];
-    long num, den;
+    long num = 0, den = 1;
     if (!root && is_temp(c->temp_of, n)) return P_ATOM;
     switch (nd->kind) {
     case AN_NUM:
@@ -340,8 +344,9 @@ static void print_chain(pctx *c, int base, long k)
     }
 }
 
-/* base^(num/den) for a nice power; returns its precedence. */
-static int print_nice_power(pctx *c, int base, long num, long den)
+/* base^(num/den) for a nice power; sq: the node sqrt(base) to print for
+ * the half (a shared temporary), or -1. Returns its precedence. */
+static int print_nice_power(pctx *c, int base, long num, long den, int sq)
 {
     if (den == 1) {
         if (num == 1) {
@@ -357,9 +362,13 @@ static int print_nice_power(pctx *c, int base, long num, long den)
         print_chain(c, base, whole);
         aero_buf_putn(c->b, "*", 1);
     }
-    aero_buf_puts(c->b, "sqrt(");
-    print_node(c, base, 0, 0);
-    aero_buf_putn(c->b, ")", 1);
+    if (sq >= 0) {
+        print_node(c, sq, 0, 0);
+    } else {
+        aero_buf_puts(c->b, "sqrt(");
+        print_node(c, base, 0, 0);
+        aero_buf_putn(c->b, ")", 1);
+    }
     return whole >= 1 ? P_MUL : P_ATOM;
 }
 
@@ -369,34 +378,96 @@ static int nice_power_prec(long num, long den)
     return num == 1 ? P_ATOM : P_MUL;
 }
 
+/* The numerator elements of product n in print order: its |coefficient|
+ * when that is not 1 (element -1), then its kids that are not printed as
+ * denominators (their node ids). Returns how many; out may be NULL. */
+static int mul_elements(const aero_dag *g, int n, const int *temp_of, int *out)
+{
+    const aero_node *nd = &g->nodes[n];
+    const int *k = aero_kids(g, n);
+    int first = 0, count = 0;
+    if (g->nodes[k[0]].kind == AN_NUM) {
+        first = 1;
+        if (fabs(g->nodes[k[0]].v) != 1.0) {
+            if (out) out[count] = -1;
+            count++;
+        }
+    }
+    for (int i = first; i < nd->nkids; i++) {
+        if (aero_is_denominator(g, k[i], temp_of)) continue;
+        if (out) out[count] = k[i];
+        count++;
+    }
+    return count;
+}
+
+int aero_mul_elements(const aero_dag *g, int n, const int *temp_of, uint64_t *keys)
+{
+    const aero_node *nd = &g->nodes[n];
+    if (nd->kind != AN_MUL) return 0;
+    int *el = malloc((size_t)nd->nkids * sizeof *el);
+    if (!el) return -1;
+    int count = mul_elements(g, n, temp_of, el);
+    for (int i = 0; keys && i < count; i++) {
+        if (el[i] >= 0) {
+            keys[i] = (uint64_t)el[i];
+        } else {
+            double a = fabs(g->nodes[aero_kids(g, n)[0]].v);
+            uint64_t bits;
+            memcpy(&bits, &a, sizeof bits);
+            keys[i] = bits | 0x8000000000000000ULL; /* |c| > 0: sign bit free */
+        }
+    }
+    free(el);
+    return count;
+}
+
+/* Elements [from, to) of product n, joined by '*'; `already` elements were
+ * printed before them. */
+static void print_elements(pctx *c, int n, const int *el, int from, int to, int already)
+{
+    int printed = already;
+    for (int i = from; i < to; i++) {
+        if (printed) aero_buf_putn(c->b, "*", 1);
+        if (el[i] < 0) {
+            print_number(c, fabs(c->g->nodes[aero_kids(c->g, n)[0]].v));
+        } else {
+            int p = prec_of(c, el[i], 0, 0);
+            print_wrapped(c, el[i], p == P_UNARY || (printed ? p <= P_MUL : p < P_MUL));
+        }
+        printed++;
+    }
+}
+
 static void print_mul(pctx *c, int n, int negated)
 {
     const aero_dag *g = c->g;
     const aero_node *nd = &g->nodes[n];
     const int *k = aero_kids(g, n);
-    int first = 0;
-    double cf = 1.0;
-    if (g->nodes[k[0]].kind == AN_NUM) {
-        cf = g->nodes[k[0]].v;
-        first = 1;
-    }
+    int first = g->nodes[k[0]].kind == AN_NUM;
+    double cf = first ? g->nodes[k[0]].v : 1.0;
     if (negated) cf = -cf;
     if (cf < 0) aero_buf_putn(c->b, "-", 1);
-    int elements = 0;
-    if (fabs(cf) != 1.0) {
-        print_number(c, fabs(cf));
-        elements++;
+    int *el = malloc((size_t)nd->nkids * sizeof *el);
+    if (!el) {
+        refuse(c, "out of memory");
+        return;
     }
-    for (int i = first; i < nd->nkids; i++) {
-        if (aero_is_denominator(g, k[i], c->temp_of)) continue;
-        int p = prec_of(c, k[i], 0, 0);
-        if (elements) aero_buf_putn(c->b, "*", 1);
-        print_wrapped(c, k[i], p == P_UNARY || (elements ? p <= P_MUL : p < P_MUL));
-        elements++;
+    int nel = mul_elements(g, n, c->temp_of, el), elements = 0;
+    /* A shared leading product (lower.c) stands for the first elements. */
+    int pi = c->L && c->L->prefix_of ? c->L->prefix_of[n] : -1;
+    if (pi >= 0) {
+        aero_buf_printf(c->b, "t%d", c->L->prefix[pi].temp);
+        print_elements(c, n, el, c->L->prefix[pi].depth, nel, 1);
+        elements = 1 + nel - c->L->prefix[pi].depth;
+    } else {
+        print_elements(c, n, el, 0, nel, 0);
+        elements = nel;
     }
+    free(el);
     int nden = 0, single_atom = 0;
     for (int i = first; i < nd->nkids; i++) {
-        long num, den;
+        long num = 0, den = 1;
         if (!aero_is_denominator(g, k[i], c->temp_of)) continue;
         exact_exponent(g, k[i], &num, &den);
         int p = nice_power_prec(-num, den);
@@ -411,7 +482,7 @@ static void print_mul(pctx *c, int n, int negated)
     if (group) aero_buf_putn(c->b, "(", 1);
     int items = 0;
     for (int i = first; i < nd->nkids; i++) {
-        long num, den;
+        long num = 0, den = 1;
         if (!aero_is_denominator(g, k[i], c->temp_of)) continue;
         exact_exponent(g, k[i], &num, &den);
         int base = aero_kids(g, k[i])[0];
@@ -420,10 +491,31 @@ static void print_mul(pctx *c, int n, int negated)
         if (items++) aero_buf_putn(c->b, "*", 1);
         int wrap = nden > 1 ? (p == P_UNARY || p < P_MUL) : 0;
         if (wrap) aero_buf_putn(c->b, "(", 1);
-        print_nice_power(c, base, -num, den);
+        print_nice_power(c, base, -num, den, g->nodes[k[i]].aux);
         if (wrap) aero_buf_putn(c->b, ")", 1);
     }
     if (group) aero_buf_putn(c->b, ")", 1);
+}
+
+/* const double tK = the first `depth` elements of a product, using the
+ * shorter shared prefix it extends. */
+static void print_prefix(pctx *c, const aero_prefix *px)
+{
+    int n = px->node;
+    int *el = malloc((size_t)c->g->nodes[n].nkids * sizeof *el);
+    if (!el) {
+        refuse(c, "out of memory");
+        return;
+    }
+    mul_elements(c->g, n, c->temp_of, el);
+    if (px->parent >= 0) {
+        const aero_prefix *pp = &c->L->prefix[px->parent];
+        aero_buf_printf(c->b, "t%d", pp->temp);
+        print_elements(c, n, el, pp->depth, px->depth, 1);
+    } else {
+        print_elements(c, n, el, 0, px->depth, 0);
+    }
+    free(el);
 }
 
 static void print_add(pctx *c, int n)
@@ -456,10 +548,10 @@ static void print_pow(pctx *c, int n)
 {
     const aero_dag *g = c->g;
     int base = aero_kids(g, n)[0], expo = aero_kids(g, n)[1];
-    long num, den;
+    long num = 0, den = 1;
     if (exact_exponent(g, n, &num, &den)) {
         if (num > 0 && nice_power(num, den)) {
-            print_nice_power(c, base, num, den);
+            print_nice_power(c, base, num, den, g->nodes[n].aux);
             return;
         }
         if (num < 0 && nice_power(-num, den)) {
@@ -467,7 +559,7 @@ static void print_pow(pctx *c, int n)
             if (p < 0) p = prec_of(c, base, 0, 0);
             aero_buf_puts(c->b, "1.0/");
             if (p < P_ATOM) aero_buf_putn(c->b, "(", 1);
-            print_nice_power(c, base, -num, den);
+            print_nice_power(c, base, -num, den, g->nodes[n].aux);
             if (p < P_ATOM) aero_buf_putn(c->b, ")", 1);
             return;
         }
@@ -541,7 +633,7 @@ static void print_node(pctx *c, int n, int root, int negated)
 int aero_print_expr(aero_buf *b, const aero_dag *g, int node, const int *temp_of,
                     char *err, size_t errsz)
 {
-    pctx c = {b, g, temp_of, err, errsz, 0};
+    pctx c = {b, g, temp_of, NULL, err, errsz, 0};
     if (node < 0 || node >= g->n) {
         refuse(&c, "bad node");
         return -1;
@@ -555,17 +647,22 @@ int aero_print_body(aero_buf *b, const aero_dag *g, const aero_lowered *L,
                     const aero_output *outs, const char *const *labels,
                     char *err, size_t errsz)
 {
-    for (int i = 0; i < L->nstmt; i++) {
+    pctx c = {b, g, L->temp_of, L, err, errsz, 0};
+    for (int i = 0; i < L->nstmt && !c.failed; i++) {
         const aero_stmt *s = &L->stmt[i];
         const char *note = NULL;
-        if (s->kind == AERO_STMT_TEMP) {
+        if (s->kind == AERO_STMT_PREFIX) {
+            aero_buf_printf(b, "    const double t%d = ", L->prefix[s->id].temp);
+            print_prefix(&c, &L->prefix[s->id]);
+        } else if (s->kind == AERO_STMT_TEMP) {
             aero_buf_printf(b, "    const double t%d = ", s->id);
             note = labels ? labels[s->node] : NULL;
+            print_node(&c, s->node, 1, 0);
         } else {
             aero_buf_printf(b, "    %s[%d] = ", outs[s->id].array, outs[s->id].index);
             note = outs[s->id].comment;
+            print_node(&c, s->node, 0, 0); /* its temporary if it has one */
         }
-        if (aero_print_expr(b, g, s->node, L->temp_of, err, errsz) < 0) return -1;
         aero_buf_putn(b, ";", 1);
         if (note) {
             aero_buf_puts(b, " /* ");
@@ -574,9 +671,6 @@ int aero_print_body(aero_buf *b, const aero_dag *g, const aero_lowered *L,
         }
         aero_buf_putn(b, "\n", 1);
     }
-    if (b->failed) {
-        if (err && errsz) snprintf(err, errsz, "out of memory");
-        return -1;
-    }
-    return 0;
+    if (b->failed && !c.failed) refuse(&c, "out of memory");
+    return c.failed ? -1 : 0;
 }

@@ -221,6 +221,7 @@ static int intern(aero_dag *g, int kind, int fn, int leaf, numval nv,
     nd->leaf = leaf;
     nd->nkids = nkids;
     nd->kids = g->nkids;
+    nd->aux = -1;
     if (nkids) memcpy(g->kids + g->nkids, kids, (size_t)nkids * sizeof *kids);
     g->nkids += (size_t)nkids;
     table_insert(g, id);
@@ -387,9 +388,11 @@ static numval combine(numval *vs, int n, int product)
 
 int aero_dag_mul(aero_dag *g, int n, const int *ops)
 {
-    factor *fs = malloc((size_t)(n ? n : 1) * sizeof *fs);
-    int *ids = malloc((size_t)(n + 1) * sizeof *ids);
-    numval *cs = malloc((size_t)(2 * n + 1) * sizeof *cs);
+    int cap = n ? n : 1;
+    factor *fs = malloc((size_t)cap * sizeof *fs);
+    int *ids = malloc((size_t)(cap + 1) * sizeof *ids);
+    /* cs: at most one number per operand plus one per factor. */
+    numval *cs = malloc((size_t)(n + cap + 1) * sizeof *cs);
     int nf = 0, nid = 0, nc = 0, result = -1;
     if (!fs || !ids || !cs) {
         result = fail(g, "out of memory");
@@ -402,22 +405,44 @@ int aero_dag_mul(aero_dag *g, int n, const int *ops)
             cs[nc++] = node_numval(g, id);
             continue;
         }
-        /* c2*X as a factor: take c2 into the coefficient; costs the same and
-         * lets X meet its like factors. */
+        /* A factor -X: the sign joins our coefficient and X stays one shared
+         * factor. Other coefficient products stay whole: they may be shared
+         * defs (qbar = 0.5*rho*V^2), and taking them apart would repeat
+         * their products at every use. */
         const aero_node *nd = &g->nodes[id];
-        if (nd->kind == AN_MUL && nd->nkids == 2 && is_num(g, aero_kids(g, id)[0])) {
+        int nsub = 1;
+        const int *sub = &id;
+        if (nd->kind == AN_MUL && nd->nkids == 2 && is_num(g, aero_kids(g, id)[0]) &&
+            g->nodes[aero_kids(g, id)[0]].v == -1.0) {
             cs[nc++] = node_numval(g, aero_kids(g, id)[0]);
-            id = aero_kids(g, id)[1];
+            sub = aero_kids(g, id) + 1;
+            nsub = nd->nkids - 1;
         }
-        factor f;
-        split_factor(g, id, &f);
-        int j;
-        for (j = 0; j < nf; j++)
-            if (fs[j].base == f.base) break;
-        if (j < nf)
-            fs[j].e = nv_add(fs[j].e, f.e); /* exact: exponents are rationals */
-        else
-            fs[nf++] = f;
+        if (nf + nsub > cap) {
+            int ncap = nf + nsub + n;
+            factor *nfs = realloc(fs, (size_t)ncap * sizeof *nfs);
+            if (nfs) fs = nfs;
+            int *nids = realloc(ids, (size_t)(ncap + 1) * sizeof *nids);
+            if (nids) ids = nids;
+            numval *ncs = realloc(cs, (size_t)(n + ncap + 1) * sizeof *ncs);
+            if (ncs) cs = ncs;
+            if (!nfs || !nids || !ncs) {
+                result = fail(g, "out of memory");
+                goto out;
+            }
+            cap = ncap;
+        }
+        for (int s = 0; s < nsub; s++) {
+            factor f;
+            split_factor(g, sub[s], &f);
+            int j;
+            for (j = 0; j < nf; j++)
+                if (fs[j].base == f.base) break;
+            if (j < nf)
+                fs[j].e = nv_add(fs[j].e, f.e); /* exact: exponents are rationals */
+            else
+                fs[nf++] = f;
+        }
     }
     for (int j = 0; j < nf; j++) {
         if (nv_is(fs[j].e, 0)) continue;
@@ -462,6 +487,122 @@ typedef struct term {
     int orig;   /* the term's own node */
     int group;  /* index of the first term with the same rest */
 } term;
+
+/* The factors of a term other than its coefficient, and the coefficient. */
+static const int *term_factors(const aero_dag *g, const int *id, int *nf, numval *coef)
+{
+    const aero_node *nd = &g->nodes[*id];
+    *coef = nv_rat(1, 1);
+    if (nd->kind != AN_MUL) {
+        *nf = 1;
+        return id;
+    }
+    const int *k = aero_kids(g, *id);
+    if (is_num(g, k[0])) {
+        *coef = node_numval(g, k[0]);
+        *nf = nd->nkids - 1;
+        return k + 1;
+    }
+    *nf = nd->nkids;
+    return k;
+}
+
+static int contains(const int *v, int n, int x)
+{
+    for (int i = 0; i < n; i++)
+        if (v[i] == x) return 1;
+    return 0;
+}
+
+/* a*x*y + b*x*z -> x*(a*y + b*z), and c*y - c*z -> c*(y - z): saves a
+ * product per term and is what diff.c's chain rule leaves behind (the
+ * S*b of every rolling-moment derivative). Returns -2 when nothing is
+ * common. Factors are compared as nodes, so the result depends on content
+ * only. */
+static int factor_sum(aero_dag *g, const int *terms, int n)
+{
+    int n0;
+    numval c0, ci;
+    const int *f0 = term_factors(g, &terms[0], &n0, &c0);
+    int *common = malloc((size_t)n0 * sizeof *common);
+    if (!common) return fail(g, "out of memory");
+    int ncommon = 0, same_coef = !nv_is(c0, 1) && !nv_is(c0, -1);
+    numval abs0 = c0.v < 0 ? nv_mul(c0, nv_rat(-1, 1)) : c0;
+    for (int j = 0; j < n0; j++) {
+        int everywhere = 1;
+        for (int i = 1; i < n && everywhere; i++) {
+            int ni;
+            const int *fi = term_factors(g, &terms[i], &ni, &ci);
+            everywhere = contains(fi, ni, f0[j]);
+        }
+        if (everywhere) common[ncommon++] = f0[j];
+    }
+    for (int i = 1; i < n && same_coef; i++) {
+        int ni;
+        term_factors(g, &terms[i], &ni, &ci);
+        numval absi = ci.v < 0 ? nv_mul(ci, nv_rat(-1, 1)) : ci;
+        same_coef = cmp_numval(&absi, &abs0) == 0;
+    }
+    if (!ncommon && !same_coef) {
+        free(common);
+        return -2;
+    }
+    /* A term that is nothing but the common factors would leave a bare
+     * coefficient inside: still correct, and x*y + x stays x*(y + 1). */
+    int *inner = malloc((size_t)n * sizeof *inner);
+    int cap = n0 + 2; /* room for a coefficient, the factors and the sum */
+    for (int i = 0; i < n; i++) {
+        int ni;
+        term_factors(g, &terms[i], &ni, &ci);
+        if (ni + 2 > cap) cap = ni + 2;
+    }
+    int *rest = malloc((size_t)cap * sizeof *rest);
+    int result = -1;
+    if (!inner || !rest) {
+        result = fail(g, "out of memory");
+        goto out;
+    }
+    for (int i = 0; i < n; i++) {
+        int ni, nr = 0;
+        const int *fi = term_factors(g, &terms[i], &ni, &ci);
+        numval c = same_coef ? nv_mul(ci, nv_rat(abs0.den, abs0.num)) : ci;
+        if (same_coef && abs0.den <= 0) c = nv_from_double(ci.v / abs0.v);
+        /* Copy before constructing: g->kids may move. */
+        int *copy = malloc((size_t)(ni ? ni : 1) * sizeof *copy);
+        if (!copy) {
+            result = fail(g, "out of memory");
+            goto out;
+        }
+        memcpy(copy, fi, (size_t)ni * sizeof *copy);
+        int cn = mk_num(g, c);
+        if (cn < 0) {
+            free(copy);
+            goto out;
+        }
+        rest[nr++] = cn;
+        for (int j = 0; j < ni; j++)
+            if (!contains(common, ncommon, copy[j])) rest[nr++] = copy[j];
+        free(copy);
+        inner[i] = aero_dag_mul(g, nr, rest);
+        if (inner[i] < 0) goto out;
+    }
+    int sum = aero_dag_add(g, n, inner);
+    if (sum < 0) goto out;
+    int nm = 0;
+    if (same_coef) {
+        int cn = mk_num(g, abs0);
+        if (cn < 0) goto out;
+        rest[nm++] = cn;
+    }
+    for (int j = 0; j < ncommon; j++) rest[nm++] = common[j];
+    rest[nm++] = sum;
+    result = aero_dag_mul(g, nm, rest);
+out:
+    free(common);
+    free(inner);
+    free(rest);
+    return result;
+}
 
 int aero_dag_add(aero_dag *g, int n, const int *ops)
 {
@@ -540,6 +681,13 @@ int aero_dag_add(aero_dag *g, int n, const int *ops)
     if (nid == 0) {
         result = mk_num(g, cst);
         goto out;
+    }
+    if (nid >= 2 && nv_is(cst, 0)) {
+        int r = factor_sum(g, ids, nid);
+        if (r != -2) {
+            result = r;
+            goto out;
+        }
     }
     if (nid == 1 && nv_is(cst, 0)) {
         result = ids[0];
@@ -625,7 +773,17 @@ int aero_dag_pow(aero_dag *g, int base, int expo)
         return base;
     }
     int kids[2] = {base, expo};
-    return intern(g, AN_POW, -1, -1, nv_inexact(0.0), kids, 2);
+    int sq = -1;
+    if (is_num(g, expo) && g->nodes[expo].den == 2 && g->nodes[expo].num != 1) {
+        int half = mk_num(g, nv_rat(1, 2));
+        if (half < 0) return -1;
+        int hk[2] = {base, half};
+        sq = intern(g, AN_POW, -1, -1, nv_inexact(0.0), hk, 2);
+        if (sq < 0) return -1;
+    }
+    int id = intern(g, AN_POW, -1, -1, nv_inexact(0.0), kids, 2);
+    if (id >= 0 && sq >= 0) g->nodes[id].aux = sq;
+    return id;
 }
 
 static const struct {

@@ -66,6 +66,8 @@ typedef struct aero_node {
     int leaf;        /* leaves: the index into x, xd, u or p */
     int nkids;
     size_t kids;     /* offset of the kids in aero_dag.kids */
+    int aux;         /* AN_POW b^(k/2), k odd and not 1: the node b^(1/2), so
+                      * that every half power of b shares one sqrt; else -1 */
 } aero_node;
 
 typedef struct aero_dag {
@@ -136,8 +138,16 @@ typedef struct aero_output {
 
 typedef enum aero_stmt_kind {
     AERO_STMT_TEMP = 0,  /* const double t<id> = node; */
-    AERO_STMT_OUT        /* outs[id].array[outs[id].index] = node; */
+    AERO_STMT_OUT,       /* outs[id].array[outs[id].index] = node; */
+    AERO_STMT_PREFIX     /* const double t<prefix[id].temp> = that prefix; */
 } aero_stmt_kind;
+
+/* A leading product shared by several products: the first `depth` of the
+ * numerator elements (|coefficient|, then factors) of `node`, computed as
+ * the shorter shared prefix `parent` (or from scratch) times the rest. */
+typedef struct aero_prefix {
+    int temp, depth, parent, node;
+} aero_prefix;
 
 typedef struct aero_stmt {
     int kind, node, id;
@@ -148,6 +158,9 @@ typedef struct aero_lowered {
     aero_stmt *stmt;
     int ntemp;
     int *temp_of;        /* per DAG node (g->n): its temporary, -1 = inline */
+    int nprefix;
+    aero_prefix *prefix;
+    int *prefix_of;      /* per DAG node: the prefix its product starts with, or -1 */
     int uses_leaf[AN_U + 1]; /* 1 if leaves of that kind are read */
     double ops_before;   /* + - * / and calls, as trees without sharing */
     double ops_after;    /* the same in the printed code */
@@ -176,6 +189,10 @@ int aero_format_double(char *out, size_t outsz, double v);
 /* Operations (+ - * / and calls) the printer writes for node itself, not
  * counting its kids (but counting the powers it folds into a division). */
 double aero_node_ops(const aero_dag *g, int node, const int *temp_of);
+/* The numerator elements of a product as keys for finding shared leading
+ * products: a kid's node id, or the |coefficient|'s bits with the top bit
+ * set. Returns how many (keys may be NULL), -1 on allocation failure. */
+int aero_mul_elements(const aero_dag *g, int node, const int *temp_of, uint64_t *keys);
 /* 1 if a product prints this kid as part of its denominator. */
 int aero_is_denominator(const aero_dag *g, int kid, const int *temp_of);
 /* 1 if the printer writes kid 0 of this node more than once (so it must be

@@ -366,7 +366,16 @@ static char *parse_condition(parser *p, int *is_strict)
     }
     if (p->tok.kind == TK_CMP) {
         problem(p, p->tok.off, "if() takes a single comparison, not a chain");
-        skip_comparisons(p);
+        int ignored;
+        while (!p->failed && p->tok.kind == TK_CMP) {
+            next(p);
+            free(parse_sum(p, &ignored));
+        }
+    }
+    if (p->failed) {
+        free(a);
+        free(b);
+        return NULL;
     }
     *is_strict = !cmp.or_equal;
     /* a < b  <=>  b - a > 0;   a > b  <=>  a - b > 0 */

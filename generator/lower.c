@@ -30,6 +30,47 @@ static int is_zero_number(const aero_dag *g, int n)
     return g->nodes[n].kind == AN_NUM && g->nodes[n].v == 0.0;
 }
 
+static int is_negated_leaf(const aero_dag *g, int n)
+{
+    const aero_node *nd = &g->nodes[n];
+    const int *k = aero_kids(g, n);
+    return nd->kind == AN_MUL && nd->nkids == 2 && g->nodes[k[0]].kind == AN_NUM &&
+           g->nodes[k[0]].v == -1.0 && AN_IS_LEAF(g->nodes[k[1]].kind);
+}
+
+/* What node x adds where it is used: nothing if it is a temporary. */
+static double val_of(const int *temp_of, const double *val, int x)
+{
+    return temp_of && temp_of[x] >= 0 ? 0 : val[x];
+}
+
+/* The operands a power prints: its base, or for b^(k/2) the shared sqrt(b)
+ * and, when k > 1, b for the whole part. */
+static double pow_parts(const aero_dag *g, int pw, const int *temp_of, const double *val)
+{
+    const aero_node *nd = &g->nodes[pw];
+    const int *k = aero_kids(g, pw);
+    if (nd->aux < 0) return val_of(temp_of, val, k[0]) + val_of(temp_of, val, k[1]);
+    long num = g->nodes[k[1]].num;
+    return val_of(temp_of, val, nd->aux) + ((num > 1 || num < -1) ? val_of(temp_of, val, k[0]) : 0);
+}
+
+/* Operations of the operands of w as printed inline within w. */
+static double kid_ops(const aero_dag *g, int w, const int *temp_of, const double *val)
+{
+    const aero_node *nd = &g->nodes[w];
+    const int *k = aero_kids(g, w);
+    if (nd->kind == AN_POW) return pow_parts(g, w, temp_of, val);
+    double r = 0;
+    for (int j = 0; j < nd->nkids; j++) {
+        if (nd->kind == AN_MUL && aero_is_denominator(g, k[j], temp_of))
+            r += pow_parts(g, k[j], temp_of, val); /* the product prints it */
+        else
+            r += val_of(temp_of, val, k[j]);
+    }
+    return r;
+}
+
 int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowered *L)
 {
     int n = g->n, rc = -1;
@@ -74,10 +115,20 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
                     stack[sp++].node = k[i];
                 }
             }
+            /* b^(k/2) is printed with the shared sqrt(b). */
+            if (nd->aux >= 0) {
+                uses[nd->aux]++;
+                if (!seen[nd->aux]) {
+                    seen[nd->aux] = 1;
+                    stack[sp++].node = nd->aux;
+                }
+            }
         }
     }
+    /* -leaf costs nothing (a sum subtracts it): never worth a temporary. */
     for (int v = 0; v < n; v++)
-        if (seen[v] && !AN_IS_LEAF(g->nodes[v].kind) && uses[v] > 1) hoist[v] = 1;
+        if (seen[v] && !AN_IS_LEAF(g->nodes[v].kind) && uses[v] > 1 && !is_negated_leaf(g, v))
+            hoist[v] = 1;
 
     /* 2. Statements in output order; the zero writes come last. */
     memset(seen, 0, (size_t)n);
@@ -93,8 +144,9 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
                 while (sp) {
                     frame *f = &stack[sp - 1];
                     const aero_node *nd = &g->nodes[f->node];
-                    if (f->next < nd->nkids) {
-                        int kid = aero_kids(g, f->node)[f->next++];
+                    if (f->next < nd->nkids + (nd->aux >= 0)) {
+                        int kid = f->next < nd->nkids ? aero_kids(g, f->node)[f->next] : nd->aux;
+                        f->next++;
                         if (!seen[kid]) {
                             seen[kid] = 1;
                             stack[sp].node = kid;
@@ -125,21 +177,10 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
      * nothing where they are used). */
     for (int i = 0; i < norder; i++) {
         int w = order[i];
-        const aero_node *nd = &g->nodes[w];
-        const int *k = aero_kids(g, w);
         tree[w] = inl[w] = 0;
-        if (AN_IS_LEAF(nd->kind)) continue;
-        tree[w] = aero_node_ops(g, w, NULL);
-        inl[w] = aero_node_ops(g, w, L->temp_of);
-        for (int j = 0; j < nd->nkids; j++) {
-            int kid = k[j];
-            tree[w] += nd->kind == AN_MUL && aero_is_denominator(g, kid, NULL)
-                           ? tree[aero_kids(g, kid)[0]]
-                           : tree[kid];
-            if (nd->kind == AN_MUL && aero_is_denominator(g, kid, L->temp_of))
-                kid = aero_kids(g, kid)[0];
-            if (L->temp_of[kid] < 0) inl[w] += inl[kid];
-        }
+        if (AN_IS_LEAF(g->nodes[w].kind)) continue;
+        tree[w] = aero_node_ops(g, w, NULL) + kid_ops(g, w, NULL, tree);
+        inl[w] = aero_node_ops(g, w, L->temp_of) + kid_ops(g, w, L->temp_of, inl);
     }
     for (int o = 0; o < nout; o++) L->ops_before += tree[outs[o].node];
     for (int i = 0; i < L->nstmt; i++) {

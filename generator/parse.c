@@ -18,6 +18,7 @@ typedef struct tok {
     int off, len; /* bytes of the token in the file */
     int line, col;
     char *text;   /* T_STRING, T_UNIT: the contents */
+    const char *error; /* what is wrong with it, reported with its statement */
 } tok;
 
 /* An equation's left-hand side until states can be looked up (end of file). */
@@ -86,7 +87,7 @@ static void scan_string(lexer *L, tok *t)
         t->text = fe_strndup(L->s + L->pos + 1, (size_t)(i - L->pos - 1));
         i++;
     } else {
-        aero_error(L->d, tok_loc(L, t), "missing closing '\"'");
+        t->error = "missing closing '\"'";
         t->text = fe_strndup(L->s + L->pos + 1, (size_t)(i - L->pos - 1));
     }
     t->len = i - L->pos;
@@ -119,7 +120,7 @@ static void scan_unit(lexer *L, tok *t)
         L->line = line;
         L->line_start = line_start;
     } else {
-        aero_error(L->d, tok_loc(L, t), "missing ']' for this '['");
+        t->error = "missing ']' for this '['";
         for (i = L->pos; i < L->n && L->s[i] != '\n';)
             i++;
     }
@@ -134,7 +135,7 @@ static tok scan(lexer *L)
 {
     const char *s = L->s;
     unsigned char c = (unsigned char)s[L->pos];
-    tok t = {T_BAD, L->pos, 1, L->line, L->pos - L->line_start + 1, NULL};
+    tok t = {T_BAD, L->pos, 1, L->line, L->pos - L->line_start + 1, NULL, NULL};
     int i = L->pos;
     if (isalpha(c) || c == '_') {
         while (i < L->n && (isalnum((unsigned char)s[i]) || s[i] == '_'))
@@ -162,7 +163,7 @@ static tok scan(lexer *L)
         t.kind = T_PUNCT;
     } else {
         if (c == '\0')
-            aero_error(L->d, tok_loc(L, &t), "NUL byte in the model file");
+            t.error = "NUL byte in the model file";
         while (L->pos + t.len < L->n && ((unsigned char)s[L->pos + t.len] & 0xC0) == 0x80)
             t.len++; /* a whole UTF-8 sequence */
     }
@@ -172,26 +173,39 @@ static tok scan(lexer *L)
 
 static void push_tok(lexer *L, tok t) { PUSH(L->toks, L->ntok, t); }
 
-/* The end of a statement, placed just after its last token. */
-static void end_statement(lexer *L)
+/* End the statement whose last token is toks[at - 1]: an end token, placed
+ * just after that token, is inserted at index at. */
+static void end_statement(lexer *L, int at)
 {
-    const tok *last = &L->toks[L->ntok - 1];
-    tok end = {T_END, last->off + last->len, 0, last->line, last->col + last->len, NULL};
+    const tok *last = &L->toks[at - 1];
+    tok end = {T_END, last->off + last->len, 0, last->line, last->col + last->len, NULL, NULL};
     push_tok(L, end);
+    memmove(&L->toks[at + 1], &L->toks[at], (size_t)(L->ntok - 1 - at) * sizeof *L->toks);
+    L->toks[at] = end;
+}
+
+/* toks[k...] is "der ( NAME ) =": the start of an equation. */
+static int is_equation_start(const lexer *L, int k)
+{
+    const tok *t = &L->toks[k];
+    return k + 5 == L->ntok && is_word(L, &t[0], "der") && is_punct(L, &t[1], "(") &&
+           t[2].kind == T_NAME && is_punct(L, &t[3], ")") && is_punct(L, &t[4], "=");
 }
 
 static void tokenize(lexer *L)
 {
-    int depth = 0, in_statement = 0, continued_line = 0;
+    /* line_first: index of the first token of a continued line, else -1. */
+    int depth = 0, in_statement = 0, continued_line = 0, line_first = -1;
     while (L->pos < L->n) {
         char c = L->s[L->pos];
         if (c == '\n') {
             const tok *last = in_statement ? &L->toks[L->ntok - 1] : NULL;
             if (last && depth == 0 && !continues(L, last)) {
-                end_statement(L);
+                end_statement(L, L->ntok);
                 in_statement = 0;
             }
             continued_line = in_statement;
+            line_first = -1;
             L->pos++;
             L->line++;
             L->line_start = L->pos;
@@ -202,13 +216,8 @@ static void tokenize(lexer *L)
                 L->pos++;
         } else {
             tok t = scan(L);
-            /* A statement keyword cannot be part of an expression: a line that
-             * starts with one begins a new statement, even if an unclosed '('
-             * said otherwise (that error is reported with the old one). */
-            if (continued_line && is_statement_word(L, &t)) {
-                end_statement(L);
-                depth = 0;
-            }
+            if (continued_line)
+                line_first = L->ntok;
             continued_line = 0;
             if (t.kind == T_PUNCT && strchr("({", L->s[t.off]))
                 depth++;
@@ -216,10 +225,20 @@ static void tokenize(lexer *L)
                 depth--;
             push_tok(L, t);
             in_statement = 1;
+            /* Statement keywords and "der(x) =" cannot be part of an
+             * expression: a line that starts with one begins a new statement,
+             * even if an unclosed '(' said otherwise (that error is then
+             * reported with the statement before). */
+            if (line_first >= 0 && (is_statement_word(L, &L->toks[line_first]) ||
+                                    is_equation_start(L, line_first))) {
+                end_statement(L, line_first);
+                depth = 0;
+                line_first = -1;
+            }
         }
     }
     if (in_statement)
-        end_statement(L);
+        end_statement(L, L->ntok);
 }
 
 /* ---- statements ------------------------------------------------------------ */
@@ -595,11 +614,13 @@ static int find_var(const aero_var *list, int n, const char *name)
 }
 
 /* Equations name their state; states may be declared after them, so the
- * names are looked up once the whole file is read. */
-static void resolve_equations(lexer *L)
+ * names are looked up once the whole file is read. After a syntax error a
+ * name may be unknown only because its declaration was lost: that is not
+ * reported again. */
+static void resolve_equations(lexer *L, int errors_before)
 {
     aero_model *m = L->m;
-    int kept = 0;
+    int kept = 0, lost_declarations = L->d->errors > errors_before;
     for (int k = 0; k < m->neqn; k++) {
         const char *name = L->eqn_names[k].name;
         int state = find_var(m->states, m->nx, name);
@@ -618,7 +639,7 @@ static void resolve_equations(lexer *L)
             if (kind)
                 aero_error(L->d, L->eqn_names[k].loc, "equation for '%s', which is %s, not a state",
                            name, kind);
-            else
+            else if (!lost_declarations)
                 aero_error(L->d, L->eqn_names[k].loc, "unknown symbol '%s'", name);
             fe_src_free(&m->eqns[k].src);
         }
@@ -638,21 +659,29 @@ aero_model *aero_parse_text(const char *file, const char *text, size_t len, aero
     m->file = fe_strndup(file, strlen(file));
     m->text = fe_strndup(text, len);
     m->text_len = len;
+    int errors_before = d->errors;
     lexer L = {m, d, m->text, (int)len, 0, 1, 0, NULL, 0, NULL, {NULL, 0, 0}};
     tokenize(&L);
 
     int first = 1;
     for (int i = 0; i < L.ntok; i++) {
-        parse_statement(&L, &L.toks[i], first);
+        /* A statement with a broken token (an unclosed string or unit) is
+         * not parsed: anything said about the rest would be noise. */
+        int broken = 0, start = i;
+        for (; L.toks[i].kind != T_END; i++)
+            if (L.toks[i].error) {
+                error_at(&L, &L.toks[i], "%s", L.toks[i].error);
+                broken = 1;
+            }
+        if (!broken)
+            parse_statement(&L, &L.toks[start], first);
         first = 0;
-        while (L.toks[i].kind != T_END)
-            i++;
     }
     if (!m->name && !L.model_loc.file) {
         aero_loc at = L.ntok ? tok_loc(&L, &L.toks[0]) : loc_at(&L, 1, 1);
         aero_error(d, at, "missing 'model' statement (a model file starts with 'model NAME \"description\"')");
     }
-    resolve_equations(&L);
+    resolve_equations(&L, errors_before);
     for (int i = 0; i < L.ntok; i++)
         free(L.toks[i].text);
     free(L.toks);

@@ -67,22 +67,16 @@ static ex ifnonneg_eval(const ex &c, const ex &a, const ex &b) {
     return ifnonneg(c, a, b).hold();
 }
 
-// evalf receives already evalf'd arguments; without an evalf_func GiNaC would keep the call held.
-static ex fabs_evalf(const ex &x) { return fabs_eval(x); }
-static ex sign_evalf(const ex &x) { return sign_eval(x); }
-static ex fmin_evalf(const ex &a, const ex &b) { return fmin_eval(a, b); }
-static ex fmax_evalf(const ex &a, const ex &b) { return fmax_eval(a, b); }
-static ex ifpos_evalf(const ex &c, const ex &a, const ex &b) { return ifpos_eval(c, a, b); }
-static ex ifnonneg_evalf(const ex &c, const ex &a, const ex &b) { return ifnonneg_eval(c, a, b); }
-
-// Real semantics: d|x| = sign(x); the derivative of a selector follows the selected branch.
+// Real semantics: d|x| = sign(x); the derivative of a selector follows the selected branch. At a
+// tie min/max credit their first argument only (as their eval returns it), so the partials sum
+// to 1 there: min(x + t, y + t) = min(x, y) + t.
 static ex fabs_deriv(const ex &x, unsigned) { return sign(x); }
 static ex sign_deriv(const ex &, unsigned) { return 0; }
 static ex fmin_deriv(const ex &a, const ex &b, unsigned i) {
-    return i == 0 ? ex(ifnonneg(b - a, 1, 0)) : ex(ifpos(b - a, 0, 1));
+    return i == 0 ? ex(ifnonneg(b - a, 1, 0)) : ex(ifnonneg(b - a, 0, 1));
 }
 static ex fmax_deriv(const ex &a, const ex &b, unsigned i) {
-    return i == 0 ? ex(ifnonneg(a - b, 1, 0)) : ex(ifpos(a - b, 0, 1));
+    return i == 0 ? ex(ifnonneg(a - b, 1, 0)) : ex(ifnonneg(a - b, 0, 1));
 }
 static ex ifpos_deriv(const ex &c, const ex &, const ex &, unsigned i) {
     return i == 0 ? ex(0) : i == 1 ? ex(ifpos(c, 1, 0)) : ex(ifpos(c, 0, 1));
@@ -140,8 +134,10 @@ static void ifnonneg_latex(const ex &p, const ex &a, const ex &b, const GiNaC::p
     cases_latex("\\ge", p, a, b, c);
 }
 
+// evalf gets already evalf'd arguments, so eval folds them; without an evalf_func GiNaC would
+// keep the call held.
 #define AERO_FN_OPTIONS(NAME)                                                               \
-    eval_func(NAME##_eval).evalf_func(NAME##_evalf).derivative_func(NAME##_deriv).          \
+    eval_func(NAME##_eval).evalf_func(NAME##_eval).derivative_func(NAME##_deriv).           \
         print_func<GiNaC::print_dflt>(NAME##_print).print_func<GiNaC::print_latex>(NAME##_latex)
 REGISTER_FUNCTION(fabs, AERO_FN_OPTIONS(fabs))
 REGISTER_FUNCTION(sign, AERO_FN_OPTIONS(sign))
@@ -271,7 +267,7 @@ struct gx_ctx {
     std::vector<ex> exs;                         // handle -> expression
     std::vector<ex> syms;                        // symbol id -> symbol, creation order
     std::vector<std::string> sym_names;          // symbol id -> name
-    std::map<ex, int, GiNaC::ex_is_less> sym_id; // symbol -> id (ordered by GiNaC serial)
+    std::map<ex, int, GiNaC::ex_is_less> sym_id; // symbol -> id (lookup only)
     std::unique_ptr<GiNaC::parser> reader;       // strict, knows exactly our symbols
     std::set<std::string> func_names;            // stable storage for gx_func_name
     mutable std::string err;
@@ -293,9 +289,13 @@ struct gx_ctx {
     }
 };
 
-static void set_error(const gx_ctx *ctx, const char *msg, int line, int col) {
+static void set_error(const gx_ctx *ctx, const char *msg, int line, int col) noexcept {
     if (!ctx) return;
-    ctx->err = msg;
+    try {
+        ctx->err = msg;
+    } catch (...) { // no memory for the message: an empty one still signals the failure
+        ctx->err.clear();
+    }
     ctx->err_line = line;
     ctx->err_col = col;
 }
@@ -358,13 +358,23 @@ gx_ex gx_symbol(gx_ctx *ctx, const char *name, const char *latex) {
     if (is_ginac_literal(word) || aero_fn::is_parser_function(word))
         throw std::invalid_argument("'" + word + "' is reserved by the expression parser");
     GiNaC::symtab &table = ctx->reader->get_syms();
-    if (table.count(name)) throw std::invalid_argument(std::string("duplicate symbol '") + name + "'");
-    ex s = latex ? GiNaC::realsymbol(name, latex) : GiNaC::realsymbol(name);
+    if (table.count(word)) throw std::invalid_argument("duplicate symbol '" + word + "'");
+    ex s = latex ? GiNaC::realsymbol(word, latex) : GiNaC::realsymbol(word);
     int id = static_cast<int>(ctx->syms.size());
+    // All-or-nothing: everything that can throw happens before the first change is kept.
+    std::string stored(word);
+    ctx->syms.reserve(ctx->syms.size() + 1);
+    ctx->sym_names.reserve(ctx->sym_names.size() + 1);
+    ctx->exs.reserve(ctx->exs.size() + 1);
+    auto entry = ctx->sym_id.emplace(s, id).first;
+    try {
+        table[word] = s;
+    } catch (...) {
+        ctx->sym_id.erase(entry);
+        throw;
+    }
     ctx->syms.push_back(s);
-    ctx->sym_names.push_back(name);
-    ctx->sym_id[s] = id;
-    table[name] = s;
+    ctx->sym_names.push_back(std::move(stored));
     return ctx->put(s);
     GX_CATCH(ctx, -1)
 }
@@ -445,6 +455,15 @@ gx_ex gx_integer(gx_ctx *ctx, long v) {
     GX_CATCH(ctx, -1)
 }
 
+// GiNaC throws on 0^(-n) from inside a half-built power, which it then leaks: refuse it first.
+// `sign` is the sign of the exponent applied to b (-1 for a / b).
+static void refuse_pole(const ex &a, const ex &b, int sign) {
+    if (sign < 0 ? b.is_zero()
+                 : a.is_zero() && is_a<numeric>(b) &&
+                       (b.is_zero() || (ex_to<numeric>(b).is_real() && ex_to<numeric>(b).is_negative())))
+        throw std::domain_error(sign < 0 ? "division by zero" : "pow(0, x) with x <= 0 is undefined");
+}
+
 // Binary builders share one shape; GiNaC evaluates (and may throw on 1/0) while building.
 #define GX_BINARY(NAME, EXPR)                                  \
     gx_ex NAME(gx_ctx *ctx, gx_ex ha, gx_ex hb) {              \
@@ -456,8 +475,8 @@ gx_ex gx_integer(gx_ctx *ctx, long v) {
 GX_BINARY(gx_add, a + b)
 GX_BINARY(gx_sub, a - b)
 GX_BINARY(gx_mul, a * b)
-GX_BINARY(gx_div, a / b)
-GX_BINARY(gx_pow, GiNaC::pow(a, b))
+GX_BINARY(gx_div, (refuse_pole(a, b, -1), a / b))
+GX_BINARY(gx_pow, (refuse_pole(a, b, 1), GiNaC::pow(a, b)))
 
 gx_ex gx_diff(gx_ctx *ctx, gx_ex e, gx_ex sym) {
     GX_TRY(ctx, -1)

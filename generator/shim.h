@@ -43,7 +43,7 @@ typedef enum gx_kind {
 gx_ctx *gx_new(void);
 void gx_free(gx_ctx *ctx); /* NULL-safe */
 
-/* Message of the last failure ("" if none); *line/*col (may be NULL) get the
+/* Message of the last failure ("" if none); *line, *col (may be NULL) get the
  * 1-based position inside the parsed text when the failure was a parse error,
  * else 0. */
 const char *gx_last_error(const gx_ctx *ctx, int *line, int *col);
@@ -92,7 +92,7 @@ gx_ex gx_op(gx_ctx *ctx, gx_ex e, int i);
 const char *gx_func_name(const gx_ctx *ctx, gx_ex e); /* GX_FUNCTION only */
 const char *gx_symbol_name(const gx_ctx *ctx, gx_ex e); /* GX_SYMBOL only */
 /* GX_NUMERIC: the value as a double; *is_int set when it is an integer that
- * fits in a long (then *ival holds it); *num/*den (may be NULL) get the
+ * fits in a long (then *ival holds it); *num, *den (may be NULL) get the
  * rational's parts when it is an exact rational that fits in longs, else 0/0. */
 int gx_numeric(const gx_ctx *ctx, gx_ex e, double *v, int *is_int, long *ival,
                long *num, long *den);

@@ -315,18 +315,19 @@ static gx_ex substitute_params(pass *P, gx_ex e, const gx_ex *values)
     return r;
 }
 
-/* Evaluate a constant expression; reports what must be finite. */
+/* Evaluate a constant expression; reports it (with GiNaC's reason) if it is
+ * not a finite number. */
 static int constant(pass *P, const aero_expr_src *src, use how, int self, const gx_ex *params,
                     gx_ex *exact, double *value, const char *what)
 {
-    gx_ex e = parse_expr(P, src, how, self);
+    gx_ex e = parse_expr(P, src, how, self), r = -1;
     if (e == -1)
         return -1;
-    gx_ex r = e >= 0 ? substitute_params(P, e, params) : -1;
-    if (r < 0 || gx_to_double(P->m->gx, r, value) != 0) {
+    if (e == -2 || (r = substitute_params(P, e, params)) < 0 ||
+        gx_to_double(P->m->gx, r, value) != 0) {
         aero_error(P->d, src->loc, "%s is not a finite number", what);
         const char *why = gx_last_error(P->m->gx, NULL, NULL);
-        if (e < 0 && why && *why)
+        if (why && *why)
             aero_note(P->d, src->loc, "%s", why);
         return -1;
     }
@@ -563,7 +564,8 @@ int aero_symbols(aero_model *m, aero_diag *d)
     for (int j = 0; j < m->ndef; j++)
         if (m->defs[j].is_output != 2)
             add_decl(&P, m->defs[j].var.name, m->defs[j].var.loc, AERO_ROLE_DEF, j, 0);
-    qsort(P.decls, (size_t)P.ndecl, sizeof *P.decls, loc_cmp);
+    if (P.ndecl > 1)
+        qsort(P.decls, (size_t)P.ndecl, sizeof *P.decls, loc_cmp);
     check_names(&P);
 
     int *outs = fe_alloc(((size_t)m->ndef + 1) * sizeof *outs), ny = 0;
@@ -574,7 +576,8 @@ int aero_symbols(aero_model *m, aero_diag *d)
     for (int j = 0; j < m->ndef; j++)
         if (export_of[j].index >= 0)
             add_decl(&P, m->defs[j].var.name, m->defs[j].var.loc, AERO_ROLE_DEF, j, 1);
-    qsort(P.decls, (size_t)P.ndecl, sizeof *P.decls, loc_cmp);
+    if (P.ndecl > 1)
+        qsort(P.decls, (size_t)P.ndecl, sizeof *P.decls, loc_cmp);
 
     P.deps = fe_alloc(((size_t)m->ndef + 1) * sizeof *P.deps);
     P.ndeps = fe_alloc(((size_t)m->ndef + 1) * sizeof *P.ndeps);

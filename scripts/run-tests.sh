@@ -8,6 +8,8 @@ args=()
 if [ "${1:-}" = "--sanitize" ]; then
   build="$here/build-sanitize"
   args=(-DAEROLIN_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug)
+  export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 fi
 "$here/scripts/setup.sh" "$build" "${args[@]}"
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)"

@@ -13,7 +13,7 @@
  *     (aerolin_ws_message). Several workspaces may be used concurrently.
  *   - aerolin_ws_create allocates every buffer once (through the allocator
  *     hook). Every per-point function (resolve, linearise, numeric Jacobians,
- *     point check, modes, setters) allocates nothing, so sweeps may run
+ *     point check, setters) allocates nothing, so sweeps may run
  *     millions of points.
  *   - Matrices are dense, column-major, leading dimension = number of rows
  *     (entry (i,j) of an r x c matrix at M[i + j*r]) and go straight into
@@ -192,26 +192,14 @@ int aerolin_linearize(aerolin_ws *ws, aerolin_linear *out);
 
 /* Copies x, u, p (p NULL = defaults), resolves xd from a zero guess, evaluates
  * every function once more at the solution (m->eval), and forms A, B, C, D.
- * Fails as aerolin_resolve_xd does; *out is filled only on success. */
+ * Fails as aerolin_resolve_xd does (also AEROLIN_SINGULAR when I - fxd is
+ * singular at the solution); *out is filled only on success. */
 int aerolin_linearize_at(aerolin_ws *ws, const double *x, const double *u, const double *p,
                          aerolin_linear *out);
 
 /* Value of a named derivative in a linearisation: 0 and *value, or
  * AEROLIN_ERR_UNKNOWN. */
 int aerolin_linear_derivative(const aerolin_linear *lin, const char *name, double *value);
-
-/* ---- modes: eigenvalues of A (dgeev, workspace queried at creation) ------- */
-typedef struct aerolin_modes {
-    int n;                 /* nx */
-    const double *re, *im; /* eigenvalues, sorted by increasing |lambda|, each
-                              complex pair with im > 0 first */
-    const double *wn;      /* natural frequency |lambda| (rad per time unit) */
-    const double *zeta;    /* damping ratio -re/|lambda|; 1 for lambda = 0 */
-} aerolin_modes;
-/* Computes the eigenvalues of lin->A (any linearisation of this workspace's
- * model; A is copied, not overwritten). AEROLIN_NOT_CONVERGED if dgeev fails
- * to converge. */
-int aerolin_modes_compute(aerolin_ws *ws, const aerolin_linear *lin, aerolin_modes *out);
 
 /* ---- numeric Jacobians -----------------------------------------------------
  * Central differences, one variable at a time, with the other two argument
@@ -231,7 +219,7 @@ int aerolin_modes_compute(aerolin_ws *ws, const aerolin_linear *lin, aerolin_mod
 typedef struct aerolin_numjac {
     const double *fx, *fxd, *fu;             /* nx x nx, nx x nx, nx x nu */
     const double *yx, *yxd, *yu;             /* ny x nx, ny x nx, ny x nu */
-    const double *err_fx, *err_fxd, *err_fu; /* |D1 - D2| per entry */
+    const double *err_fx, *err_fxd, *err_fu; /* error estimate per entry (above) */
     const double *err_yx, *err_yxd, *err_yu;
     const double *magnitude_f, *magnitude_y; /* nx, ny */
     const double *step_x, *step_xd, *step_u; /* the steps h_j used */
@@ -256,9 +244,11 @@ int aerolin_numeric_jacobians(aerolin_ws *ws, const double *x, const double *xd,
  * bounds truncation error and rounding noise (and widens the tolerance at
  * kinks of abs/min/max/if, where a one-sided symbolic derivative is correct).
  * Defaults: rtol = 1e-6, fd_factor = 100, err_factor = 2. Correct models pass
- * far below tolerance (relative error ~1e-9); a derivative wrong by 1e-3
+ * far below tolerance (relative error ~1e-9; the bundled Navion and B747
+ * models' worst entries use under 1% of theirs); a derivative wrong by 1e-3
  * relative fails unless it is below the finite-difference noise of its row
- * (about 4e-9 T_i / s_j). Reported relative error = |sym - num| /
+ * (about 4e-9 T_i / s_j): each of the Navion's 62 named derivatives, made wrong
+ * by 1e-5 relative, fails and is named as the worst entry. Reported relative error = |sym - num| /
  * max(|sym|, |num|) (0 when both are 0); entries sort by |sym - num| / tolerance,
  * worst first. */
 typedef enum aerolin_jblock {
@@ -359,9 +349,10 @@ int aerolin_check_main(const aerolin_model *m, int argc, char **argv);
  * Both check every value first and print nothing (AEROLIN_NONFINITE, message
  * naming the value) if any is non-finite. AEROLIN_ERR_IO on a write error.
  *
- * Text: model line, the point (states, inputs, parameters with units), xdot,
- * outputs, A, B, C, D as aligned matrices labelled with state/input/output
- * names, and the named derivatives with units.
+ * Text (for people; not a stable format): model line, the point (states,
+ * inputs, parameters with units), xdot, outputs, A, B, C, D as aligned
+ * matrices labelled with state/input/output names, and the named derivatives
+ * with units. Values carry 12 significant digits, matrices 6; JSON is exact.
  *
  * JSON (stable interface, schema version 1): one object, keys in this order:
  *   "schema":        1

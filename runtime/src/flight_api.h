@@ -165,7 +165,8 @@ typedef struct aerolin_flight_derivs {
     const aerolin_flight_derivative *items; /* in the order listed above (fl-owned) */
 } aerolin_flight_derivs;
 
-/* Fills *out (valid until the next call of this function on fl). Errors:
+/* Fills *out (valid until the next call of this function on fl for the same
+ * axes: a body and a stability table can be held side by side). Errors:
  * AEROLIN_ERR_ARGUMENT, AEROLIN_ERR_UNKNOWN (no u or w state for stability
  * axes), AEROLIN_ERR_VALUE (V = 0, or singular p-r coupling), AEROLIN_NONFINITE
  * (a non-finite entry, named). */
@@ -196,20 +197,22 @@ int aerolin_flight_subsystem(aerolin_flight *fl, const aerolin_linear *lin, int 
  * phi, other = any further state. A mode is
  *   longitudinal if its longitudinal share >= 0.9, lateral if its lateral
  *   share >= 0.9, "other" if the other states' share >= 0.5, else "coupled".
- * Within a group (comparisons use the scaled magnitudes |x_i|):
+ * Within a group (|x| below is a scaled magnitude, "share(a, b)" the sum of
+ * the two states' shares):
  *   short period:    oscillatory, longitudinal, |w| >= 2 |u| (an angle-of-
- *                    attack mode: speed nearly constant) and
- *                    |w|^2 + |q|^2 >= |u|^2 + |theta|^2 / 4 ... see modes.c
- *   phugoid:         oscillatory, longitudinal, |u| >= 2 |w| (a speed mode:
- *                    angle of attack nearly constant), u and theta hold at
- *                    least 80 % of the share
- *   roll subsidence: real, lateral, |p| >= 2 |r|, |p| >= 2 |v|, p and phi hold
- *                    at least 80 % of the share
- *   spiral:          real, lateral, phi the largest component, |r| >= 2 |p|,
- *                    phi and r hold at least 80 % of the share
- *   Dutch roll:      oscillatory, lateral, v (sideslip) and r each at least
- *                    10 % of the largest component and together at least 20 %
- *                    of the share
+ *                    attack oscillation at nearly constant speed) and
+ *                    share(w, q) >= 0.5
+ *   phugoid:         oscillatory, longitudinal, |u| >= 2 |w| (speed and
+ *                    attitude at nearly constant angle of attack) and
+ *                    share(u, theta) >= 0.8
+ *   roll subsidence: real, lateral, |p| >= 2 |r|, |p| >= 2 |v| (rolling with
+ *                    little yaw or sideslip) and share(p, phi) >= 0.8
+ *   spiral:          real, lateral, phi the largest component, |r| >= |p|
+ *                    (turning more than rolling) and share(phi, r) >= 0.8
+ *   Dutch roll:      oscillatory, lateral, |v| >= 0.2 and |r| >= 0.1 times the
+ *                    largest component (sideslip and yaw take part; a
+ *                    roll-spiral oscillation has little sideslip)
+ * The frequency or the position in the list is never used.
  * A name that two modes of one system qualify for is given to neither. Every
  * other mode is reported by its group and character: "longitudinal real",
  * "longitudinal oscillatory", "lateral real", "lateral oscillatory",

@@ -1,4 +1,4 @@
-/* linearize.c - implicit xdot resolution by Newton, A/B/C/D by LU solves, and modes by dgeev. */
+/* linearize.c - implicit xdot resolution by Newton and A, B, C, D by LU solves with I - df/dxdot. */
 #include "rt_internal.h"
 
 #include <float.h>
@@ -248,53 +248,5 @@ int aerolin_linear_derivative(const aerolin_linear *lin, const char *name, doubl
         return AEROLIN_ERR_UNKNOWN;
     if (value)
         *value = lin->deriv[k];
-    return AEROLIN_OK;
-}
-
-/* Orders eigenvalues by |lambda|, then real part, then positive imaginary first. */
-static int eig_before(double ra, double ia, double rb, double ib)
-{
-    double ma = hypot(ra, ia), mb = hypot(rb, ib);
-    if (ma != mb)
-        return ma < mb;
-    if (ra != rb)
-        return ra < rb;
-    return ia > ib;
-}
-
-int aerolin_modes_compute(aerolin_ws *ws, const aerolin_linear *lin, aerolin_modes *out)
-{
-    if (!ws || !lin || !out || lin->model != ws->m)
-        return ws ? rt_fail(ws, AEROLIN_ERR_ARGUMENT, "modes need a linearisation of this model")
-                  : AEROLIN_ERR_ARGUMENT;
-    int n = ws->nx;
-    memmove(ws->ev_a, lin->A, sizeof(double) * (size_t)(n * n));
-    double dummy = 0.0;
-    lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', n, ws->ev_a, n, ws->ev_re,
-                                         ws->ev_im, &dummy, 1, &dummy, 1, ws->ev_work,
-                                         ws->ev_lwork);
-    if (info < 0)
-        return rt_fail(ws, AEROLIN_ERR_LAPACK, "dgeev: argument %d is illegal", (int)-info);
-    if (info > 0)
-        return rt_fail(ws, AEROLIN_NOT_CONVERGED, "dgeev: QR iteration failed to converge");
-    /* insertion sort: n is small and nothing may be allocated */
-    for (int i = 1; i < n; i++) {
-        double r = ws->ev_re[i], im = ws->ev_im[i];
-        int j = i - 1;
-        while (j >= 0 && eig_before(r, im, ws->ev_re[j], ws->ev_im[j])) {
-            ws->ev_re[j + 1] = ws->ev_re[j];
-            ws->ev_im[j + 1] = ws->ev_im[j];
-            j--;
-        }
-        ws->ev_re[j + 1] = r;
-        ws->ev_im[j + 1] = im;
-    }
-    for (int i = 0; i < n; i++) {
-        double wn = hypot(ws->ev_re[i], ws->ev_im[i]);
-        ws->ev_wn[i] = wn;
-        ws->ev_zeta[i] = wn > 0.0 ? -ws->ev_re[i] / wn : 1.0;
-    }
-    *out = (aerolin_modes){.n = n, .re = ws->ev_re, .im = ws->ev_im, .wn = ws->ev_wn,
-                           .zeta = ws->ev_zeta};
     return AEROLIN_OK;
 }

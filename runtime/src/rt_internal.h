@@ -43,10 +43,6 @@ struct aerolin_ws {
     int *gecon_iwork;      /* nx */
     int nw_iterations;     /* of the last aerolin_resolve_xd */
 
-    /* modes (dgeev workspace size queried once at creation) */
-    double *ev_a, *ev_re, *ev_im, *ev_wn, *ev_zeta, *ev_work;
-    int ev_lwork;
-
     /* numeric Jacobians */
     double *nj_x, *nj_xd, *nj_u;             /* perturbed copies */
     double *nj_fev[5], *nj_yev[5];           /* base, +h, -h, +2h, -2h */

@@ -1,7 +1,6 @@
 /* workspace.c - workspace creation (one allocation, descriptor validation), messages and model calls. */
 #include "rt_internal.h"
 
-#include <lapacke.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -228,13 +227,6 @@ static void layout(aerolin_ws *ws, carver *c)
     ws->gecon_work = DOUBLES(c, 4 * nx);
     ws->gecon_iwork = INTS(c, nx);
 
-    ws->ev_a = DOUBLES(c, nx * nx);
-    ws->ev_re = DOUBLES(c, nx);
-    ws->ev_im = DOUBLES(c, nx);
-    ws->ev_wn = DOUBLES(c, nx);
-    ws->ev_zeta = DOUBLES(c, nx);
-    ws->ev_work = DOUBLES(c, ws->ev_lwork);
-
     ws->nj_x = DOUBLES(c, nx);
     ws->nj_xd = DOUBLES(c, nx);
     ws->nj_u = DOUBLES(c, nu);
@@ -283,16 +275,6 @@ static void layout(aerolin_ws *ws, carver *c)
     ws->ck_worst = carve(c, sizeof(aerolin_check_entry) * ne);
 }
 
-/* dgeev's optimal workspace for an nx x nx matrix, eigenvalues only. */
-static int query_dgeev(int n)
-{
-    double a = 0, wr = 0, wi = 0, vl = 0, vr = 0, opt = 0;
-    lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', n, &a, n, &wr, &wi, &vl, 1,
-                                         &vr, 1, &opt, -1);
-    int lwork = info == 0 ? (int)opt : 0;
-    return lwork < 3 * n ? 3 * n : lwork; /* dgeev's documented minimum */
-}
-
 aerolin_ws *aerolin_ws_create_ex(const aerolin_model *m, aerolin_alloc_fn alloc, void *ud,
                                  int *status, char *errbuf, size_t errlen)
 {
@@ -319,7 +301,6 @@ aerolin_ws *aerolin_ws_create_ex(const aerolin_model *m, aerolin_alloc_fn alloc,
         ws->ny = m->ny;
         ws->np = m->np;
         ws->nd = m->nderiv;
-        ws->ev_lwork = query_dgeev(m->nx);
         carver c = {NULL, 0};
         layout(ws, &c);
         ws->block = alloc(ud, NULL, c.used);

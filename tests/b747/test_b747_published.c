@@ -104,6 +104,10 @@ static const published constants[] = {
     {"nondim_longitudinal", "CD", NULL, 0.102, AS_IS, "CR-2144 Table IX-2"},
     {"geometry", "S", NULL, 5500.0, AS_IS, "CR-2144 Table IX-3"},
     {"mass", "W", NULL, 564032.0, AS_IS, "CR-2144 Table IX-3"},
+    {"flight_condition", "Mach", NULL, 0.249, AS_IS, "CR-2144 Table IX-3"},
+    {"geometry", "cbar", NULL, 27.31, AS_IS, "CR-2144 Table IX-3"},
+    {"nondim_longitudinal", "CL_M", NULL, -0.81, AS_IS, "CR-2144 Table IX-2"},
+    {"nondim_longitudinal", "CL_alphadot", NULL, -6.7, AS_IS, "CR-2144 Table IX-2"},
 };
 #define PUB_VT 278.0
 #define PUB_ALPHA_DEG 5.7
@@ -113,7 +117,14 @@ static const published constants[] = {
 #define PUB_CD 0.102
 #define PUB_S 5500.0
 #define PUB_W 564032.0
+#define PUB_MACH 0.249
+#define PUB_CBAR 27.31
+#define PUB_CL_M -0.81
+#define PUB_CL_ALPHADOT -6.7
 #define STD_G 32.174
+/* Sea-level speed of sound, U.S. Standard Atmosphere 1976 (not printed in CR-2144; the model's
+ * a_sound): 278/1116.45 is 0.249003, a Mach deviation of 3e-6 at the reference. */
+#define STD_A_SOUND 1116.45
 #define PI 3.14159265358979323846
 
 static int npassed, nfailed;
@@ -367,21 +378,31 @@ int main(int argc, char **argv) {
     }
 
     /* The reference point by hand: V = 278 ft/s at alpha = theta = 5.7 deg (level flight). The
-     * point's thrust balances the body-x forces, so udot = 0; the printed CL = 1.11 then leaves
-     * a small normal-force residual, wdot = g cos(alpha0) - qbar S (CD sin(alpha0) +
-     * CL cos(alpha0))/m with m = W/g. The printed qbar = 92.2 follows from rho and VT. */
+     * point's thrust balances the body-x components of drag, lift (CL = 1.11) and weight, and the
+     * printed CL leaves a small normal-force residual
+     *   wdot0 = g cos(a0) - h (CD sin(a0) + CL cos(a0)),   h = qbar S/m, m = W/g.
+     * At a consistent xd that residual is an alpha-dot, ad = (cos(a0) wdot - sin(a0) udot)/V,
+     * which adds k ad to CL (k = CL_alphadot cbar/2V), as does the tiny Mach deviation
+     * (e = CL_M (V/a - M0)). With c = h k, the two translational equations are linear in ad:
+     *   udot = (h e + c ad) sin(a0),  wdot = wdot0 - (h e + c ad) cos(a0),
+     *   so ad = (cos(a0) wdot0 - h e)/(V + c).
+     * The printed qbar = 92.2 follows from rho and VT. */
     double V = sqrt(x[iu] * x[iu] + x[iv] * x[iv] + x[iw] * x[iw]);
     double alpha0 = PUB_ALPHA_DEG * PI / 180;
     double qbar = 0.5 * PUB_RHO * PUB_VT * PUB_VT;
-    double mass = PUB_W / STD_G;
-    double wdot_hand = STD_G * cos(alpha0) -
-                       qbar * PUB_S * (PUB_CD * sin(alpha0) + PUB_CL * cos(alpha0)) / mass;
+    double h = qbar * PUB_S / (PUB_W / STD_G);
+    double wdot0 = STD_G * cos(alpha0) - h * (PUB_CD * sin(alpha0) + PUB_CL * cos(alpha0));
+    double e = PUB_CL_M * (PUB_VT / STD_A_SOUND - PUB_MACH);
+    double c = h * PUB_CL_ALPHADOT * PUB_CBAR / (2 * PUB_VT);
+    double alphadot_hand = (cos(alpha0) * wdot0 - h * e) / (PUB_VT + c);
+    double udot_hand = (h * e + c * alphadot_hand) * sin(alpha0);
+    double wdot_hand = wdot0 - (h * e + c * alphadot_hand) * cos(alpha0);
     check_close("V (ft/s)", V, PUB_VT, 1e-12);
     check_close("alpha = atan2(w, u) (deg)", atan2(x[iw], x[iu]) * 180 / PI, PUB_ALPHA_DEG,
                 1e-12);
     check_close("theta (deg)", x[ith] * 180 / PI, PUB_ALPHA_DEG, 1e-12);
     check_close("qbar = rho VT^2/2 (lbf/ft^2, printed 92.2)", qbar, PUB_QBAR, 5e-4);
-    check_close("udot (ft/s^2)", xd[iu], 0.0, 1e-9);
+    check_close("udot (ft/s^2), by hand (alpha-dot lift)", xd[iu], udot_hand, 1e-9);
     check_close("wdot (ft/s^2), by hand from CL, CD, W", xd[iw], wdot_hand, 1e-9);
 
     printf("%-10s %-8s %14s %14s %10s  %s\n", "report", "model", "ours", "published", "rel.err",

@@ -3,7 +3,6 @@
 #include "rt_test.h"
 #include "toy_model.h"
 
-#include <complex.h>
 #include <float.h>
 
 #define AT(M, i, j, rows) ((M)[(i) + (j) * (rows)])
@@ -176,41 +175,6 @@ static void test_nonfinite(void)
     aerolin_ws_free(ws);
 }
 
-/* The eigenvalues must be roots of det(lambda I - A) = l^3 - tr l^2 + c2 l - det,
- * with the coefficients expanded by hand from A's entries. */
-static void test_modes(void)
-{
-    aerolin_ws *ws = aerolin_ws_create(&toy_model);
-    EXPECT_STATUS(aerolin_ws_use_point(ws, "cruise"), AEROLIN_OK, ws);
-    aerolin_linear lin;
-    aerolin_modes md;
-    EXPECT_STATUS(aerolin_linearize(ws, &lin), AEROLIN_OK, ws);
-    EXPECT_STATUS(aerolin_modes_compute(ws, &lin, &md), AEROLIN_OK, ws);
-    const double *A = lin.A;
-#define a(i, j) AT(A, i, j, 3)
-    double tr = a(0, 0) + a(1, 1) + a(2, 2);
-    double c2 = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0) + a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0) +
-                a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1);
-    double det = a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) -
-                 a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0)) +
-                 a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
-#undef a
-    EXPECT(md.n == 3, "3 eigenvalues");
-    for (int k = 0; k < md.n; k++) {
-        double complex l = md.re[k] + I * md.im[k];
-        double complex poly = l * l * l - tr * l * l + c2 * l - det;
-        double size = pow(cabs(l), 3) + fabs(tr) * pow(cabs(l), 2) + fabs(c2) * cabs(l) + fabs(det);
-        EXPECT(cabs(poly) <= 1e-12 * size, "eigenvalue %d is a root (|p| = %g)", k, cabs(poly));
-        EXPECT_CLOSE(md.wn[k], cabs(l), 1e-15, 0);
-        EXPECT_CLOSE(md.zeta[k], -md.re[k] / cabs(l), 1e-15, 0);
-        if (k > 0)
-            EXPECT(md.wn[k] >= md.wn[k - 1], "sorted by |lambda|");
-    }
-    /* the short-period pair: complex conjugates, positive imaginary part first */
-    EXPECT(md.im[1] > 0 && md.im[2] == -md.im[1] && md.re[1] == md.re[2], "conjugate pair");
-    aerolin_ws_free(ws);
-}
-
 int main(void)
 {
     test_single_implicit(&toy_model, "cruise");
@@ -221,6 +185,5 @@ int main(void)
     test_coupled_implicit();
     test_nonlinear_implicit();
     test_nonfinite();
-    test_modes();
     return rt_test_finish();
 }

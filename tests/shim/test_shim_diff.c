@@ -39,13 +39,32 @@ static void point_add(point *p, gx_ex sym, double v)
     }
 }
 
-/* Every Jacobian entry against the total derivative of the fully expanded f or y: symbolically
- * (difference normalises to 0) when `symbolic`, always numerically at pt, and structural zeros
- * exactly where the derivative vanishes at the point. */
-static void check_against_expansion(aero_model *m, const aero_derived *dv, const point *pt,
-                                    int symbolic, const char *what)
+/* Exact values for the variables under a square root (u = 3, w = 4: u^2 + w^2 = 25). GiNaC's
+ * normal() treats (u^2 + w^2)^(1/2) and (u^2 + w^2)^(3/2) as unrelated atoms, and evaluates
+ * sin(atan(w/u)) into radicals, so two correct forms of one derivative need not normalise to the
+ * same thing; on this exact slice every radical is rational and the comparison is exact in all
+ * the other symbols. */
+typedef struct slice {
+    int n;
+    gx_ex syms[4];
+    long vals[4];
+} slice;
+
+static gx_ex on_slice(gx_ctx *g, const slice *sl, gx_ex e)
 {
-    int nv = 2 * m->nx + m->nu, bad = 0, nz = 0;
+    gx_ex vals[4];
+    for (int k = 0; k < sl->n; k++)
+        vals[k] = gx_integer(g, sl->vals[k]);
+    return gx_subs(g, e, sl->n, sl->syms, vals);
+}
+
+/* Every Jacobian entry against the total derivative of the fully expanded f or y: symbolically
+ * on the slice (difference normalises to 0) when sl is given, always numerically at pt, and
+ * structural zeros exactly where the derivative vanishes at the point. */
+static void check_against_expansion(aero_model *m, const aero_derived *dv, const point *pt,
+                                    const slice *sl, const char *what)
+{
+    int nv = 2 * m->nx + m->nu, bad = 0, nz = 0, whole = 0;
     for (int outputs = 0; outputs < 2; outputs++) {
         int rows = outputs ? m->ny : m->nx;
         for (int i = 0; i < rows; i++) {
@@ -55,8 +74,11 @@ static void check_against_expansion(aero_model *m, const aero_derived *dv, const
                 gx_ex total = aero_total_derivative(m, fi, column_sym(m, j));
                 gx_ex chain_full = aero_expand_defs(m, chain);
                 int ok = total >= 0 && chain_full >= 0;
-                if (ok && symbolic)
-                    ok = tk_same(m->gx, chain_full, total);
+                if (ok && sl) {
+                    whole += tk_same(m->gx, chain_full, total);
+                    ok = tk_same(m->gx, on_slice(m->gx, sl, chain_full),
+                                 on_slice(m->gx, sl, total));
+                }
                 double a = tk_eval(m->gx, chain_full, pt->n, pt->syms, pt->vals);
                 double b = tk_eval(m->gx, total, pt->n, pt->syms, pt->vals);
                 ok = ok && tk_close(a, b, 1e-9);
@@ -75,6 +97,9 @@ static void check_against_expansion(aero_model *m, const aero_derived *dv, const
     }
     tk_check(bad == 0, "%s: %d wrong Jacobian entries", what, bad);
     tk_check(nz > 0, "%s: some non-zero entries", what);
+    if (sl)
+        printf("%s: %d of %d entries also normalise to 0 without the slice\n", what, whole,
+               (m->nx + m->ny) * nv);
 }
 
 static int find_temp(const aero_model *m, const aero_derived *dv, const char *name)
@@ -173,7 +198,8 @@ static void test_small_model(void)
     }
     point pt;
     small_point(m, &pt);
-    check_against_expansion(m, dv, &pt, 1, "small model");
+    slice sl = {2, {m->states[0].sym, m->states[1].sym}, {3, 4}};
+    check_against_expansion(m, dv, &pt, &sl, "small model");
     check_temps(m, dv, "small model");
     tk_check(m->nsyms == nsyms_before + dv->ntemp, "one new symbol per temporary");
 
@@ -202,7 +228,11 @@ static void test_small_model(void)
     gx_ex m_wdot = aero_expand_defs(m, dv->fxd[2 + 1 * 4]);
     gx_ex hand = gx_parse(m->gx, "rho*(u^2 + w^2)/2*S*c/Iy * Cmad*c/(2*sqrt(u^2 + w^2))"
                                  " * u/(u^2 + w^2)");
-    tk_check(tk_same(m->gx, m_wdot, hand), "M_wdot equals the hand formula");
+    tk_check(tk_same(m->gx, on_slice(m->gx, &sl, m_wdot), on_slice(m->gx, &sl, hand)),
+             "M_wdot equals the hand formula");
+    tk_check(tk_close(tk_eval(m->gx, m_wdot, pt.n, pt.syms, pt.vals),
+                      tk_eval(m->gx, hand, pt.n, pt.syms, pt.vals), 1e-12),
+             "M_wdot equals the hand formula at a point");
     /* the alias rule: d(CLraw)/d(de) = CLde is a parameter, so there is no temporary for it, while
      * d(V)/d(u) = u/sqrt(u^2 + w^2) gets one with a TeX name */
     tk_check(find_temp(m, dv, "d_CLraw_de") < 0, "no temporary for a derivative that is a symbol");
@@ -284,7 +314,8 @@ static void test_textbook(void)
         point_add(&pt, m->states[i].sym, x[i]);
     for (int i = 0; i < 8; i++)
         point_add(&pt, m->params[i].sym, p[i]);
-    check_against_expansion(m, dv, &pt, 1, "textbook model");
+    slice sl = {2, {u, w}, {3, 4}};
+    check_against_expansion(m, dv, &pt, &sl, "textbook model");
     aero_derived_free(dv);
     tk_model_free(m);
 }
@@ -387,7 +418,7 @@ static void test_navion(void)
     for (int i = 0; i < m->np; i++)
         point_add(&pt, m->params[i].sym, m->params[i].value != 0 ? m->params[i].value
                                                                  : 0.01 * (i % 7 + 1));
-    check_against_expansion(m, dv, &pt, 0, "navion");
+    check_against_expansion(m, dv, &pt, NULL, "navion");
     check_temps(m, dv, "navion");
     /* derivative names on the real state set */
     static const struct { int row; aero_role role; int col; const char *name; } names[] = {

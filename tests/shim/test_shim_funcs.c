@@ -49,9 +49,9 @@ static const dcase cases[] = {
     {"sign(x)*y", 0, "0", {{2, 1}, {-0.5, 1}, {-1, 3}}},
     {"sign(x)*y", 1, "sign(x)", {{2, 1}, {-0.5, 1}, {-1, 3}}},
     {"min(x^2, y)", 0, "2*x*ifnonneg(y - x^2, 1, 0)", {{0.5, 1}, {2, 1}, {-3, 4}}},
-    {"min(x^2, y)", 1, "ifpos(y - x^2, 0, 1)", {{0.5, 1}, {2, 1}, {-3, 4}}},
+    {"min(x^2, y)", 1, "ifnonneg(y - x^2, 0, 1)", {{0.5, 1}, {2, 1}, {-3, 4}}},
     {"max(x, 2*y)", 0, "ifnonneg(x - 2*y, 1, 0)", {{3, 1}, {1, 1}, {-3, -4}}},
-    {"max(x, 2*y)", 1, "2*ifpos(x - 2*y, 0, 1)", {{3, 1}, {1, 1}, {-3, -4}}},
+    {"max(x, 2*y)", 1, "2*ifnonneg(x - 2*y, 0, 1)", {{3, 1}, {1, 1}, {-3, -4}}},
     {"ifpos(x - y, x^2, y^3)", 0, "2*x*ifpos(x - y, 1, 0)", {{3, 1}, {1, 2}, {-1, -3}}},
     {"ifpos(x - y, x^2, y^3)", 1, "3*y^2*ifpos(x - y, 0, 1)", {{3, 1}, {1, 2}, {-1, -3}}},
     {"ifnonneg(x, sin(x), -x)", 0, "cos(x)*ifnonneg(x, 1, 0) - ifnonneg(x, 0, 1)",
@@ -81,6 +81,24 @@ static void test_derivatives(void)
             tk_check(tk_close(sym, fd, 1e-6), "d(%s)/d%c at (%g, %g): %.10g vs difference %.10g",
                      k->text, "xy"[k->var], x, y, sym, fd);
         }
+    }
+}
+
+/* At a tie the derivative follows the documented branch: min/max credit their first argument,
+ * ifpos takes its else branch at 0 and ifnonneg its then branch. */
+static void test_ties(void)
+{
+    static const struct { const char *text; int var; double x, y, want; } ties[] = {
+        {"min(x, y)", 0, 1, 1, 1}, {"min(x, y)", 1, 1, 1, 0},
+        {"max(x, y)", 0, 2, 2, 1}, {"max(x, y)", 1, 2, 2, 0},
+        {"ifpos(x - y, 3*x, 5*x)", 0, 1, 1, 5}, {"ifnonneg(x - y, 3*x, 5*x)", 0, 1, 1, 3},
+        {"abs(x)", 0, 0, 0, 0}, {"sign(x)", 0, 0, 0, 0},
+    };
+    for (size_t k = 0; k < sizeof ties / sizeof ties[0]; k++) {
+        gx_ex df = gx_diff(g, P(ties[k].text), ties[k].var ? Y : X);
+        double v = at(df, ties[k].x, ties[k].y);
+        tk_check(v == ties[k].want, "d(%s)/d%c at the tie (%g, %g) = %g, want %g", ties[k].text,
+                 "xy"[ties[k].var], ties[k].x, ties[k].y, v, ties[k].want);
     }
 }
 
@@ -252,6 +270,7 @@ int main(void)
         return 1;
     }
     test_derivatives();
+    test_ties();
     test_folding_and_names();
     test_numbers();
     test_errors();
