@@ -4,8 +4,10 @@
  * operating point are cycled through so no call sees the inputs of the previous one; each kernel
  * runs in batches calibrated to about BATCH_NS; the kernels are interleaved within every
  * repetition (rotating which goes first) and the figure reported is the median over the
- * repetitions. One element of every result goes into a volatile sink so no call can be dropped.
- * Usage: aerolin_bench [repetitions]   (default 31)
+ * repetitions. Ratios are the medians of the per-repetition ratios: the kernels of one
+ * repetition run within a few milliseconds of each other, so they share the machine's load.
+ * One element of every result goes into a volatile sink so no call can be dropped.
+ * Usage: aerolin_bench [repetitions]   (default 101)
  */
 #define _POSIX_C_SOURCE 199309L
 #include <errno.h>
@@ -19,8 +21,8 @@
 #include "navion.h"
 
 #define NPOINTS 64          /* a power of two: the index is i & (NPOINTS - 1) */
-#define BATCH_NS 2.0e6      /* aim for 2 ms per timed batch */
-#define DEFAULT_REPS 31
+#define BATCH_NS 0.5e6      /* aim for 0.5 ms per timed batch */
+#define DEFAULT_REPS 101
 #define MAX_REPS 1001
 
 static volatile double sink;
@@ -109,6 +111,12 @@ static double time_batch(const workspace *w, int k, long n, int *rc) {
 static int cmp_double(const void *a, const void *b) {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
+}
+
+/* Sorts v (n > 0) and returns its median. */
+static double median(double *v, int n) {
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 /* xorshift64*: a fixed, portable sequence so every run times the same inputs. */
@@ -273,9 +281,16 @@ int main(int argc, char **argv) {
     /* Calibrate each kernel's batch length, then interleave the repetitions. */
     long batch[NKERNELS];
     for (int k = 0; k < NKERNELS; k++) {
-        long n = 16;
-        while (n < (1L << 26) && time_batch(&w, k, n, &rc) * (double)n < BATCH_NS)
+        long n = 4;
+        for (;;) {
+            /* the fastest of three tries, so a moment of load does not cut the batch short */
+            double best = time_batch(&w, k, n, &rc);
+            for (int t = 0; t < 2; t++)
+                best = fmin(best, time_batch(&w, k, n, &rc));
+            if (n >= (1L << 26) || best * (double)n >= BATCH_NS)
+                break;
             n *= 2;
+        }
         batch[k] = n;
     }
     double *samples = alloc((size_t)NKERNELS * reps);
@@ -288,14 +303,24 @@ int main(int argc, char **argv) {
         fprintf(stderr, "aerolin_bench: a model function returned non-zero\n");
         return 1;
     }
-    double med[NKERNELS], lo[NKERNELS], hi[NKERNELS];
+    /* Per-repetition ratios first (the samples are still in time order), then the sort. */
+    enum { R_JAC_F, R_EVAL_JAC, R_FD_JAC, R_FD_F, NRATIOS };
+    static const int ratio_of[NRATIOS][2] = {{K_JAC, K_F}, {K_EVAL, K_JAC}, {K_FD, K_JAC},
+                                             {K_FD, K_F}};
+    double *ratios = alloc((size_t)NRATIOS * reps);
+    for (int q = 0; q < NRATIOS; q++)
+        for (int r = 0; r < reps; r++)
+            ratios[(size_t)q * reps + r] = samples[(size_t)ratio_of[q][0] * reps + r] /
+                                           samples[(size_t)ratio_of[q][1] * reps + r];
+    double med[NKERNELS], lo[NKERNELS], hi[NKERNELS], ratio_med[NRATIOS];
     for (int k = 0; k < NKERNELS; k++) {
         double *v = samples + (size_t)k * reps;
-        qsort(v, (size_t)reps, sizeof *v, cmp_double);
-        med[k] = reps % 2 ? v[reps / 2] : 0.5 * (v[reps / 2 - 1] + v[reps / 2]);
+        med[k] = median(v, reps);
         lo[k] = v[0];
         hi[k] = v[reps - 1];
     }
+    for (int q = 0; q < NRATIOS; q++)
+        ratio_med[q] = median(ratios + (size_t)q * reps, reps);
 
     printf("aerolin_bench: model %s (%s), from %s\n", m->name, m->generator, m->model_file);
     printf("nx %d, nu %d, ny %d, np %d; %d input points; %d interleaved repetitions, medians\n",
@@ -305,13 +330,18 @@ int main(int argc, char **argv) {
         printf("%-18s %12.1f %12.1f %12.1f %10ld\n", kernel_names[k], med[k], lo[k], hi[k],
                batch[k]);
     printf("central differences use %d evaluations of f\n", 2 * (nx + nu));
-    printf("ratios: jac/f %.2f   eval/jac %.2f   fd/jac %.2f   fd/f %.2f\n", med[K_JAC] / med[K_F],
-           med[K_EVAL] / med[K_JAC], med[K_FD] / med[K_JAC], med[K_FD] / med[K_F]);
+    printf("ratios (median of per-repetition ratios): jac/f %.2f   eval/jac %.2f   fd/jac %.2f   "
+           "fd/f %.2f\n",
+           ratio_med[R_JAC_F], ratio_med[R_EVAL_JAC], ratio_med[R_FD_JAC], ratio_med[R_FD_F]);
+    printf("ratios of the minima:                     jac/f %.2f   eval/jac %.2f   fd/jac %.2f   "
+           "fd/f %.2f\n",
+           lo[K_JAC] / lo[K_F], lo[K_EVAL] / lo[K_JAC], lo[K_FD] / lo[K_JAC], lo[K_FD] / lo[K_F]);
     printf("accuracy of FD against jac over %d points: max rel. %.2e (entries >= 1e-6 of their "
            "column), max column-wise %.2e\n",
            NPOINTS, max_rel, max_col);
 
     free(samples);
+    free(ratios);
     free(x0);
     free(u0);
     double *bufs[] = {w.x, w.xd, w.u, w.p, w.f, w.fx, w.fxd, w.fu, w.y, w.yx, w.yxd, w.yu,

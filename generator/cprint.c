@@ -264,6 +264,35 @@ static int is_negative_term(const pctx *c, int n)
     return 0;
 }
 
+/* For a product with a coefficient: its first factor that is a sum
+ * printed inline, which can absorb the product's sign (b - a rather than
+ * -(a - b)); else -1. (Factors in a shared prefix are never inline sums.) */
+static int sign_sum(const pctx *c, int n)
+{
+    const aero_dag *g = c->g;
+    const aero_node *nd = &g->nodes[n];
+    const int *k = aero_kids(g, n);
+    if (nd->kind != AN_MUL || g->nodes[k[0]].kind != AN_NUM) return -1;
+    for (int i = 1; i < nd->nkids; i++)
+        if (g->nodes[k[i]].kind == AN_ADD && !is_temp(c->temp_of, k[i])) return k[i];
+    return -1;
+}
+
+/* For +-1 times a product P without a coefficient, printed inline: P (the
+ * sign then goes into P, where a sum may absorb it); else -1. */
+static int sign_product(const pctx *c, int n)
+{
+    const aero_dag *g = c->g;
+    const aero_node *nd = &g->nodes[n];
+    const int *k = aero_kids(g, n);
+    if (nd->kind != AN_MUL || nd->nkids != 2 || g->nodes[k[0]].kind != AN_NUM ||
+        fabs(g->nodes[k[0]].v) != 1.0 || g->nodes[k[1]].kind != AN_MUL ||
+        is_temp(c->temp_of, k[1]) || g->nodes[aero_kids(g, k[1])[0]].kind == AN_NUM)
+        return -1;
+    if (c->L && c->L->prefix_of && c->L->prefix_of[n] >= 0) return -1;
+    return k[1];
+}
+
 /* Precedence of what print_node writes for n (negated: its absolute value,
  * for terms that a sum subtracts). */
 static int prec_of(const pctx *c, int n, int root, int negated)
@@ -281,6 +310,10 @@ static int prec_of(const pctx *c, int n, int root, int negated)
         int k0 = aero_kids(g, n)[0];
         double cf = g->nodes[k0].kind == AN_NUM ? g->nodes[k0].v : 1.0;
         if (negated) cf = -cf;
+        int inner = sign_product(c, n);
+        if (inner >= 0) return prec_of(c, inner, 0, cf < 0);
+        if (cf < 0 && sign_sum(c, n) >= 0)
+            return nd->nkids == 2 && cf == -1.0 ? P_ADD : P_MUL;
         return cf < 0 ? P_UNARY : P_MUL;
     }
     case AN_POW:
@@ -296,6 +329,7 @@ static int prec_of(const pctx *c, int n, int root, int negated)
 }
 
 static void print_node(pctx *c, int n, int root, int negated);
+static void print_add(pctx *c, int n, int negated);
 
 static void print_wrapped(pctx *c, int n, int need_parens)
 {
@@ -423,14 +457,19 @@ int aero_mul_elements(const aero_dag *g, int n, const int *temp_of, uint64_t *ke
 }
 
 /* Elements [from, to) of product n, joined by '*'; `already` elements were
- * printed before them. */
-static void print_elements(pctx *c, int n, const int *el, int from, int to, int already)
+ * printed before them; the element flip (a sum) is printed negated. */
+static void print_elements(pctx *c, int n, const int *el, int from, int to, int already,
+                           int flip)
 {
     int printed = already;
     for (int i = from; i < to; i++) {
         if (printed) aero_buf_putn(c->b, "*", 1);
         if (el[i] < 0) {
             print_number(c, fabs(c->g->nodes[aero_kids(c->g, n)[0]].v));
+        } else if (el[i] == flip) {
+            aero_buf_putn(c->b, "(", 1);
+            print_add(c, flip, 1);
+            aero_buf_putn(c->b, ")", 1);
         } else {
             int p = prec_of(c, el[i], 0, 0);
             print_wrapped(c, el[i], p == P_UNARY || (printed ? p <= P_MUL : p < P_MUL));
@@ -447,7 +486,17 @@ static void print_mul(pctx *c, int n, int negated)
     int first = g->nodes[k[0]].kind == AN_NUM;
     double cf = first ? g->nodes[k[0]].v : 1.0;
     if (negated) cf = -cf;
-    if (cf < 0) aero_buf_putn(c->b, "-", 1);
+    int inner = sign_product(c, n);
+    if (inner >= 0) {
+        print_mul(c, inner, cf < 0);
+        return;
+    }
+    int flip = cf < 0 ? sign_sum(c, n) : -1;
+    if (flip >= 0 && nd->nkids == 2 && cf == -1.0) {
+        print_add(c, flip, 1); /* -(a - b) as b - a */
+        return;
+    }
+    if (cf < 0 && flip < 0) aero_buf_putn(c->b, "-", 1);
     int *el = malloc((size_t)nd->nkids * sizeof *el);
     if (!el) {
         refuse(c, "out of memory");
@@ -458,10 +507,10 @@ static void print_mul(pctx *c, int n, int negated)
     int pi = c->L && c->L->prefix_of ? c->L->prefix_of[n] : -1;
     if (pi >= 0) {
         aero_buf_printf(c->b, "t%d", c->L->prefix[pi].temp);
-        print_elements(c, n, el, c->L->prefix[pi].depth, nel, 1);
+        print_elements(c, n, el, c->L->prefix[pi].depth, nel, 1, flip);
         elements = 1 + nel - c->L->prefix[pi].depth;
     } else {
-        print_elements(c, n, el, 0, nel, 0);
+        print_elements(c, n, el, 0, nel, 0, flip);
         elements = nel;
     }
     free(el);
@@ -511,14 +560,15 @@ static void print_prefix(pctx *c, const aero_prefix *px)
     if (px->parent >= 0) {
         const aero_prefix *pp = &c->L->prefix[px->parent];
         aero_buf_printf(c->b, "t%d", pp->temp);
-        print_elements(c, n, el, pp->depth, px->depth, 1);
+        print_elements(c, n, el, pp->depth, px->depth, 1, -1);
     } else {
-        print_elements(c, n, el, 0, px->depth, 0);
+        print_elements(c, n, el, 0, px->depth, 0, -1);
     }
     free(el);
 }
 
-static void print_add(pctx *c, int n)
+/* A sum (negated: minus it, each term's sign flipped). */
+static void print_add(pctx *c, int n, int negated)
 {
     const aero_node *nd = &c->g->nodes[n];
     const int *k = aero_kids(c->g, n);
@@ -526,18 +576,22 @@ static void print_add(pctx *c, int n)
     /* Positive terms first, then the subtracted ones, each in canonical order. */
     for (int pass = 0; pass < 2; pass++) {
         for (int i = 0; i < nd->nkids; i++) {
-            int neg = is_negative_term(c, k[i]);
+            int own = is_negative_term(c, k[i]), neg = own ^ negated;
             if (neg != pass) continue;
+            /* The term's absolute value is the term itself or its negation. */
+            int p = prec_of(c, k[i], 0, own);
             if (!neg) {
-                int p = prec_of(c, k[i], 0, 0);
                 if (printed) aero_buf_puts(c->b, " + ");
-                print_wrapped(c, k[i], p == P_UNARY || (printed && p <= P_ADD));
+                int wrap = p == P_UNARY || (printed && p <= P_ADD);
+                if (wrap) aero_buf_putn(c->b, "(", 1);
+                print_node(c, k[i], 0, own);
+                if (wrap) aero_buf_putn(c->b, ")", 1);
             } else {
-                int p = prec_of(c, k[i], 0, 1);
                 aero_buf_puts(c->b, printed ? " - " : "-");
-                if (p <= P_ADD || p == P_UNARY) aero_buf_putn(c->b, "(", 1);
-                print_node(c, k[i], 0, 1);
-                if (p <= P_ADD || p == P_UNARY) aero_buf_putn(c->b, ")", 1);
+                int wrap = p <= P_ADD || p == P_UNARY;
+                if (wrap) aero_buf_putn(c->b, "(", 1);
+                print_node(c, k[i], 0, own);
+                if (wrap) aero_buf_putn(c->b, ")", 1);
             }
             printed++;
         }
@@ -622,7 +676,7 @@ static void print_node(pctx *c, int n, int root, int negated)
     case AN_X: aero_buf_printf(c->b, "x[%d]", nd->leaf); return;
     case AN_XD: aero_buf_printf(c->b, "xd[%d]", nd->leaf); return;
     case AN_U: aero_buf_printf(c->b, "u[%d]", nd->leaf); return;
-    case AN_ADD: print_add(c, n); return;
+    case AN_ADD: print_add(c, n, 0); return;
     case AN_MUL: print_mul(c, n, negated); return;
     case AN_POW: print_pow(c, n); return;
     case AN_CALL: print_call(c, n); return;

@@ -488,6 +488,87 @@ typedef struct term {
     int group;  /* index of the first term with the same rest */
 } term;
 
+/* The content hash the term would have without its coefficient (that of
+ * the product of its other kids, or of its only other kid). */
+static uint64_t rest_hash(const aero_dag *g, int t)
+{
+    const aero_node *nd = &g->nodes[t];
+    const int *k = aero_kids(g, t);
+    if (nd->kind != AN_MUL || !is_num(g, k[0])) return nd->hash;
+    if (nd->nkids == 2) return g->nodes[k[1]].hash;
+    uint64_t h = hash_step(0x243f6a8885a308d3ULL, (uint64_t)AN_MUL);
+    h = hash_step(h, 0);
+    h = hash_step(h, 0);
+    for (int i = 1; i < nd->nkids; i++) h = hash_step(h, g->nodes[k[i]].hash);
+    return h;
+}
+
+static double term_sign(const aero_dag *g, int t)
+{
+    const aero_node *nd = &g->nodes[t];
+    const int *k = aero_kids(g, t);
+    return nd->kind == AN_MUL && is_num(g, k[0]) && g->nodes[k[0]].v < 0 ? -1 : 1;
+}
+
+/* The sign the sum is normalised to: that of its constant if it has one,
+ * else that of the term whose coefficient-free hash is smallest (0 on a
+ * tie: left alone). */
+static int sum_sign(const aero_dag *g, const int *ids, int n, numval cst)
+{
+    if (!nv_is(cst, 0)) return cst.v < 0 ? -1 : 1;
+    int best = -1, tie = 0;
+    uint64_t bh = 0;
+    for (int i = 0; i < n; i++) {
+        uint64_t h = rest_hash(g, ids[i]);
+        if (best < 0 || h < bh) {
+            best = i;
+            bh = h;
+            tie = 0;
+        } else if (h == bh) {
+            tie = 1;
+        }
+    }
+    if (best < 0 || tie) return 0;
+    return term_sign(g, ids[best]) < 0 ? -1 : 1;
+}
+
+/* -t, keeping products flat: -(c*a*b) is (-c)*a*b. */
+static int negate_term(aero_dag *g, int t)
+{
+    const aero_node *nd = &g->nodes[t];
+    if (nd->kind == AN_NUM) return mk_num(g, nv_mul(node_numval(g, t), nv_rat(-1, 1)));
+    int nk = nd->nkids;
+    if (nd->kind == AN_MUL && is_num(g, aero_kids(g, t)[0])) {
+        numval c = nv_mul(node_numval(g, aero_kids(g, t)[0]), nv_rat(-1, 1));
+        if (nv_is(c, 1) && nk == 2) return aero_kids(g, t)[1];
+        int *kk = malloc((size_t)nk * sizeof *kk);
+        if (!kk) return fail(g, "out of memory");
+        memcpy(kk, aero_kids(g, t), (size_t)nk * sizeof *kk);
+        int r;
+        if (nv_is(c, 1)) {
+            r = intern(g, AN_MUL, -1, -1, nv_inexact(0.0), kk + 1, nk - 1);
+        } else {
+            kk[0] = mk_num(g, c);
+            r = kk[0] < 0 ? -1 : intern(g, AN_MUL, -1, -1, nv_inexact(0.0), kk, nk);
+        }
+        free(kk);
+        return r;
+    }
+    int m1 = mk_num(g, nv_rat(-1, 1));
+    if (m1 < 0) return -1;
+    if (nd->kind == AN_MUL) {
+        int *kk = malloc((size_t)(nk + 1) * sizeof *kk);
+        if (!kk) return fail(g, "out of memory");
+        kk[0] = m1;
+        memcpy(kk + 1, aero_kids(g, t), (size_t)nk * sizeof *kk);
+        int r = intern(g, AN_MUL, -1, -1, nv_inexact(0.0), kk, nk + 1);
+        free(kk);
+        return r;
+    }
+    int kk[2] = {m1, t};
+    return intern(g, AN_MUL, -1, -1, nv_inexact(0.0), kk, 2);
+}
+
 /* The factors of a term other than its coefficient, and the coefficient. */
 static const int *term_factors(const aero_dag *g, const int *id, int *nf, numval *coef)
 {
@@ -693,12 +774,26 @@ int aero_dag_add(aero_dag *g, int n, const int *ops)
         result = ids[0];
         goto out;
     }
+    /* Sign normal form: a - b and b - a become one node and its negation. */
+    int negate = sum_sign(g, ids, nid, cst) < 0;
+    if (negate) {
+        cst = nv_mul(cst, nv_rat(-1, 1));
+        for (int i = 0; i < nid; i++) {
+            ids[i] = negate_term(g, ids[i]);
+            if (ids[i] < 0) goto out;
+        }
+    }
     if (!nv_is(cst, 0)) {
         int c = mk_num(g, cst);
         if (c < 0) goto out;
         ids[nid++] = c;
     }
     result = intern_sorted(g, AN_ADD, ids, nid);
+    if (negate && result >= 0) {
+        int m1 = mk_num(g, nv_rat(-1, 1));
+        int kk[2] = {m1, result};
+        result = m1 < 0 ? -1 : intern(g, AN_MUL, -1, -1, nv_inexact(0.0), kk, 2);
+    }
 out:
     free(ts);
     free(ids);
@@ -1124,8 +1219,28 @@ int aero_dag_build(aero_dag *g, aero_model *m, aero_derived *dv,
             int id = gx_symbol_id(m->gx, m->defs[k].var.sym);
             if (id < 0 || id >= b.nsym) continue;
             int node = b.sym_node[id];
+            const char *name = m->defs[k].var.name;
+            /* A def kept as -S (sign normal form) is computed as S = -def. */
+            if (node >= 0 && g->nodes[node].kind == AN_MUL && g->nodes[node].nkids == 2 &&
+                g->nodes[aero_kids(g, node)[0]].kind == AN_NUM &&
+                g->nodes[aero_kids(g, node)[0]].v == -1.0) {
+                node = aero_kids(g, node)[1];
+                if (dm->label[node]) continue;
+                char *neg = malloc(strlen(name) + 2);
+                char **no = realloc(dm->owned, (size_t)(dm->nowned + 1) * sizeof *no);
+                if (no) dm->owned = no;
+                if (!neg || !no) {
+                    free(neg);
+                    aero_error(d, (aero_loc){m->file, 0, 0}, "out of memory");
+                    break;
+                }
+                neg[0] = '-';
+                strcpy(neg + 1, name);
+                dm->owned[dm->nowned++] = neg;
+                name = neg;
+            }
             if (node >= 0 && !AN_IS_LEAF(g->nodes[node].kind) && !dm->label[node])
-                dm->label[node] = m->defs[k].var.name;
+                dm->label[node] = name;
         }
     }
     free(b.sym_node);
@@ -1137,5 +1252,7 @@ void aero_dag_model_free(aero_dag_model *dm)
     if (!dm) return;
     free(dm->f); /* one allocation holds every block */
     free(dm->label);
+    for (int i = 0; i < dm->nowned; i++) free(dm->owned[i]);
+    free(dm->owned);
     memset(dm, 0, sizeof *dm);
 }

@@ -119,6 +119,8 @@ typedef struct aero_dag_model {
     int *f, *fx, *fxd, *fu, *y, *yx, *yxd, *yu;
     const char **label; /* per node: the def it is (first in def order), or NULL */
     int nlabel;
+    char **owned;       /* label texts made here ("-name"), freed with the model */
+    int nowned;
 } aero_dag_model;
 
 /* Converts the model's expressions; reports every construct it cannot
@@ -147,6 +149,8 @@ typedef enum aero_stmt_kind {
  * the shorter shared prefix `parent` (or from scratch) times the rest. */
 typedef struct aero_prefix {
     int temp, depth, parent, node;
+    int exact;   /* a hoisted product equal to this prefix (whose temporary
+                  * it then is), or -1 */
 } aero_prefix;
 
 typedef struct aero_stmt {

@@ -5,9 +5,13 @@
  * into common-subexpression elimination. Libm calls in particular must be
  * hoisted - the compiler may not merge two calls of sin() because they can
  * set errno. Bases that the printer writes twice (x*x, x*sqrt(x), sign) are
- * hoisted too, so nothing is evaluated twice. Statements follow the outputs
- * in order, each preceded by the temporaries it needs (post-order, kids in
- * canonical order), so the text depends only on the DAG's content.
+ * hoisted too, so nothing is evaluated twice. Products that start with the
+ * same factors (0.5*b*..., S*b*...: products print their parameters first)
+ * share that leading product through a temporary as well.
+ *
+ * Statements follow the outputs in order, each preceded by the temporaries it
+ * needs (post-order, kids in canonical order); structural zeros are written
+ * last. Nothing here depends on node ids or addresses, only on content.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -17,11 +21,15 @@ typedef struct frame {
     int node, next;
 } frame;
 
+enum { EMITTED = 2 }; /* hoist[]: 0 inline, 1 temporary, 2 temporary already emitted */
+
 void aero_lowered_free(aero_lowered *L)
 {
     if (!L) return;
     free(L->stmt);
     free(L->temp_of);
+    free(L->prefix);
+    free(L->prefix_of);
     memset(L, 0, sizeof *L);
 }
 
@@ -37,6 +45,167 @@ static int is_negated_leaf(const aero_dag *g, int n)
     return nd->kind == AN_MUL && nd->nkids == 2 && g->nodes[k[0]].kind == AN_NUM &&
            g->nodes[k[0]].v == -1.0 && AN_IS_LEAF(g->nodes[k[1]].kind);
 }
+
+/* ---- shared leading products ------------------------------------------- */
+
+/* A trie over the element sequences of the function's products. picked:
+ * -1, PICKED (chosen by some product), or the prefix index once numbered. */
+enum { PICKED = -2 };
+typedef struct trie {
+    uint64_t *key;
+    int *count, *child, *sibling, *depth, *picked;
+    int n, cap;
+} trie;
+
+static int trie_node(trie *t, uint64_t key, int depth)
+{
+    if (t->n == t->cap) {
+        int ncap = t->cap ? 2 * t->cap : 256;
+        uint64_t *k = realloc(t->key, (size_t)ncap * sizeof *k);
+        if (k) t->key = k;
+        int *arrs[5] = {t->count, t->child, t->sibling, t->depth, t->picked};
+        for (int i = 0; i < 5; i++) {
+            int *a = realloc(arrs[i], (size_t)ncap * sizeof *a);
+            if (!a) return -1;
+            arrs[i] = a;
+        }
+        t->count = arrs[0];
+        t->child = arrs[1];
+        t->sibling = arrs[2];
+        t->depth = arrs[3];
+        t->picked = arrs[4];
+        if (!k) return -1;
+        t->cap = ncap;
+    }
+    int i = t->n++;
+    t->key[i] = key;
+    t->count[i] = 0;
+    t->child[i] = t->sibling[i] = t->picked[i] = -1;
+    t->depth[i] = depth;
+    return i;
+}
+
+/* The child of parent with key, created when create is set; -1 if none. */
+static int trie_step(trie *t, int parent, uint64_t key, int create)
+{
+    for (int c = t->child[parent]; c >= 0; c = t->sibling[c])
+        if (t->key[c] == key) return c;
+    if (!create) return -1;
+    int c = trie_node(t, key, t->depth[parent] + 1);
+    if (c < 0) return -2;
+    t->sibling[c] = t->child[parent];
+    t->child[parent] = c;
+    return c;
+}
+
+static void trie_free(trie *t)
+{
+    free(t->key);
+    free(t->count);
+    free(t->child);
+    free(t->sibling);
+    free(t->depth);
+    free(t->picked);
+}
+
+/* Gives each product the deepest trie node (depth >= 2) that another
+ * product also passes: L->prefix_of[v] = index of that prefix, whose
+ * parent is the next shallower picked node on the same path. */
+static int find_prefixes(const aero_dag *g, const char *seen, char *hoist, aero_lowered *L,
+                         int *pnode)
+{
+    int n = g->n, rc = -1;
+    trie t;
+    memset(&t, 0, sizeof t);
+    uint64_t *keys = NULL;
+    int maxk = 0;
+    for (int v = 0; v < n; v++)
+        if (seen[v] && g->nodes[v].kind == AN_MUL && g->nodes[v].nkids > maxk)
+            maxk = g->nodes[v].nkids;
+    keys = malloc((size_t)(maxk + 1) * sizeof *keys);
+    L->prefix_of = malloc((size_t)(n ? n : 1) * sizeof *L->prefix_of);
+    L->prefix = malloc((size_t)(n ? n : 1) * sizeof *L->prefix);
+    if (!keys || !L->prefix_of || !L->prefix || trie_node(&t, 0, 0) < 0) goto out;
+    for (int v = 0; v < n; v++) L->prefix_of[v] = -1;
+
+    for (int v = 0; v < n; v++) {
+        if (!seen[v] || g->nodes[v].kind != AN_MUL) continue;
+        int ne = aero_mul_elements(g, v, L->temp_of, keys);
+        if (ne < 0) goto out;
+        for (int i = 0, at = 0; i < ne; i++) {
+            at = trie_step(&t, at, keys[i], 1);
+            if (at < 0) goto out;
+            t.count[at]++;
+        }
+    }
+    /* Each product's deepest shared node. The trie's shape depends only on
+     * the products' content, so the choice does too. */
+    for (int v = 0; v < n; v++) {
+        if (!seen[v] || g->nodes[v].kind != AN_MUL) continue;
+        int ne = aero_mul_elements(g, v, L->temp_of, keys), at = 0, best = -1;
+        for (int i = 0; i < ne; i++) {
+            at = trie_step(&t, at, keys[i], 0);
+            if (i >= 1 && t.count[at] >= 2) best = at;
+        }
+        if (best >= 0) {
+            t.picked[best] = PICKED;
+            pnode[v] = best;
+        }
+    }
+    /* Number the picked nodes and link each to its picked ancestor, walking
+     * each product's path again (the elements before a node are the same for
+     * every product through it). Indices are internal: temporaries are
+     * numbered when emitted. */
+    L->nprefix = 0;
+    for (int v = 0; v < n; v++) {
+        if (!seen[v] || pnode[v] < 0) continue;
+        int ne = aero_mul_elements(g, v, L->temp_of, keys), at = 0, parent = -1;
+        for (int i = 0; i < ne; i++) {
+            at = trie_step(&t, at, keys[i], 0);
+            if (t.picked[at] == PICKED) {
+                aero_prefix *px = &L->prefix[L->nprefix];
+                px->temp = -1;
+                px->depth = t.depth[at];
+                px->parent = parent;
+                px->node = v;
+                px->exact = -1;
+                t.picked[at] = L->nprefix++;
+            }
+            if (t.picked[at] >= 0) parent = t.picked[at];
+            if (at == pnode[v]) break;
+        }
+        L->prefix_of[v] = t.picked[pnode[v]];
+    }
+    /* A product that is nothing but its prefix: if positive and hoisted it
+     * becomes the prefix's temporary (built from the shorter prefix); if
+     * negative it is -tP, free where it is used, so not hoisted. */
+    for (int v = 0; v < n; v++) {
+        int pi = seen[v] ? L->prefix_of[v] : -1;
+        if (pi < 0) continue;
+        const aero_node *nd = &g->nodes[v];
+        const int *k = aero_kids(g, v);
+        int has_den = 0;
+        for (int i = 0; i < nd->nkids; i++)
+            if (aero_is_denominator(g, k[i], L->temp_of)) has_den = 1;
+        if (has_den || aero_mul_elements(g, v, L->temp_of, NULL) != L->prefix[pi].depth)
+            continue;
+        int negative = g->nodes[k[0]].kind == AN_NUM && g->nodes[k[0]].v < 0;
+        if (negative) {
+            hoist[v] = 0;
+            L->temp_of[v] = -1;
+        } else if (hoist[v]) {
+            L->prefix[pi].exact = v;
+            L->prefix_of[v] = L->prefix[pi].parent;
+        }
+    }
+    rc = 0;
+out:
+    free(keys);
+    trie_free(&t);
+    return rc;
+}
+
+/* ---- operation counts ---------------------------------------------------- */
 
 /* What node x adds where it is used: nothing if it is a temporary. */
 static double val_of(const int *temp_of, const double *val, int x)
@@ -71,6 +240,33 @@ static double kid_ops(const aero_dag *g, int w, const int *temp_of, const double
     return r;
 }
 
+/* ---- lowering ------------------------------------------------------------ */
+
+static void add_stmt(aero_lowered *L, int kind, int node, int id)
+{
+    aero_stmt *s = &L->stmt[L->nstmt++];
+    s->kind = kind;
+    s->node = node;
+    s->id = id;
+}
+
+/* Emits prefix pi (after the prefixes it builds on) unless already done;
+ * a prefix that is a hoisted product is emitted as that product. */
+static void emit_prefix(aero_lowered *L, char *hoist, int pi)
+{
+    aero_prefix *px = &L->prefix[pi];
+    if (px->temp >= 0) return;
+    if (px->parent >= 0) emit_prefix(L, hoist, px->parent);
+    px->temp = L->ntemp++;
+    if (px->exact >= 0) {
+        L->temp_of[px->exact] = px->temp;
+        hoist[px->exact] = EMITTED;
+        add_stmt(L, AERO_STMT_TEMP, px->exact, px->temp);
+    } else {
+        add_stmt(L, AERO_STMT_PREFIX, px->node, pi);
+    }
+}
+
 int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowered *L)
 {
     int n = g->n, rc = -1;
@@ -79,16 +275,18 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
     char *hoist = calloc((size_t)n + 1, 1);
     char *seen = calloc((size_t)n + 1, 1);
     int *order = malloc(((size_t)n + 1) * sizeof *order); /* post-order */
+    int *pnode = malloc(((size_t)n + 1) * sizeof *pnode);
     frame *stack = malloc(((size_t)n + 1) * sizeof *stack);
     double *tree = malloc(((size_t)n + 1) * sizeof *tree);
     double *inl = malloc(((size_t)n + 1) * sizeof *inl);
     L->temp_of = malloc(((size_t)n + 1) * sizeof *L->temp_of);
-    L->stmt = malloc(((size_t)n + (size_t)nout + 1) * sizeof *L->stmt);
+    /* statements: at most one temporary and one prefix per node, plus the outputs */
+    L->stmt = malloc((2 * (size_t)n + (size_t)nout + 1) * sizeof *L->stmt);
     int norder = 0;
-    if (!uses || !hoist || !seen || !order || !stack || !tree || !inl || !L->temp_of ||
-        !L->stmt)
+    if (!uses || !hoist || !seen || !order || !pnode || !stack || !tree || !inl ||
+        !L->temp_of || !L->stmt)
         goto out;
-    for (int i = 0; i < n; i++) L->temp_of[i] = -1;
+    for (int i = 0; i < n; i++) L->temp_of[i] = pnode[i] = -1;
 
     /* 1. Uses of every node reachable from the outputs. */
     int sp = 0;
@@ -126,11 +324,17 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
         }
     }
     /* -leaf costs nothing (a sum subtracts it): never worth a temporary. */
-    for (int v = 0; v < n; v++)
+    for (int v = 0; v < n; v++) {
         if (seen[v] && !AN_IS_LEAF(g->nodes[v].kind) && uses[v] > 1 && !is_negated_leaf(g, v))
             hoist[v] = 1;
+        if (hoist[v]) L->temp_of[v] = 0; /* numbered when emitted */
+    }
 
-    /* 2. Statements in output order; the zero writes come last. */
+    /* 2. Shared leading products (needs to know which nodes are temporaries:
+     * a hoisted power is a factor, not a denominator). */
+    if (find_prefixes(g, seen, hoist, L, pnode) < 0) goto out;
+
+    /* 3. Statements in output order; the zero writes come last. */
     memset(seen, 0, (size_t)n);
     for (int pass = 0; pass < 2; pass++) {
         for (int o = 0; o < nout; o++) {
@@ -157,35 +361,39 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
                     int w = f->node;
                     sp--;
                     order[norder++] = w;
-                    if (hoist[w]) {
-                        aero_stmt *s = &L->stmt[L->nstmt++];
-                        s->kind = AERO_STMT_TEMP;
-                        s->node = w;
-                        s->id = L->temp_of[w] = L->ntemp++;
+                    if (L->prefix_of[w] >= 0) emit_prefix(L, hoist, L->prefix_of[w]);
+                    if (hoist[w] == 1) {
+                        L->temp_of[w] = L->ntemp++;
+                        add_stmt(L, AERO_STMT_TEMP, w, L->temp_of[w]);
                     }
                 }
             }
-            aero_stmt *s = &L->stmt[L->nstmt++];
-            s->kind = AERO_STMT_OUT;
-            s->node = root;
-            s->id = o;
+            add_stmt(L, AERO_STMT_OUT, root, o);
         }
     }
 
-    /* 3. Operation counts, kids before parents. tree[]: the node as a tree
+    /* 4. Operation counts, kids before parents. tree[]: the node as a tree
      * without any sharing; inl[]: the node as printed (temporaries cost
-     * nothing where they are used). */
+     * nothing where they are used, a shared leading product of depth d
+     * saves d-1 products and costs its own once). */
     for (int i = 0; i < norder; i++) {
         int w = order[i];
         tree[w] = inl[w] = 0;
         if (AN_IS_LEAF(g->nodes[w].kind)) continue;
         tree[w] = aero_node_ops(g, w, NULL) + kid_ops(g, w, NULL, tree);
         inl[w] = aero_node_ops(g, w, L->temp_of) + kid_ops(g, w, L->temp_of, inl);
+        if (L->prefix_of[w] >= 0) inl[w] -= L->prefix[L->prefix_of[w]].depth - 1;
     }
     for (int o = 0; o < nout; o++) L->ops_before += tree[outs[o].node];
     for (int i = 0; i < L->nstmt; i++) {
-        int w = L->stmt[i].node;
-        if (L->stmt[i].kind == AERO_STMT_TEMP || L->temp_of[w] < 0) L->ops_after += inl[w];
+        const aero_stmt *s = &L->stmt[i];
+        if (s->kind == AERO_STMT_PREFIX) {
+            const aero_prefix *px = &L->prefix[s->id];
+            L->ops_after +=
+                px->depth - (px->parent >= 0 ? L->prefix[px->parent].depth : 1);
+        } else if (s->kind == AERO_STMT_TEMP || L->temp_of[s->node] < 0) {
+            L->ops_after += inl[s->node];
+        }
     }
     rc = 0;
 out:
@@ -193,6 +401,7 @@ out:
     free(hoist);
     free(seen);
     free(order);
+    free(pnode);
     free(stack);
     free(tree);
     free(inl);

@@ -54,7 +54,9 @@ extern "C" {
  * model fails (NaN, unresolvable xd) is a rejected step. Bounds: every trial
  * point is clamped into [lower, upper]; a variable at a bound whose
  * descent direction points outwards is held fixed for that step.
- * Converged when max_i |r_i| / s_i <= tolerance (default 1e-10).
+ * Converged when max_i |r_i| / s_i <= tolerance (default 1e-10); up to 3 more
+ * Newton steps then polish the solution while they still lower phi (typically
+ * to rounding level, ~1e-16 scaled).
  *
  * Failure statuses (the message always names the equation with the largest
  * scaled residual, its value, and the free variables it depends on, e.g.
@@ -226,7 +228,9 @@ typedef struct aerolin_trim_report {
     const double *eq_scale;           /* s_i */
     double max_scaled_residual;       /* max_i |r_i| / s_i */
     int evaluated;                    /* 0: set-up error, eq_value/residual are 0 */
-    int iterations, evaluations;      /* Newton/LM iterations, linearisations */
+    int iterations, evaluations;      /* Newton/LM iterations; residual evaluations
+                                         (linearisations), not counting the central
+                                         differences of parameter columns */
     double condition_number;          /* 2-norm, of the scaled Jacobian S^-1 J D
                                          at the final iterate (dgesvd) */
     const char *message;              /* "" on a clean success, a note (e.g. a

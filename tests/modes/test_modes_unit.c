@@ -12,6 +12,7 @@
 #include "aerolin.h"
 #include "flight_api.h"
 
+#include <lapacke.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -558,6 +559,49 @@ static void test_extra_states(aerolin_modal *mw)
     (void)mw;
 }
 
+/* Two real lateral roots whose eigenvectors both look like a spiral (bank angle largest, yaw
+ * more than roll, little sideslip): the name must go to neither. A = S diag(lambda) S^-1 with
+ * chosen eigenvectors (columns of S, states v p r phi, V0 = 100 so v/V0 = v/100). */
+static void test_uniqueness(aerolin_modal *mw)
+{
+    static const char *const lat_names[4] = {"v", "p", "r", "phi"};
+    const double lambda[4] = {-0.01, -0.05, -8.0, -1.0};
+    const double S[16] = {
+        0.5, -0.01, 0.10, 1.0,  /* spiral-like */
+        1.0, -0.05, 0.20, 1.0,  /* spiral-like too */
+        2.0, -8.00, 0.30, 1.0,  /* roll: p dominated */
+        100.0, 0.02, 0.05, 0.1, /* sideslip (v/V0 = 1) */
+    };
+    /* A S = S Lambda  <=>  S^T A^T = (S Lambda)^T: solve for A^T */
+    double St[16], R[16];
+    lapack_int ipiv[4];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            St[i + 4 * j] = S[j + 4 * i];
+            R[i + 4 * j] = S[j + 4 * i] * lambda[i]; /* (S Lambda)^T [i][j] = S[j][i] lambda_i */
+        }
+    lapack_int info = LAPACKE_dgesv(LAPACK_COL_MAJOR, 4, 4, St, 4, ipiv, R, 4);
+    double A[16];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            A[i + 4 * j] = R[j + 4 * i];
+    aerolin_statespace ss = {.which = AEROLIN_SUB_LATERAL, .n = 4, .state_names = lat_names,
+                             .A = A, .V0 = 100};
+    aerolin_mode_set s;
+    int rc = info == 0 ? aerolin_modal_compute(mw, &ss, &s) : -100;
+    check(rc == 0 && s.nmodes == 4, "uniqueness: 4 real lateral modes (rc %d)", rc);
+    if (rc != 0)
+        return;
+    int nspiral, nroll, nreal;
+    find_kind(&s, AEROLIN_MODE_SPIRAL, &nspiral);
+    find_kind(&s, AEROLIN_MODE_ROLL, &nroll);
+    find_kind(&s, AEROLIN_MODE_LATERAL_REAL, &nreal);
+    const aerolin_mode *a = nearest(&s, -0.01, 0), *b = nearest(&s, -0.05, 0);
+    check(nspiral == 0 && nroll == 1 && nreal == 3 && a->kind == AEROLIN_MODE_LATERAL_REAL &&
+              b->kind == AEROLIN_MODE_LATERAL_REAL,
+          "uniqueness: two spiral-like roots -> both 'lateral real', roll still named");
+}
+
 static void test_errors(aerolin_modal *mw)
 {
     static const int order[NS] = {U, V, W, P, Q, R, PHI, TH};
@@ -1054,6 +1098,7 @@ int main(int argc, char **argv)
     test_coupled(mw);
     test_split_short_period(mw);
     test_extra_states(mw);
+    test_uniqueness(mw);
     test_errors(mw);
     aerolin_modal_free(mw);
     test_747();

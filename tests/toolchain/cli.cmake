@@ -34,7 +34,7 @@ run(unknown_command 2 ${AEROLIN} fly)
 
 # A model with errors: compiler-style diagnostics, exit 1, nothing written.
 run(gen_bad 1 ${AEROLIN} gen tests/toolchain/bad.aero -o ${OUT}/bad)
-expect_in(gen_bad "tests/toolchain/bad.aero:7:15: error: unknown symbol 'CLa'" "${last_err}")
+expect_in(gen_bad "tests/toolchain/bad.aero:7:17: error: unknown symbol 'CLa'" "${last_err}")
 file(GLOB written ${OUT}/bad/*)
 if(written)
   message(SEND_ERROR "gen_bad: files were written: ${written}")

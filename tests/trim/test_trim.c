@@ -215,6 +215,7 @@ static hand_solution navion_by_hand(aerolin_ws *ws, double V, double gamma, doub
     return s;
 }
 
+#ifndef TRIM_WITH_GENERATED
 /* The same for the longitudinal model (CD = CD0 + k CL^2, Cm without Mach terms). */
 static hand_solution longitudinal_by_hand(aerolin_ws *ws, double V, double gamma)
 {
@@ -234,6 +235,7 @@ static hand_solution longitudinal_by_hand(aerolin_ws *ws, double V, double gamma
     }
     return s;
 }
+#endif
 
 /* ---- the aircraft suite (8-state models with the standard names and Navion data) -------- */
 
@@ -580,7 +582,8 @@ static void aircraft_suite(const aerolin_model *model)
     aerolin_ws_free(ws);
 }
 
-/* ---- the longitudinal model ------------------------------------------------------ */
+/* ---- the longitudinal model (hand-model build only) ---------------------------------- */
+#ifndef TRIM_WITH_GENERATED
 
 static void longitudinal_suite(void)
 {
@@ -711,6 +714,8 @@ static void longitudinal_suite(void)
     aerolin_trim_free(t);
     aerolin_ws_free(ws);
 }
+
+#endif /* TRIM_WITH_GENERATED */
 
 static void misc_suite(void)
 {
