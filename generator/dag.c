@@ -386,13 +386,14 @@ static numval combine(numval *vs, int n, int product)
     return acc;
 }
 
+static int negate_term(aero_dag *g, int t);
+
 int aero_dag_mul(aero_dag *g, int n, const int *ops)
 {
-    int cap = n ? n : 1;
-    factor *fs = malloc((size_t)cap * sizeof *fs);
-    int *ids = malloc((size_t)(cap + 1) * sizeof *ids);
+    factor *fs = malloc((size_t)(n ? n : 1) * sizeof *fs);
+    int *ids = malloc((size_t)(n + 1) * sizeof *ids);
     /* cs: at most one number per operand plus one per factor. */
-    numval *cs = malloc((size_t)(n + cap + 1) * sizeof *cs);
+    numval *cs = malloc((size_t)(2 * n + 1) * sizeof *cs);
     int nf = 0, nid = 0, nc = 0, result = -1;
     if (!fs || !ids || !cs) {
         result = fail(g, "out of memory");
@@ -405,44 +406,28 @@ int aero_dag_mul(aero_dag *g, int n, const int *ops)
             cs[nc++] = node_numval(g, id);
             continue;
         }
-        /* A factor -X: the sign joins our coefficient and X stays one shared
-         * factor. Other coefficient products stay whole: they may be shared
-         * defs (qbar = 0.5*rho*V^2), and taking them apart would repeat
-         * their products at every use. */
+        /* A factor with a negative coefficient gives its sign to ours: the
+         * sign of a sum inside a product is GiNaC's choice and varies from
+         * run to run, so a canonical product has its sign outermost. It is
+         * free (a sum subtracts). The factor itself stays whole: products
+         * with other coefficients may be shared defs (qbar = 0.5*rho*V^2),
+         * and taking them apart would repeat their products at every use. */
         const aero_node *nd = &g->nodes[id];
-        int nsub = 1;
-        const int *sub = &id;
-        if (nd->kind == AN_MUL && nd->nkids == 2 && is_num(g, aero_kids(g, id)[0]) &&
-            g->nodes[aero_kids(g, id)[0]].v == -1.0) {
-            cs[nc++] = node_numval(g, aero_kids(g, id)[0]);
-            sub = aero_kids(g, id) + 1;
-            nsub = nd->nkids - 1;
+        if (nd->kind == AN_MUL && is_num(g, aero_kids(g, id)[0]) &&
+            g->nodes[aero_kids(g, id)[0]].v < 0) {
+            cs[nc++] = nv_rat(-1, 1);
+            id = negate_term(g, id);
+            if (id < 0) goto out;
         }
-        if (nf + nsub > cap) {
-            int ncap = nf + nsub + n;
-            factor *nfs = realloc(fs, (size_t)ncap * sizeof *nfs);
-            if (nfs) fs = nfs;
-            int *nids = realloc(ids, (size_t)(ncap + 1) * sizeof *nids);
-            if (nids) ids = nids;
-            numval *ncs = realloc(cs, (size_t)(n + ncap + 1) * sizeof *ncs);
-            if (ncs) cs = ncs;
-            if (!nfs || !nids || !ncs) {
-                result = fail(g, "out of memory");
-                goto out;
-            }
-            cap = ncap;
-        }
-        for (int s = 0; s < nsub; s++) {
-            factor f;
-            split_factor(g, sub[s], &f);
-            int j;
-            for (j = 0; j < nf; j++)
-                if (fs[j].base == f.base) break;
-            if (j < nf)
-                fs[j].e = nv_add(fs[j].e, f.e); /* exact: exponents are rationals */
-            else
-                fs[nf++] = f;
-        }
+        factor f;
+        split_factor(g, id, &f);
+        int j;
+        for (j = 0; j < nf; j++)
+            if (fs[j].base == f.base) break;
+        if (j < nf)
+            fs[j].e = nv_add(fs[j].e, f.e); /* exact: exponents are rationals */
+        else
+            fs[nf++] = f;
     }
     for (int j = 0; j < nf; j++) {
         if (nv_is(fs[j].e, 0)) continue;
@@ -855,6 +840,16 @@ int aero_dag_pow(aero_dag *g, int base, int expo)
                 return -1;
             }
             return mk_num(g, nv_from_double(v));
+        }
+        /* (-X)^k = (-1)^k X^k: the sign leaves the base (see aero_dag_mul). */
+        const aero_node *bm = &g->nodes[base];
+        if (e.den == 1 && bm->kind == AN_MUL && is_num(g, aero_kids(g, base)[0]) &&
+            g->nodes[aero_kids(g, base)[0]].v < 0) {
+            int pos = negate_term(g, base);
+            int r = pos < 0 ? -1 : aero_dag_pow(g, pos, expo);
+            if (r < 0 || !(e.num & 1)) return r;
+            int m1 = mk_num(g, nv_rat(-1, 1));
+            return m1 < 0 ? -1 : aero_dag_mul2(g, m1, r);
         }
         /* (b^e1)^e = b^(e1*e) holds for real b when e is an integer. */
         const aero_node *bn = &g->nodes[base];
