@@ -174,10 +174,17 @@ static int exact_exponent(const aero_dag *g, int pw, long *num, long *den)
     return 1;
 }
 
+int aero_uses_alt(const aero_dag *g, int node, const int *temp_of)
+{
+    const aero_node *n = &g->nodes[node];
+    return n->kind == AN_POW && n->alt >= 0 && is_temp(temp_of, n->alt);
+}
+
 int aero_is_denominator(const aero_dag *g, int kid, const int *temp_of)
 {
     long num = 0, den = 1;
-    if (g->nodes[kid].kind != AN_POW || is_temp(temp_of, kid)) return 0;
+    if (g->nodes[kid].kind != AN_POW || is_temp(temp_of, kid) || aero_uses_alt(g, kid, temp_of))
+        return 0;
     return exact_exponent(g, kid, &num, &den) && num < 0 && nice_power(-num, den);
 }
 
@@ -220,6 +227,7 @@ double aero_node_ops(const aero_dag *g, int node, const int *temp_of)
         return ops;
     }
     case AN_POW:
+        if (aero_uses_alt(g, node, temp_of)) return chain_mults(n->alt_pow);
         if (exact_exponent(g, node, &num, &den)) {
             int with_sqrt = n->aux < 0;
             if (num > 0 && nice_power(num, den)) return nice_power_ops(num, den, with_sqrt);
@@ -240,7 +248,7 @@ typedef struct pctx {
     aero_buf *b;
     const aero_dag *g;
     const int *temp_of;
-    const aero_lowered *L; /* shared product prefixes, or NULL */
+    const aero_lowered *L; /* regrouped products and pairs, or NULL */
     char *err;
     size_t errsz;
     int failed;
@@ -289,7 +297,7 @@ static int sign_product(const pctx *c, int n)
         fabs(g->nodes[k[0]].v) != 1.0 || g->nodes[k[1]].kind != AN_MUL ||
         is_temp(c->temp_of, k[1]) || g->nodes[aero_kids(g, k[1])[0]].kind == AN_NUM)
         return -1;
-    if (c->L && c->L->prefix_of && c->L->prefix_of[n] >= 0) return -1;
+    if (c->L && c->L->items_of && c->L->items_of[n] >= 0) return -1;
     return k[1];
 }
 
@@ -317,6 +325,7 @@ static int prec_of(const pctx *c, int n, int root, int negated)
         return cf < 0 ? P_UNARY : P_MUL;
     }
     case AN_POW:
+        if (aero_uses_alt(g, n, c->temp_of)) return P_MUL;
         if (exact_exponent(g, n, &num, &den)) {
             if (num > 0 && nice_power(num, den))
                 return (den == 2 && num == 1) ? P_ATOM : P_MUL;
@@ -435,25 +444,23 @@ static int mul_elements(const aero_dag *g, int n, const int *temp_of, int *out)
     return count;
 }
 
-int aero_mul_elements(const aero_dag *g, int n, const int *temp_of, uint64_t *keys)
+int aero_mul_factors(const aero_dag *g, int n, const int *temp_of, int *out)
 {
-    const aero_node *nd = &g->nodes[n];
-    if (nd->kind != AN_MUL) return 0;
-    int *el = malloc((size_t)nd->nkids * sizeof *el);
-    if (!el) return -1;
-    int count = mul_elements(g, n, temp_of, el);
-    for (int i = 0; keys && i < count; i++) {
-        if (el[i] >= 0) {
-            keys[i] = (uint64_t)el[i];
-        } else {
-            double a = fabs(g->nodes[aero_kids(g, n)[0]].v);
-            uint64_t bits;
-            memcpy(&bits, &a, sizeof bits);
-            keys[i] = bits | 0x8000000000000000ULL; /* |c| > 0: sign bit free */
-        }
+    if (g->nodes[n].kind != AN_MUL) return 0;
+    return mul_elements(g, n, temp_of, out);
+}
+
+/* An item of a regrouped product (see aero_lowered). */
+static void print_item(pctx *c, int code, int first)
+{
+    if (code < 0) {
+        aero_buf_printf(c->b, "t%d", c->L->pair[-1 - code].temp);
+    } else if (code >= AERO_ITEM_COEF) {
+        print_number(c, c->L->coef[code - AERO_ITEM_COEF]);
+    } else {
+        int p = prec_of(c, code, 0, 0);
+        print_wrapped(c, code, p == P_UNARY || (first ? p < P_MUL : p <= P_MUL));
     }
-    free(el);
-    return count;
 }
 
 /* Elements [from, to) of product n, joined by '*'; `already` elements were
@@ -503,12 +510,21 @@ static void print_mul(pctx *c, int n, int negated)
         return;
     }
     int nel = mul_elements(g, n, c->temp_of, el), elements = 0;
-    /* A shared leading product (lower.c) stands for the first elements. */
-    int pi = c->L && c->L->prefix_of ? c->L->prefix_of[n] : -1;
-    if (pi >= 0) {
-        aero_buf_printf(c->b, "t%d", c->L->prefix[pi].temp);
-        print_elements(c, n, el, c->L->prefix[pi].depth, nel, 1, flip);
-        elements = 1 + nel - c->L->prefix[pi].depth;
+    /* Factors regrouped into shared pairs (lower.c). */
+    int at = c->L && c->L->items_of ? c->L->items_of[n] : -1;
+    if (at >= 0) {
+        const int *it = c->L->items + at;
+        elements = c->L->nitems[n];
+        for (int i = 0; i < elements; i++) {
+            if (i) aero_buf_putn(c->b, "*", 1);
+            if (it[i] == flip && flip >= 0) {
+                aero_buf_putn(c->b, "(", 1);
+                print_add(c, flip, 1);
+                aero_buf_putn(c->b, ")", 1);
+            } else {
+                print_item(c, it[i], i == 0);
+            }
+        }
     } else {
         print_elements(c, n, el, 0, nel, 0, flip);
         elements = nel;
@@ -546,28 +562,14 @@ static void print_mul(pctx *c, int n, int negated)
     if (group) aero_buf_putn(c->b, ")", 1);
 }
 
-/* const double tK = the first `depth` elements of a product, using the
- * shorter shared prefix it extends. */
-static void print_prefix(pctx *c, const aero_prefix *px)
+/* const double tK = a * b, a pair of items. */
+static void print_pair(pctx *c, const aero_pair *px)
 {
-    int n = px->node;
-    int *el = malloc((size_t)c->g->nodes[n].nkids * sizeof *el);
-    if (!el) {
-        refuse(c, "out of memory");
-        return;
-    }
-    mul_elements(c->g, n, c->temp_of, el);
-    if (px->parent >= 0) {
-        const aero_prefix *pp = &c->L->prefix[px->parent];
-        aero_buf_printf(c->b, "t%d", pp->temp);
-        print_elements(c, n, el, pp->depth, px->depth, 1, -1);
-    } else {
-        print_elements(c, n, el, 0, px->depth, 0, -1);
-    }
-    free(el);
+    print_item(c, px->a, 1);
+    aero_buf_putn(c->b, "*", 1);
+    print_item(c, px->b, 0);
 }
 
-/* A sum (negated: minus it, each term's sign flipped). */
 static void print_add(pctx *c, int n, int negated)
 {
     const aero_node *nd = &c->g->nodes[n];
@@ -603,6 +605,10 @@ static void print_pow(pctx *c, int n)
     const aero_dag *g = c->g;
     int base = aero_kids(g, n)[0], expo = aero_kids(g, n)[1];
     long num = 0, den = 1;
+    if (aero_uses_alt(g, n, c->temp_of)) {
+        print_chain(c, g->nodes[n].alt, g->nodes[n].alt_pow); /* t*t, no division */
+        return;
+    }
     if (exact_exponent(g, n, &num, &den)) {
         if (num > 0 && nice_power(num, den)) {
             print_nice_power(c, base, num, den, g->nodes[n].aux);
@@ -705,9 +711,9 @@ int aero_print_body(aero_buf *b, const aero_dag *g, const aero_lowered *L,
     for (int i = 0; i < L->nstmt && !c.failed; i++) {
         const aero_stmt *s = &L->stmt[i];
         const char *note = NULL;
-        if (s->kind == AERO_STMT_PREFIX) {
-            aero_buf_printf(b, "    const double t%d = ", L->prefix[s->id].temp);
-            print_prefix(&c, &L->prefix[s->id]);
+        if (s->kind == AERO_STMT_PAIR) {
+            aero_buf_printf(b, "    const double t%d = ", L->pair[s->id].temp);
+            print_pair(&c, &L->pair[s->id]);
         } else if (s->kind == AERO_STMT_TEMP) {
             aero_buf_printf(b, "    const double t%d = ", s->id);
             note = labels ? labels[s->node] : NULL;

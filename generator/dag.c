@@ -222,6 +222,8 @@ static int intern(aero_dag *g, int kind, int fn, int leaf, numval nv,
     nd->nkids = nkids;
     nd->kids = g->nkids;
     nd->aux = -1;
+    nd->alt = -1;
+    nd->alt_pow = 0;
     if (nkids) memcpy(g->kids + g->nkids, kids, (size_t)nkids * sizeof *kids);
     g->nkids += (size_t)nkids;
     table_insert(g, id);
@@ -261,15 +263,17 @@ int aero_dag_compare(const aero_dag *g, int a, int b)
     }
     if (AN_IS_LEAF(x->kind)) return x->leaf < y->leaf ? -1 : x->leaf > y->leaf;
     if (x->fn != y->fn) return x->fn < y->fn ? -1 : 1;
-    if (x->hash != y->hash) return x->hash < y->hash ? -1 : 1;
-    if (x->nkids != y->nkids) return x->nkids < y->nkids ? -1 : 1;
-    /* A hash tie between different nodes: compare the structure itself. */
+    /* Lexicographic on the (sorted) kids, then shorter first: readable
+     * (x[0] before x[1], p-terms before x-terms) and, the kids being
+     * canonical nodes, a total order. Equal kids are the same node and cost
+     * nothing, so a comparison follows one path down the DAG. */
     const int *xk = aero_kids(g, a), *yk = aero_kids(g, b);
-    for (int i = 0; i < x->nkids; i++) {
+    int n = x->nkids < y->nkids ? x->nkids : y->nkids;
+    for (int i = 0; i < n; i++) {
         int c = aero_dag_compare(g, xk[i], yk[i]);
         if (c) return c;
     }
-    return 0; /* unreachable for interned nodes */
+    return x->nkids < y->nkids ? -1 : x->nkids > y->nkids;
 }
 
 /* Stable merge sort by aero_dag_compare (qsort has no context argument). */
@@ -871,8 +875,25 @@ int aero_dag_pow(aero_dag *g, int base, int expo)
         sq = intern(g, AN_POW, -1, -1, nv_inexact(0.0), hk, 2);
         if (sq < 0) return -1;
     }
+    /* b^-k can be r^k with r = 1/b, and 1/b can be s*s with s = b^(-1/2),
+     * when lowering finds r or s computed anyway. */
+    int alt = -1, alt_pow = 0;
+    if (is_num(g, expo) && g->nodes[expo].den == 1 && g->nodes[expo].num <= -1 &&
+        g->nodes[expo].num >= -8) {
+        long k = -g->nodes[expo].num;
+        int e = k >= 2 ? mk_num(g, nv_rat(-1, 1)) : mk_num(g, nv_rat(-1, 2));
+        if (e < 0) return -1;
+        int ak[2] = {base, e};
+        alt = intern(g, AN_POW, -1, -1, nv_inexact(0.0), ak, 2);
+        if (alt < 0) return -1;
+        alt_pow = k >= 2 ? (int)k : 2;
+    }
     int id = intern(g, AN_POW, -1, -1, nv_inexact(0.0), kids, 2);
     if (id >= 0 && sq >= 0) g->nodes[id].aux = sq;
+    if (id >= 0 && alt >= 0) {
+        g->nodes[id].alt = alt;
+        g->nodes[id].alt_pow = alt_pow;
+    }
     return id;
 }
 

@@ -68,6 +68,9 @@ typedef struct aero_node {
     size_t kids;     /* offset of the kids in aero_dag.kids */
     int aux;         /* AN_POW b^(k/2), k odd and not 1: the node b^(1/2), so
                       * that every half power of b shares one sqrt; else -1 */
+    int alt, alt_pow; /* AN_POW b^-k: a node r with this = r^alt_pow (b^-1 for
+                      * k >= 2, b^(-1/2) for k = 1), printed so - products
+                      * instead of a division - when r is a temporary; else -1 */
 } aero_node;
 
 typedef struct aero_dag {
@@ -141,17 +144,20 @@ typedef struct aero_output {
 typedef enum aero_stmt_kind {
     AERO_STMT_TEMP = 0,  /* const double t<id> = node; */
     AERO_STMT_OUT,       /* outs[id].array[outs[id].index] = node; */
-    AERO_STMT_PREFIX     /* const double t<prefix[id].temp> = that prefix; */
+    AERO_STMT_PAIR       /* const double t<pair[id].temp> = pair[id].a * pair[id].b; */
 } aero_stmt_kind;
 
-/* A leading product shared by several products: the first `depth` of the
- * numerator elements (|coefficient|, then factors) of `node`, computed as
- * the shorter shared prefix `parent` (or from scratch) times the rest. */
-typedef struct aero_prefix {
-    int temp, depth, parent, node;
-    int exact;   /* a hoisted product equal to this prefix (whose temporary
-                  * it then is), or -1 */
-} aero_prefix;
+/* Factors of products, as lowering rearranges them ("items"): a DAG node
+ * (code >= 0), a shared pair (code < 0: pair -1-code) or a coefficient
+ * (code >= AERO_ITEM_COEF: coef[code - AERO_ITEM_COEF]). */
+#define AERO_ITEM_COEF (1 << 30)
+
+/* A product of two items used by several products of one function. */
+typedef struct aero_pair {
+    int temp, a, b;
+    int exact;   /* a hoisted product whose value this pair is (then the
+                  * pair is that product's temporary), or -1 */
+} aero_pair;
 
 typedef struct aero_stmt {
     int kind, node, id;
@@ -162,9 +168,13 @@ typedef struct aero_lowered {
     aero_stmt *stmt;
     int ntemp;
     int *temp_of;        /* per DAG node (g->n): its temporary, -1 = inline */
-    int nprefix;
-    aero_prefix *prefix;
-    int *prefix_of;      /* per DAG node: the prefix its product starts with, or -1 */
+    /* Products whose factors were regrouped into shared pairs: items_of[v]
+     * is the offset of v's items in items (nitems[v] of them), or -1 when v
+     * prints its own factors. */
+    int npair;
+    aero_pair *pair;
+    int *items_of, *nitems, *items;
+    double *coef;
     int uses_leaf[AN_U + 1]; /* 1 if leaves of that kind are read */
     double ops_before;   /* + - * / and calls, as trees without sharing */
     double ops_after;    /* the same in the printed code */
@@ -193,10 +203,12 @@ int aero_format_double(char *out, size_t outsz, double v);
 /* Operations (+ - * / and calls) the printer writes for node itself, not
  * counting its kids (but counting the powers it folds into a division). */
 double aero_node_ops(const aero_dag *g, int node, const int *temp_of);
-/* The numerator elements of a product as keys for finding shared leading
- * products: a kid's node id, or the |coefficient|'s bits with the top bit
- * set. Returns how many (keys may be NULL), -1 on allocation failure. */
-int aero_mul_elements(const aero_dag *g, int node, const int *temp_of, uint64_t *keys);
+/* The numerator factors of a product in print order: -1 for its
+ * |coefficient| when that is not 1, then the kids it does not print as
+ * denominators. Returns how many (out may be NULL). */
+int aero_mul_factors(const aero_dag *g, int node, const int *temp_of, int *out);
+/* 1 if power node prints as alt^alt_pow (its alt is a temporary). */
+int aero_uses_alt(const aero_dag *g, int node, const int *temp_of);
 /* 1 if a product prints this kid as part of its denominator. */
 int aero_is_denominator(const aero_dag *g, int kid, const int *temp_of);
 /* 1 if the printer writes kid 0 of this node more than once (so it must be

@@ -64,8 +64,12 @@ static int up_is_name(char c, int first)
 static int up_exponent(uparse *p, int *e)
 {
     *e = 1;
+    size_t start = p->pos;
     up_blank(p);
-    if (p->s[p->pos] != '^') return 0;
+    if (p->s[p->pos] != '^') {
+        p->pos = start; /* the blanks may separate factors ("N m") */
+        return 0;
+    }
     p->pos++;
     up_blank(p);
     int paren = p->s[p->pos] == '(';
@@ -643,11 +647,10 @@ static void banner(emitter *E, aero_buf *b, const char *file, const char *sha)
     aero_buf cmd = {0};
     aero_buf_puts(&cmd, "aerolin gen ");
     shell_word(&cmd, model);
-    aero_buf_puts(&cmd, " -o ");
-    if (E->opt->outdir[0] == '/')
-        aero_buf_puts(&cmd, "DIR");
-    else
-        shell_word(&cmd, E->opt->outdir);
+    /* The output directory is not named: it does not change the content,
+     * and a copy made elsewhere (the build tree) must be byte-identical to
+     * the committed one (generated/). */
+    aero_buf_puts(&cmd, " -o DIR");
     if (E->opt->perturb) {
         char amt[40];
         aero_format_double(amt, sizeof amt, E->opt->perturb_amount);
@@ -659,8 +662,7 @@ static void banner(emitter *E, aero_buf *b, const char *file, const char *sha)
     }
     if (cmd.s) aero_buf_comment_text(b, cmd.s);
     aero_buf_free(&cmd);
-    if (E->opt->outdir[0] == '/')
-        aero_buf_puts(b, "\n *              (DIR: the output directory)");
+    aero_buf_puts(b, "\n *              (DIR: the directory of this file)");
     if (E->opt->perturb) {
         aero_buf_puts(b, "\n *\n * FAULT INJECTED FOR TESTING: the Jacobian entry ");
         aero_buf_comment_text(b, E->opt->perturb);

@@ -113,7 +113,7 @@ typedef struct parser {
     int errors;
     int failed; /* after a syntax error nothing more can be understood */
     expr_ident *ids;
-    int nids, cap;
+    int nids;
 } parser;
 
 static void vproblem(parser *p, int off, const char *fmt, va_list ap)
@@ -198,19 +198,14 @@ static void scan_number(parser *p, token *t)
         problem(p, t->off, "invalid number '%.*s'", t->len, s + t->off);
         return;
     }
-    char buf[64];
-    if (t->len >= (int)sizeof buf) {
-        problem(p, t->off, "number '%.*s...' is too long", 20, s + t->off);
-        return;
-    }
-    memcpy(buf, s + t->off, (size_t)t->len);
-    buf[t->len] = '\0';
-    double v = strtod(buf, NULL);
+    char *text = fe_strndup(s + t->off, (size_t)t->len);
+    double v = strtod(text, NULL);
     if (!isfinite(v))
-        problem(p, t->off, "number '%s' is out of range (not a finite double)", buf);
+        problem(p, t->off, "number '%s' is out of range (not a finite double)", text);
     else if (v == 0 && nonzero && p->d)
         aero_warning(p->d, aero_expr_loc(p->src, t->off),
-                     "number '%s' is too small for a double and becomes 0", buf);
+                     "number '%s' is too small for a double and becomes 0", text);
+    free(text);
 }
 
 static void next(parser *p)
@@ -257,7 +252,10 @@ static void next(parser *p)
         int len = 1; /* a whole UTF-8 sequence, so the message shows a character */
         while (p->pos + len < p->n && ((unsigned char)s[p->pos + len] & 0xC0) == 0x80)
             len++;
-        syntax_error(p, t->off, "unexpected character '%.*s'", len, s + t->off);
+        if (c < 0x20 || c == 0x7f)
+            syntax_error(p, t->off, "unexpected byte 0x%02x", c);
+        else
+            syntax_error(p, t->off, "unexpected character '%.*s'", len, s + t->off);
         t->kind = TK_END;
     }
 }
@@ -297,11 +295,8 @@ static char *binary(char *a, int a_atom, const char *op, char *b, int b_atom)
 
 static void add_ident(parser *p, int off, int len, int in_der)
 {
-    if (p->nids == p->cap) {
-        p->cap = p->cap ? 2 * p->cap : 8;
-        p->ids = fe_grow(p->ids, (size_t)p->cap * sizeof *p->ids);
-    }
-    p->ids[p->nids++] = (expr_ident){off, len, in_der};
+    expr_ident id = {off, len, in_der};
+    FE_PUSH(p->ids, p->nids, id);
 }
 
 static void skip_comparisons(parser *p)

@@ -40,4 +40,14 @@ void *fe_grow(void *p, size_t size);       /* realloc */
 char *fe_strndup(const char *s, size_t n); /* always NUL-terminated */
 void fe_src_free(aero_expr_src *src);      /* frees text and line tables */
 
+/* Append item to a malloc'd array of count elements. The capacity is implied
+ * by the count (it grows to 2*count+1 whenever count is a power of two), so
+ * appending n items costs O(n). */
+#define FE_PUSH(array, count, item)                                                  \
+    do {                                                                             \
+        if (((count) & ((count) - 1)) == 0)                                          \
+            (array) = fe_grow((array), ((size_t)(count) * 2 + 1) * sizeof *(array)); \
+        (array)[(count)++] = (item);                                                 \
+    } while (0)
+
 #endif /* AEROLIN_GEN_EXPR_H */

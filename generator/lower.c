@@ -5,14 +5,15 @@
  * into common-subexpression elimination. Libm calls in particular must be
  * hoisted - the compiler may not merge two calls of sin() because they can
  * set errno. Bases that the printer writes twice (x*x, x*sqrt(x), sign) are
- * hoisted too, so nothing is evaluated twice. Products that start with the
- * same factors (0.5*b*..., S*b*...: products print their parameters first)
- * share that leading product through a temporary as well.
+ * hoisted too, so nothing is evaluated twice. Pairs of factors that several
+ * products have in common (0.5*b, S*b, (u/V)*(1/V^2)) become temporaries as
+ * well: the products are regrouped around them.
  *
  * Statements follow the outputs in order, each preceded by the temporaries it
  * needs (post-order, kids in canonical order); structural zeros are written
  * last. Nothing here depends on node ids or addresses, only on content.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "dag.h"
@@ -28,8 +29,11 @@ void aero_lowered_free(aero_lowered *L)
     if (!L) return;
     free(L->stmt);
     free(L->temp_of);
-    free(L->prefix);
-    free(L->prefix_of);
+    free(L->pair);
+    free(L->items_of);
+    free(L->nitems);
+    free(L->items);
+    free(L->coef);
     memset(L, 0, sizeof *L);
 }
 
@@ -46,162 +50,207 @@ static int is_negated_leaf(const aero_dag *g, int n)
            g->nodes[k[0]].v == -1.0 && AN_IS_LEAF(g->nodes[k[1]].kind);
 }
 
-/* ---- shared leading products ------------------------------------------- */
+/* ---- shared pairs of factors --------------------------------------------- */
 
-/* A trie over the element sequences of the function's products. picked:
- * -1, PICKED (chosen by some product), or the prefix index once numbered. */
-enum { PICKED = -2 };
-typedef struct trie {
+/* Counts of unordered pairs of item codes (open addressing). */
+typedef struct pairmap {
     uint64_t *key;
-    int *count, *child, *sibling, *depth, *picked;
-    int n, cap;
-} trie;
+    int *count;
+    size_t cap, used;
+} pairmap;
 
-static int trie_node(trie *t, uint64_t key, int depth)
+static uint64_t pair_key(int a, int b)
 {
-    if (t->n == t->cap) {
-        int ncap = t->cap ? 2 * t->cap : 256;
-        uint64_t *k = realloc(t->key, (size_t)ncap * sizeof *k);
-        if (k) t->key = k;
-        int *arrs[5] = {t->count, t->child, t->sibling, t->depth, t->picked};
-        for (int i = 0; i < 5; i++) {
-            int *a = realloc(arrs[i], (size_t)ncap * sizeof *a);
-            if (!a) return -1;
-            arrs[i] = a;
-        }
-        t->count = arrs[0];
-        t->child = arrs[1];
-        t->sibling = arrs[2];
-        t->depth = arrs[3];
-        t->picked = arrs[4];
-        if (!k) return -1;
-        t->cap = ncap;
+    if (a > b) {
+        int t = a;
+        a = b;
+        b = t;
     }
-    int i = t->n++;
-    t->key[i] = key;
-    t->count[i] = 0;
-    t->child[i] = t->sibling[i] = t->picked[i] = -1;
-    t->depth[i] = depth;
-    return i;
+    return ((uint64_t)(uint32_t)a << 32) | (uint32_t)b;
 }
 
-/* The child of parent with key, created when create is set; -1 if none. */
-static int trie_step(trie *t, int parent, uint64_t key, int create)
+static int pm_add(pairmap *m, int a, int b, int delta)
 {
-    for (int c = t->child[parent]; c >= 0; c = t->sibling[c])
-        if (t->key[c] == key) return c;
-    if (!create) return -1;
-    int c = trie_node(t, key, t->depth[parent] + 1);
-    if (c < 0) return -2;
-    t->sibling[c] = t->child[parent];
-    t->child[parent] = c;
-    return c;
+    if ((m->used + 1) * 2 > m->cap) {
+        size_t ncap = m->cap ? 2 * m->cap : 1024;
+        uint64_t *nk = malloc(ncap * sizeof *nk);
+        int *nc = malloc(ncap * sizeof *nc);
+        if (!nk || !nc) {
+            free(nk);
+            free(nc);
+            return -1;
+        }
+        for (size_t i = 0; i < ncap; i++) nc[i] = -1; /* -1: empty */
+        for (size_t i = 0; i < m->cap; i++) {
+            if (m->count[i] < 0) continue;
+            size_t j = (size_t)(m->key[i] * 0x9e3779b97f4a7c15ULL >> 20) & (ncap - 1);
+            while (nc[j] >= 0) j = (j + 1) & (ncap - 1);
+            nk[j] = m->key[i];
+            nc[j] = m->count[i];
+        }
+        free(m->key);
+        free(m->count);
+        m->key = nk;
+        m->count = nc;
+        m->cap = ncap;
+    }
+    uint64_t k = pair_key(a, b);
+    size_t j = (size_t)(k * 0x9e3779b97f4a7c15ULL >> 20) & (m->cap - 1);
+    while (m->count[j] >= 0 && m->key[j] != k) j = (j + 1) & (m->cap - 1);
+    if (m->count[j] < 0) {
+        m->key[j] = k;
+        m->count[j] = 0;
+        m->used++;
+    }
+    m->count[j] += delta;
+    return 0;
 }
 
-static void trie_free(trie *t)
+/* Items in print order, by content only: coefficients (by value), then
+ * pairs (by creation, itself content-determined), then nodes. */
+static int item_cmp(const aero_dag *g, const aero_lowered *L, int a, int b)
 {
-    free(t->key);
-    free(t->count);
-    free(t->child);
-    free(t->sibling);
-    free(t->depth);
-    free(t->picked);
+    int ca = a >= AERO_ITEM_COEF ? 0 : a < 0 ? 1 : 2;
+    int cb = b >= AERO_ITEM_COEF ? 0 : b < 0 ? 1 : 2;
+    if (ca != cb) return ca < cb ? -1 : 1;
+    if (ca == 0) {
+        double x = L->coef[a - AERO_ITEM_COEF], y = L->coef[b - AERO_ITEM_COEF];
+        return x < y ? -1 : x > y;
+    }
+    if (ca == 1) return a > b ? -1 : a < b; /* -1 - k: earlier pairs first */
+    return aero_dag_compare(g, a, b);
 }
 
-/* Gives each product the deepest trie node (depth >= 2) that another
- * product also passes: L->prefix_of[v] = index of that prefix, whose
- * parent is the next shallower picked node on the same path. */
-static int find_prefixes(const aero_dag *g, const char *seen, char *hoist, aero_lowered *L,
-                         int *pnode)
+static int has_item(const int *it, int n, int x)
 {
-    int n = g->n, rc = -1;
-    trie t;
-    memset(&t, 0, sizeof t);
-    uint64_t *keys = NULL;
-    int maxk = 0;
+    for (int i = 0; i < n; i++)
+        if (it[i] == x) return 1;
+    return 0;
+}
+
+/* Greedy product CSE: while two items occur together in two or more of the
+ * function's products, the most frequent such pair (ties broken by content)
+ * becomes a temporary and replaces the two in every product that has both.
+ * Leading runs like 0.5*b*... and scattered ones like (u/V)*(1/V^2) alike. */
+static int find_pairs(const aero_dag *g, const char *seen, char *hoist, aero_lowered *L)
+{
+    int n = g->n, rc = -1, nprod = 0, ncoef = 0;
+    size_t nitem = 0;
+    pairmap pm;
+    memset(&pm, 0, sizeof pm);
+    size_t nn = n > 0 ? (size_t)n : 1, total = 1;
+    int *prod = malloc(nn * sizeof *prod);
+    L->items_of = malloc(nn * sizeof *L->items_of);
+    L->nitems = calloc(nn, sizeof *L->nitems);
     for (int v = 0; v < n; v++)
-        if (seen[v] && g->nodes[v].kind == AN_MUL && g->nodes[v].nkids > maxk)
-            maxk = g->nodes[v].nkids;
-    keys = malloc((size_t)(maxk + 1) * sizeof *keys);
-    L->prefix_of = malloc((size_t)(n ? n : 1) * sizeof *L->prefix_of);
-    L->prefix = malloc((size_t)(n ? n : 1) * sizeof *L->prefix);
-    if (!keys || !L->prefix_of || !L->prefix || trie_node(&t, 0, 0) < 0) goto out;
-    for (int v = 0; v < n; v++) L->prefix_of[v] = -1;
+        if (seen[v] && g->nodes[v].kind == AN_MUL) total += (size_t)g->nodes[v].nkids;
+    L->items = malloc(total * sizeof *L->items);
+    L->coef = malloc(nn * sizeof *L->coef);
+    L->pair = malloc(total * sizeof *L->pair);
+    if (!prod || !L->items_of || !L->nitems || !L->items || !L->coef || !L->pair) goto out;
 
     for (int v = 0; v < n; v++) {
+        L->items_of[v] = -1;
         if (!seen[v] || g->nodes[v].kind != AN_MUL) continue;
-        int ne = aero_mul_elements(g, v, L->temp_of, keys);
-        if (ne < 0) goto out;
-        for (int i = 0, at = 0; i < ne; i++) {
-            at = trie_step(&t, at, keys[i], 1);
-            if (at < 0) goto out;
-            t.count[at]++;
+        int *it = L->items + nitem;
+        int k = aero_mul_factors(g, v, L->temp_of, it);
+        for (int i = 0; i < k; i++) {
+            if (it[i] != -1) continue;
+            double c = fabs(g->nodes[aero_kids(g, v)[0]].v);
+            int j = 0;
+            while (j < ncoef && L->coef[j] != c) j++;
+            if (j == ncoef) L->coef[ncoef++] = c;
+            it[i] = AERO_ITEM_COEF + j;
         }
+        L->items_of[v] = (int)nitem;
+        L->nitems[v] = k;
+        nitem += (size_t)k;
+        prod[nprod++] = v;
+        for (int i = 0; i < k; i++)
+            for (int j = i + 1; j < k; j++)
+                if (pm_add(&pm, it[i], it[j], 1) < 0) goto out;
     }
-    /* Each product's deepest shared node. The trie's shape depends only on
-     * the products' content, so the choice does too. */
-    for (int v = 0; v < n; v++) {
-        if (!seen[v] || g->nodes[v].kind != AN_MUL) continue;
-        int ne = aero_mul_elements(g, v, L->temp_of, keys), at = 0, best = -1;
-        for (int i = 0; i < ne; i++) {
-            at = trie_step(&t, at, keys[i], 0);
-            if (i >= 1 && t.count[at] >= 2) best = at;
-        }
-        if (best >= 0) {
-            t.picked[best] = PICKED;
-            pnode[v] = best;
-        }
-    }
-    /* Number the picked nodes and link each to its picked ancestor, walking
-     * each product's path again (the elements before a node are the same for
-     * every product through it). Indices are internal: temporaries are
-     * numbered when emitted. */
-    L->nprefix = 0;
-    for (int v = 0; v < n; v++) {
-        if (!seen[v] || pnode[v] < 0) continue;
-        int ne = aero_mul_elements(g, v, L->temp_of, keys), at = 0, parent = -1;
-        for (int i = 0; i < ne; i++) {
-            at = trie_step(&t, at, keys[i], 0);
-            if (t.picked[at] == PICKED) {
-                aero_prefix *px = &L->prefix[L->nprefix];
-                px->temp = -1;
-                px->depth = t.depth[at];
-                px->parent = parent;
-                px->node = v;
-                px->exact = -1;
-                t.picked[at] = L->nprefix++;
+
+    for (;;) {
+        int best = -1, blo = 0, bhi = 0;
+        for (size_t i = 0; i < pm.cap; i++) {
+            if (pm.count[i] < 2) continue;
+            int a = (int)(int32_t)(uint32_t)(pm.key[i] >> 32), b = (int)(int32_t)(uint32_t)pm.key[i];
+            if (item_cmp(g, L, a, b) > 0) {
+                int t = a;
+                a = b;
+                b = t;
             }
-            if (t.picked[at] >= 0) parent = t.picked[at];
-            if (at == pnode[v]) break;
+            int better = best < 0 || pm.count[i] > pm.count[best];
+            if (!better && pm.count[i] == pm.count[best]) {
+                int c = item_cmp(g, L, a, blo);
+                better = c < 0 || (c == 0 && item_cmp(g, L, b, bhi) < 0);
+            }
+            if (better) {
+                best = (int)i;
+                blo = a;
+                bhi = b;
+            }
         }
-        L->prefix_of[v] = t.picked[pnode[v]];
+        if (best < 0) break;
+        int k = L->npair++, code = -1 - k;
+        L->pair[k].temp = -1;
+        L->pair[k].a = blo;
+        L->pair[k].b = bhi;
+        L->pair[k].exact = -1;
+        for (int q = 0; q < nprod; q++) {
+            int v = prod[q], m = L->nitems[v];
+            int *it = L->items + L->items_of[v];
+            if (!has_item(it, m, blo) || !has_item(it, m, bhi)) continue;
+            int w = 0;
+            for (int i = 0; i < m; i++) {
+                if (it[i] == blo || it[i] == bhi) continue;
+                if (pm_add(&pm, blo, it[i], -1) < 0 || pm_add(&pm, bhi, it[i], -1) < 0 ||
+                    pm_add(&pm, code, it[i], 1) < 0)
+                    goto out;
+                it[w++] = it[i];
+            }
+            if (pm_add(&pm, blo, bhi, -1) < 0) goto out;
+            /* insert the pair in order */
+            int pos = w;
+            while (pos > 0 && item_cmp(g, L, it[pos - 1], code) > 0) {
+                it[pos] = it[pos - 1];
+                pos--;
+            }
+            it[pos] = code;
+            L->nitems[v] = w + 1;
+        }
     }
-    /* A product that is nothing but its prefix: if positive and hoisted it
-     * becomes the prefix's temporary (built from the shorter prefix); if
-     * negative it is -tP, free where it is used, so not hoisted. */
-    for (int v = 0; v < n; v++) {
-        int pi = seen[v] ? L->prefix_of[v] : -1;
-        if (pi < 0) continue;
+
+    /* A product that is one pair and nothing else: if positive and hoisted
+     * the pair is its temporary (the product computes it); if negative it is
+     * -tK, free where it is used, so not hoisted. */
+    for (int q = 0; q < nprod; q++) {
+        int v = prod[q];
+        int *it = L->items + L->items_of[v];
+        if (L->nitems[v] != 1 || it[0] >= 0) continue;
         const aero_node *nd = &g->nodes[v];
-        const int *k = aero_kids(g, v);
+        const int *kk = aero_kids(g, v);
         int has_den = 0;
         for (int i = 0; i < nd->nkids; i++)
-            if (aero_is_denominator(g, k[i], L->temp_of)) has_den = 1;
-        if (has_den || aero_mul_elements(g, v, L->temp_of, NULL) != L->prefix[pi].depth)
-            continue;
-        int negative = g->nodes[k[0]].kind == AN_NUM && g->nodes[k[0]].v < 0;
-        if (negative) {
+            if (aero_is_denominator(g, kk[i], L->temp_of)) has_den = 1;
+        if (has_den) continue;
+        aero_pair *px = &L->pair[-1 - it[0]];
+        if (g->nodes[kk[0]].kind == AN_NUM && g->nodes[kk[0]].v < 0) {
             hoist[v] = 0;
             L->temp_of[v] = -1;
-        } else if (hoist[v]) {
-            L->prefix[pi].exact = v;
-            L->prefix_of[v] = L->prefix[pi].parent;
+        } else if (hoist[v] && px->exact < 0) {
+            px->exact = v;
+            it[0] = px->a; /* room for two: it had at least two factors */
+            it[1] = px->b;
+            L->nitems[v] = 2;
         }
     }
     rc = 0;
 out:
-    free(keys);
-    trie_free(&t);
+    free(prod);
+    free(pm.key);
+    free(pm.count);
     return rc;
 }
 
@@ -229,6 +278,7 @@ static double kid_ops(const aero_dag *g, int w, const int *temp_of, const double
 {
     const aero_node *nd = &g->nodes[w];
     const int *k = aero_kids(g, w);
+    if (nd->kind == AN_POW && aero_uses_alt(g, w, temp_of)) return 0; /* r is a temporary */
     if (nd->kind == AN_POW) return pow_parts(g, w, temp_of, val);
     double r = 0;
     for (int j = 0; j < nd->nkids; j++) {
@@ -250,21 +300,47 @@ static void add_stmt(aero_lowered *L, int kind, int node, int id)
     s->id = id;
 }
 
-/* Emits prefix pi (after the prefixes it builds on) unless already done;
- * a prefix that is a hoisted product is emitted as that product. */
-static void emit_prefix(aero_lowered *L, char *hoist, int pi)
+static void emit_temp(aero_lowered *L, char *hoist, const int *exact_of, int w);
+
+/* Emits pair k (after the pairs it is made of) unless already done; a pair
+ * that is a hoisted product's value is emitted as that product. */
+static void emit_pair(aero_lowered *L, char *hoist, const int *exact_of, int k)
 {
-    aero_prefix *px = &L->prefix[pi];
+    aero_pair *px = &L->pair[k];
     if (px->temp >= 0) return;
-    if (px->parent >= 0) emit_prefix(L, hoist, px->parent);
+    if (px->a < 0) emit_pair(L, hoist, exact_of, -1 - px->a);
+    if (px->b < 0) emit_pair(L, hoist, exact_of, -1 - px->b);
     px->temp = L->ntemp++;
     if (px->exact >= 0) {
         L->temp_of[px->exact] = px->temp;
         hoist[px->exact] = EMITTED;
         add_stmt(L, AERO_STMT_TEMP, px->exact, px->temp);
     } else {
-        add_stmt(L, AERO_STMT_PREFIX, px->node, pi);
+        add_stmt(L, AERO_STMT_PAIR, -1, k);
     }
+}
+
+/* The pairs product w prints, before w. */
+static void emit_items(aero_lowered *L, char *hoist, const int *exact_of, int w)
+{
+    if (L->items_of[w] < 0) return;
+    const int *it = L->items + L->items_of[w];
+    for (int i = 0; i < L->nitems[w]; i++)
+        if (it[i] < 0) emit_pair(L, hoist, exact_of, -1 - it[i]);
+}
+
+/* Emits hoisted node w unless done; a product that is a pair's value is
+ * emitted as that pair, whichever of the two is needed first. */
+static void emit_temp(aero_lowered *L, char *hoist, const int *exact_of, int w)
+{
+    if (hoist[w] != 1) return;
+    if (exact_of[w] >= 0) {
+        emit_pair(L, hoist, exact_of, exact_of[w]);
+        return;
+    }
+    L->temp_of[w] = L->ntemp++;
+    hoist[w] = EMITTED;
+    add_stmt(L, AERO_STMT_TEMP, w, L->temp_of[w]);
 }
 
 int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowered *L)
@@ -280,8 +356,9 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
     double *tree = malloc(((size_t)n + 1) * sizeof *tree);
     double *inl = malloc(((size_t)n + 1) * sizeof *inl);
     L->temp_of = malloc(((size_t)n + 1) * sizeof *L->temp_of);
-    /* statements: at most one temporary and one prefix per node, plus the outputs */
-    L->stmt = malloc((2 * (size_t)n + (size_t)nout + 1) * sizeof *L->stmt);
+    /* statements: a temporary per node, a pair per factor of a product (each
+     * pair removes one factor), the outputs */
+    L->stmt = malloc(((size_t)n + g->nkids + (size_t)nout + 1) * sizeof *L->stmt);
     int norder = 0;
     if (!uses || !hoist || !seen || !order || !pnode || !stack || !tree || !inl ||
         !L->temp_of || !L->stmt)
@@ -323,6 +400,12 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
             }
         }
     }
+    /* b^-k as a power of r = 1/b (or 1/b as s*s, s = b^(-1/2)) when r is
+     * computed anyway: one more use of r, which hoists it. */
+    for (int v = 0; v < n; v++) {
+        int r = g->nodes[v].kind == AN_POW ? g->nodes[v].alt : -1;
+        if (seen[v] && r >= 0 && seen[r]) uses[r]++;
+    }
     /* -leaf costs nothing (a sum subtracts it): never worth a temporary. */
     for (int v = 0; v < n; v++) {
         if (seen[v] && !AN_IS_LEAF(g->nodes[v].kind) && uses[v] > 1 && !is_negated_leaf(g, v))
@@ -330,9 +413,13 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
         if (hoist[v]) L->temp_of[v] = 0; /* numbered when emitted */
     }
 
-    /* 2. Shared leading products (needs to know which nodes are temporaries:
-     * a hoisted power is a factor, not a denominator). */
-    if (find_prefixes(g, seen, hoist, L, pnode) < 0) goto out;
+    /* 2. Shared pairs of factors (needs to know which nodes are
+     * temporaries: a hoisted power is a factor, not a denominator). pnode:
+     * a hoisted product -> the pair it is the value of. */
+    if (find_pairs(g, seen, hoist, L) < 0) goto out;
+    for (int v = 0; v < n; v++) pnode[v] = -1;
+    for (int i = 0; i < L->npair; i++)
+        if (L->pair[i].exact >= 0) pnode[L->pair[i].exact] = i;
 
     /* 3. Statements in output order; the zero writes come last. */
     memset(seen, 0, (size_t)n);
@@ -348,8 +435,14 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
                 while (sp) {
                     frame *f = &stack[sp - 1];
                     const aero_node *nd = &g->nodes[f->node];
-                    if (f->next < nd->nkids + (nd->aux >= 0)) {
-                        int kid = f->next < nd->nkids ? aero_kids(g, f->node)[f->next] : nd->aux;
+                    /* kids, then the shared sqrt, then the power's
+                     * alternative base when it is used */
+                    int alt = aero_uses_alt(g, f->node, L->temp_of) ? nd->alt : -1;
+                    int extra = (nd->aux >= 0) + (alt >= 0);
+                    if (f->next < nd->nkids + extra) {
+                        int kid = f->next < nd->nkids ? aero_kids(g, f->node)[f->next]
+                                  : (f->next == nd->nkids && nd->aux >= 0) ? nd->aux
+                                                                           : alt;
                         f->next++;
                         if (!seen[kid]) {
                             seen[kid] = 1;
@@ -361,11 +454,8 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
                     int w = f->node;
                     sp--;
                     order[norder++] = w;
-                    if (L->prefix_of[w] >= 0) emit_prefix(L, hoist, L->prefix_of[w]);
-                    if (hoist[w] == 1) {
-                        L->temp_of[w] = L->ntemp++;
-                        add_stmt(L, AERO_STMT_TEMP, w, L->temp_of[w]);
-                    }
+                    emit_items(L, hoist, pnode, w);
+                    emit_temp(L, hoist, pnode, w);
                 }
             }
             add_stmt(L, AERO_STMT_OUT, root, o);
@@ -382,15 +472,14 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
         if (AN_IS_LEAF(g->nodes[w].kind)) continue;
         tree[w] = aero_node_ops(g, w, NULL) + kid_ops(g, w, NULL, tree);
         inl[w] = aero_node_ops(g, w, L->temp_of) + kid_ops(g, w, L->temp_of, inl);
-        if (L->prefix_of[w] >= 0) inl[w] -= L->prefix[L->prefix_of[w]].depth - 1;
+        if (L->items_of[w] >= 0)
+            inl[w] -= aero_mul_factors(g, w, L->temp_of, NULL) - L->nitems[w];
     }
     for (int o = 0; o < nout; o++) L->ops_before += tree[outs[o].node];
     for (int i = 0; i < L->nstmt; i++) {
         const aero_stmt *s = &L->stmt[i];
-        if (s->kind == AERO_STMT_PREFIX) {
-            const aero_prefix *px = &L->prefix[s->id];
-            L->ops_after +=
-                px->depth - (px->parent >= 0 ? L->prefix[px->parent].depth : 1);
+        if (s->kind == AERO_STMT_PAIR) {
+            L->ops_after += 1;
         } else if (s->kind == AERO_STMT_TEMP || L->temp_of[s->node] < 0) {
             L->ops_after += inl[s->node];
         }

@@ -38,12 +38,6 @@ typedef struct lexer {
     aero_loc model_loc;  /* of the model statement, once seen */
 } lexer;
 
-#define PUSH(array, count, item)                                                     \
-    do {                                                                             \
-        (array) = fe_grow((array), ((size_t)(count) + 1) * sizeof *(array));         \
-        (array)[(count)++] = (item);                                                 \
-    } while (0)
-
 static aero_loc loc_at(const lexer *L, int line, int col)
 {
     return (aero_loc){L->m->file, line, col};
@@ -98,36 +92,37 @@ static void scan_string(lexer *L, tok *t)
  * forgotten: the unit then ends with its line, so the next line still parses. */
 static void scan_unit(lexer *L, tok *t)
 {
-    char *buf = fe_alloc((size_t)(L->n - L->pos) + 1);
-    int i = L->pos + 1, len = 0, line = L->line, line_start = L->line_start;
-    for (; i < L->n && L->s[i] != ']'; i++) {
-        char c = L->s[i];
-        if (strchr("[{}=#\",", c) || c == '\0')
-            break;
-        if (c == '\n') {
+    int i = L->pos + 1, line = L->line, line_start = L->line_start;
+    while (i < L->n && L->s[i] != ']' && !strchr("[{}=#\",", L->s[i])) { /* NUL stops too */
+        if (L->s[i] == '\n') {
             line++;
             line_start = i + 1;
         }
-        if (isspace((unsigned char)c)) {
-            if (len > 0 && buf[len - 1] != ' ')
-                buf[len++] = ' ';
-        } else {
-            buf[len++] = c;
-        }
+        i++;
     }
+    int end = i; /* the contents are s[pos+1 .. end) */
     if (i < L->n && L->s[i] == ']') {
         i++;
         L->line = line;
         L->line_start = line_start;
     } else {
         t->error = "missing ']' for this '['";
-        for (i = L->pos; i < L->n && L->s[i] != '\n';)
-            i++;
+        for (end = L->pos + 1; end < L->n && L->s[end] != '\n';)
+            end++;
+        i = end;
     }
-    while (len > 0 && buf[len - 1] == ' ')
+    char *text = fe_alloc((size_t)(end - L->pos));
+    int len = 0;
+    for (int k = L->pos + 1; k < end; k++) {
+        if (!isspace((unsigned char)L->s[k]))
+            text[len++] = L->s[k];
+        else if (len > 0 && text[len - 1] != ' ')
+            text[len++] = ' ';
+    }
+    while (len > 0 && text[len - 1] == ' ')
         len--;
-    t->text = fe_strndup(buf, (size_t)len);
-    free(buf);
+    text[len] = '\0';
+    t->text = text;
     t->len = i - L->pos;
 }
 
@@ -171,7 +166,7 @@ static tok scan(lexer *L)
     return t;
 }
 
-static void push_tok(lexer *L, tok t) { PUSH(L->toks, L->ntok, t); }
+static void push_tok(lexer *L, tok t) { FE_PUSH(L->toks, L->ntok, t); }
 
 /* End the statement whose last token is toks[at - 1]: an end token, placed
  * just after that token, is inserted at index at. */
@@ -415,7 +410,7 @@ static void parse_vars(lexer *L, const tok *t, aero_var **list, int *count)
         aero_var v = {name, NULL, tok_loc(L, &t[i]), 0, -1};
         i++;
         v.unit = optional_unit(t, &i);
-        PUSH(*list, *count, v);
+        FE_PUSH(*list, *count, v);
     }
 }
 
@@ -442,8 +437,8 @@ static void parse_param(lexer *L, const tok *t)
     v.unit = optional_unit(t, &i);
     expect_end(L, &t[i], "the unit");
     int np = m->np;
-    PUSH(m->params, m->np, v);
-    PUSH(m->param_src, np, src);
+    FE_PUSH(m->params, m->np, v);
+    FE_PUSH(m->param_src, np, src);
 }
 
 /* let NAME = EXPR [unit], output NAME = EXPR [unit], output NAME.
@@ -463,7 +458,7 @@ static void parse_def(lexer *L, const tok *t, int is_output)
         build_src(L, &def.src, &t[1], &t[1]);
         def.var.unit = fe_strndup("", 0);
         def.is_output = 2;
-        PUSH(m->defs, m->ndef, def);
+        FE_PUSH(m->defs, m->ndef, def);
         return;
     }
     if (is_output && t[i].kind == T_UNIT) {
@@ -484,7 +479,7 @@ static void parse_def(lexer *L, const tok *t, int is_output)
     }
     def.var.unit = optional_unit(t, &i);
     expect_end(L, &t[i], "the unit");
-    PUSH(m->defs, m->ndef, def);
+    FE_PUSH(m->defs, m->ndef, def);
 }
 
 static void parse_eqn(lexer *L, const tok *t)
@@ -516,8 +511,8 @@ static void parse_eqn(lexer *L, const tok *t)
         expect_end(L, &t[i], "the equation");
     eqn_name name = {fe_strndup(L->s + t[2].off, (size_t)t[2].len), tok_loc(L, &t[2])};
     int n = m->neqn;
-    PUSH(m->eqns, m->neqn, eqn);
-    PUSH(L->eqn_names, n, name);
+    FE_PUSH(m->eqns, m->neqn, eqn);
+    FE_PUSH(L->eqn_names, n, name);
 }
 
 static void free_point(aero_point *pt)
@@ -565,7 +560,7 @@ static void parse_point(lexer *L, const tok *t)
             free(entry_name);
             break;
         }
-        PUSH(pt.entries, pt.n, e);
+        FE_PUSH(pt.entries, pt.n, e);
         if (is_punct(L, &t[i], ","))
             i++;
         else if (!is_punct(L, &t[i], "}")) {
@@ -578,7 +573,7 @@ static void parse_point(lexer *L, const tok *t)
     }
     if (is_punct(L, &t[i], "}"))
         expect_end(L, &t[i + 1], "'}'");
-    PUSH(m->points, m->npoint, pt);
+    FE_PUSH(m->points, m->npoint, pt);
 }
 
 static void parse_statement(lexer *L, const tok *t, int first_statement)

@@ -48,8 +48,8 @@ static int loc_cmp(const void *a, const void *b)
 
 static void add_decl(pass *P, const char *name, aero_loc loc, aero_role role, int index, int is_export)
 {
-    P->decls = fe_grow(P->decls, ((size_t)P->ndecl + 1) * sizeof *P->decls);
-    P->decls[P->ndecl++] = (decl){name, loc, {role, index}, 1, is_export};
+    decl dc = {name, loc, {role, index}, 1, is_export};
+    FE_PUSH(P->decls, P->ndecl, dc);
 }
 
 /* The first declaration of name (n bytes), or -1. */
@@ -288,8 +288,7 @@ static gx_ex parse_expr(pass *P, const aero_expr_src *src, use how, int self)
             ok = 0; /* its own error is reported already */
             P->silent_failures++;
         } else if (how == USE_MODEL && role == AERO_ROLE_DEF && self >= 0) {
-            P->deps[self] = fe_grow(P->deps[self], ((size_t)P->ndeps[self] + 1) * sizeof(int));
-            P->deps[self][P->ndeps[self]++] = dc->ref.index;
+            FE_PUSH(P->deps[self], P->ndeps[self], dc->ref.index);
         }
     }
     gx_ex e = ok ? gx_parse(m->gx, info.gx_text) : -1;

@@ -106,6 +106,7 @@ static int use_slot(tstate *t, const char *name, size_t n, int is_block, int lin
         terr(t, line, col, "unknown slot '%s': the generator does not fill it", nm);
         return -1;
     }
+    t->used[si]++; /* even if misused: one mistake, one message */
     if (t->slots[si].is_block != is_block) {
         terr(t, line, col,
              is_block ? "slot '%s' is a value: write it inside a line as %%%%NAME%%%%"
@@ -113,11 +114,10 @@ static int use_slot(tstate *t, const char *name, size_t n, int is_block, int lin
              nm);
         return -1;
     }
-    if (is_block && t->used[si]) {
+    if (is_block && t->used[si] > 1) {
         terr(t, line, col, "block slot '%s' is used more than once", nm);
         return -1;
     }
-    t->used[si]++;
     return di < 0 ? -1 : si;
 }
 

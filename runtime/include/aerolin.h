@@ -1,8 +1,13 @@
-/* aerolin.h - the aerolin runtime: linearisation, numeric Jacobians, checks and reports.
+/* aerolin.h - the aerolin runtime: linearisation, checks, trim, axes, named derivatives, modes and reports.
  *
  * This is the one public header of libaerolin_rt and reads as its reference
  * manual. It works on any model that exports the descriptor of
  * "aerolin_model.h" (generated code, or a hand-written model).
+ *
+ * Sections: status codes; names; the workspace and its current point;
+ * implicit xdot and linearisation; numeric Jacobians; the symbolic-vs-numeric
+ * check; report printers; trim; axes, named derivatives and subsystems (the
+ * flight workspace); modes; the full JSON report (schema 2).
  *
  * Conventions
  *   - Every function that can fail returns an int status (aerolin_status):
@@ -38,22 +43,26 @@ extern "C" {
 
 /* ---- status codes ------------------------------------------------------
  * One list; it generates the enum and aerolin_status_string. */
-#define AEROLIN_STATUS_LIST(X)                                                         \
-    X(AEROLIN_OK,             0, "success")                                            \
-    /* recoverable: this point (or this check) failed */                               \
-    X(AEROLIN_NONFINITE,      1, "the model produced a NaN or Inf")                    \
-    X(AEROLIN_SINGULAR,       2, "I - df/dxdot is singular")                           \
-    X(AEROLIN_NOT_CONVERGED,  3, "the implicit xdot iteration did not converge")       \
-    X(AEROLIN_MODEL_FAILED,   4, "a model evaluator returned non-zero")                \
-    X(AEROLIN_CHECK_FAILED,   5, "symbolic and numeric Jacobians disagree")            \
-    /* fatal: the call or the setup is wrong */                                         \
-    X(AEROLIN_ERR_ARGUMENT,  -1, "invalid argument")                                   \
-    X(AEROLIN_ERR_NOMEM,     -2, "out of memory")                                      \
-    X(AEROLIN_ERR_ABI,       -3, "model ABI version or descriptor mismatch")           \
-    X(AEROLIN_ERR_UNKNOWN,   -4, "unknown name")                                       \
-    X(AEROLIN_ERR_VALUE,     -5, "invalid value")                                      \
-    X(AEROLIN_ERR_LAPACK,    -6, "LAPACK reported an illegal argument")                \
-    X(AEROLIN_ERR_IO,        -7, "output error")
+#define AEROLIN_STATUS_LIST(X)                                                                 \
+    X(AEROLIN_OK,                   0, "success")                                              \
+    /* recoverable: this point (or this check) failed */                                       \
+    X(AEROLIN_NONFINITE,            1, "the model produced a NaN or Inf")                      \
+    X(AEROLIN_SINGULAR,             2, "I - df/dxdot is singular")                             \
+    X(AEROLIN_NOT_CONVERGED,        3, "the implicit xdot iteration did not converge")         \
+    X(AEROLIN_MODEL_FAILED,         4, "a model evaluator returned non-zero")                  \
+    X(AEROLIN_CHECK_FAILED,         5, "symbolic and numeric Jacobians disagree")              \
+    X(AEROLIN_TRIM_NOT_CONVERGED,   6, "trim did not converge")                                \
+    X(AEROLIN_TRIM_SINGULAR,        7, "the trim Jacobian is singular")                        \
+    X(AEROLIN_TRIM_BOUND,           8, "trim stopped at a bound of a free variable")           \
+    /* fatal: the call or the setup is wrong */                                                \
+    X(AEROLIN_ERR_ARGUMENT,        -1, "invalid argument")                                     \
+    X(AEROLIN_ERR_NOMEM,           -2, "out of memory")                                        \
+    X(AEROLIN_ERR_ABI,             -3, "model ABI version or descriptor mismatch")             \
+    X(AEROLIN_ERR_UNKNOWN,         -4, "unknown name")                                         \
+    X(AEROLIN_ERR_VALUE,           -5, "invalid value")                                        \
+    X(AEROLIN_ERR_LAPACK,          -6, "LAPACK reported an illegal argument")                  \
+    X(AEROLIN_ERR_IO,              -7, "output error")                                         \
+    X(AEROLIN_ERR_TRIM_SHAPE,      -8, "trim equations and free variables differ in number")
 
 typedef enum aerolin_status {
 #define AEROLIN_STATUS_ENUM_(name, code, text) name = code,
@@ -372,9 +381,565 @@ int aerolin_check_main(const aerolin_model *m, int argc, char **argv);
  *   "derivative_units": object derivative name -> unit string
  * Numbers are printed with %.17g (round-trip exact); strings are JSON-escaped;
  * the object ends with a newline. Consumers must ignore unknown keys: later
- * schema versions only add keys. */
+ * schema versions only add keys. Schema 2 (aerolin_print_report_json, at the
+ * end of this header: what `aerolin linearize` prints) is this object with
+ * "schema": 2 and the axes, trim and modes keys added. */
 int aerolin_print_linear_text(aerolin_ws *ws, const aerolin_linear *lin, FILE *out);
 int aerolin_print_linear_json(aerolin_ws *ws, const aerolin_linear *lin, FILE *out);
+
+/* ---- trim ------------------------------------------------------------------
+ * Finds an equilibrium of the model: values of chosen FREE VARIABLES (states,
+ * inputs or parameters, each with optional bounds) for which chosen EQUATIONS
+ * vanish. Every other state, input and parameter keeps the value it has in
+ * the workspace's current point when aerolin_trim_solve is called, and the
+ * free variables start from their values there (the initial guess).
+ *
+ * Equations (each "value - target = 0"):
+ *   der(s) = c   a resolved state derivative. The model is implicit,
+ *                xdot = f(x, xd, u, p): at every iterate the solver resolves xd
+ *                CONSISTENTLY for all states (aerolin_resolve_xd, so xd = f
+ *                exactly), then asks the selected xd_i to equal their targets.
+ *                States without an equation keep whatever derivative f gives
+ *                them (e.g. der(theta) = q in a pull-up). At the solution this
+ *                is the same as substituting xd_i = target for the selected
+ *                states and solving for the others.
+ *   y = c        an output of the model, y(x, xd, u, p) with the resolved xd.
+ *   V, alpha, beta, gamma, turn_rate = c
+ *                when the model declares no output of that name, a built-in
+ *                quantity computed from the standard states (u v w p q r phi
+ *                theta; a state the model lacks counts as 0):
+ *                  V = sqrt(u^2+v^2+w^2), alpha = atan2(w, u), beta = asin(v/V),
+ *                  gamma = asin((u sin(theta) - v sin(phi) cos(theta)
+ *                                - w cos(phi) cos(theta)) / V),
+ *                  turn_rate = psi dot = (q sin(phi) + r cos(phi)) / cos(theta).
+ *
+ * Method: Newton's method on the square system r(z) = 0, z = the free
+ * variables, with the Jacobian from the GENERATED derivatives: for a state or
+ * input column, d der(x)/d(x, u) = A, B = (I - fxd)^-1 (fx, fu) and
+ * dy/d(x, u) = C, D = yx + yxd A, yu + yxd B (aerolin_linearize_at); built-in
+ * quantities have analytic gradients. The ABI has no parameter Jacobian, so a
+ * PARAMETER column alone is a central difference of the residuals,
+ * h = cbrt(eps) * scale (2 extra linearisations per free parameter).
+ * Scaling: variable z_j by d_j (default max(|initial z_j|, 1) for states and
+ * inputs, |initial p_j| (1 if 0) for parameters), equation i by s_i (default
+ * max(|target_i|, |r_i|, sum_j |J_ij| d_j) at the initial guess: the size of the
+ * terms that must cancel). Both may be overridden (aerolin_trim_set_scale).
+ * The scaled system S^-1 J D is solved by full Newton steps (LU, dgetrf) while
+ * they reduce phi = |S^-1 r|^2 / 2; otherwise (far away, or a singular
+ * Jacobian) by Levenberg-Marquardt steps (J'J + lambda diag(J'J)) dz = -J'r
+ * with lambda raised tenfold on each rejected step and lowered tenfold (to 0,
+ * pure Newton, below 1e-10) on each accepted one. A trial point where the
+ * model fails (NaN, unresolvable xd) is a rejected step. Bounds: every trial
+ * point is clamped into [lower, upper]; a variable at a bound whose
+ * descent direction points outwards is held fixed for that step.
+ * Converged when max_i |r_i| / s_i <= tolerance (default 1e-10); up to 3 more
+ * Newton steps then polish the solution while they still lower phi (typically
+ * to rounding level, ~1e-16 scaled).
+ *
+ * Failure statuses (the message always names the equation with the largest
+ * scaled residual, its value, and the free variables it depends on, e.g.
+ * "trim failed: der(q) = 0.31 did not vanish ...; free variables involved:
+ * de, theta"):
+ *   AEROLIN_TRIM_BOUND      stopped with a free variable held at a bound
+ *   AEROLIN_TRIM_SINGULAR   stopped with a singular Jacobian (reciprocal
+ *                           condition below 1e-10); names the variables and
+ *                           equations of the null directions
+ *   AEROLIN_TRIM_NOT_CONVERGED  iteration limit or no further decrease
+ *   AEROLIN_NONFINITE, AEROLIN_MODEL_FAILED, AEROLIN_SINGULAR (I - df/dxdot),
+ *   AEROLIN_NOT_CONVERGED (xd resolution)
+ *                           at the initial guess, or when the only steps left
+ *                           lead where the model fails
+ *   AEROLIN_ERR_TRIM_SHAPE  more (or fewer) equations than free variables
+ *   AEROLIN_ERR_UNKNOWN     unknown variable, state or output name
+ *   AEROLIN_ERR_ARGUMENT / AEROLIN_ERR_VALUE  duplicates, bad bounds or
+ *                           conditions
+ * Nothing in a report is ever NaN or Inf, except condition_number, which is
+ * HUGE_VAL for an exactly singular Jacobian (printed as null in JSON). */
+
+/* Built-in trim kinds (see aerolin_trim_setup for the equations of each). */
+typedef enum aerolin_trim_kind {
+    AEROLIN_TRIM_GENERAL = 0, /* free variables and equations given one by one */
+    AEROLIN_TRIM_LEVEL = 1,   /* steady wings-level flight at V and gamma */
+    AEROLIN_TRIM_TURN = 2,    /* steady coordinated turn at V, bank or turn rate */
+    AEROLIN_TRIM_PULLUP = 3   /* steady symmetric pull-up at V, load factor or q */
+} aerolin_trim_kind;
+
+/* "general", "level", "turn", "pullup" (NULL for other values). */
+const char *aerolin_trim_kind_name(int kind);
+/* The kind named (also "climb" = level, "pull-up" = pullup); -1 if unknown. */
+int aerolin_trim_kind_from_name(const char *name);
+
+/* A flight condition in model units (angles in rad). A field that is NaN is
+ * "not given"; aerolin_trim_condition_init sets every field so. */
+typedef struct aerolin_trim_condition {
+    double V;           /* airspeed: required by every kind */
+    double gamma;       /* flight-path angle; not given = 0 */
+    double bank;        /* turn: bank angle phi (exactly one of bank, turn_rate) */
+    double turn_rate;   /* turn: psi dot, rate of turn about the vertical */
+    double load_factor; /* pull-up: n (exactly one of load_factor, pitch_rate) */
+    double pitch_rate;  /* pull-up: q */
+    double rho;         /* sets the model's parameter "rho" */
+    double h;           /* sets the model's parameter "h" (altitude) */
+} aerolin_trim_condition;
+
+void aerolin_trim_condition_init(aerolin_trim_condition *c);
+
+/* Sets one field by name: V, gamma, bank (or phi), turn_rate, n (or
+ * load_factor), q (or pitch_rate), rho, h. AEROLIN_ERR_UNKNOWN for another
+ * name, AEROLIN_ERR_VALUE for a non-finite value. */
+int aerolin_trim_condition_set(aerolin_trim_condition *c, const char *name, double value);
+
+typedef struct aerolin_trim aerolin_trim;
+
+/* A trim problem on workspace ws (which must outlive it), allocated once
+ * through the workspace's allocator; solving allocates nothing. NULL on out of
+ * memory (ws message set). Starts empty (kind general). */
+aerolin_trim *aerolin_trim_create(aerolin_ws *ws);
+void aerolin_trim_free(aerolin_trim *t);
+aerolin_ws *aerolin_trim_ws(aerolin_trim *t);
+
+/* Forgets every free variable and equation (kind back to general). */
+void aerolin_trim_clear(aerolin_trim *t);
+
+/* Adds a free variable (state, input or parameter name) with bounds (use
+ * -HUGE_VAL / HUGE_VAL for none). AEROLIN_ERR_UNKNOWN, or AEROLIN_ERR_ARGUMENT
+ * if already free, or AEROLIN_ERR_VALUE if lower > upper or a bound is NaN. */
+int aerolin_trim_add_free(aerolin_trim *t, const char *name, double lower, double upper);
+
+/* The same from a spec "name" or "name[lower,upper]" (either bound may be
+ * empty: "thrust[0,]"), as a command line gives it. */
+int aerolin_trim_add_free_spec(aerolin_trim *t, const char *spec);
+
+/* Changes the bounds of a free variable (AEROLIN_ERR_UNKNOWN if not free). */
+int aerolin_trim_set_bounds(aerolin_trim *t, const char *name, double lower, double upper);
+
+/* Equation der(state) = target. AEROLIN_ERR_UNKNOWN, AEROLIN_ERR_ARGUMENT if
+ * the equation is already there, AEROLIN_ERR_VALUE if target is not finite. */
+int aerolin_trim_add_xdot(aerolin_trim *t, const char *state, double target);
+
+/* Equation name = target for an output of the model, or else a built-in
+ * quantity (V, alpha, beta, gamma, turn_rate). Errors as aerolin_trim_add_xdot. */
+int aerolin_trim_add_target(aerolin_trim *t, const char *name, double target);
+
+/* The same from text "der(q) = 0" or "V = 176" (AEROLIN_ERR_VALUE if
+ * malformed). */
+int aerolin_trim_add_equation(aerolin_trim *t, const char *text);
+
+/* Overrides the scale of a free variable (by name) or an equation (by label,
+ * "der(q)", "V"): scale > 0, finite. */
+int aerolin_trim_set_scale(aerolin_trim *t, const char *label, double scale);
+
+/* Replaces the problem with built-in kind `kind` at condition c, writing the
+ * condition's fixed values into the workspace's current point (other values
+ * stay as the caller set them, e.g. from aerolin_ws_use_point(ws,
+ * "reference")). Names used: states u v w p q r phi theta, inputs thrust (or
+ * T), de, da, dr, parameters rho, h, g. Lateral-directional variables
+ * (v p r phi, da dr) take part when the model has all of them; a model with
+ * none is longitudinal (the turn needs them). Other states stay fixed.
+ *
+ *   level   (V, gamma):  fixed p = q = r = 0.
+ *       free u w theta thrust de [v phi da dr]
+ *       eqs  der(u) der(w) der(q) = 0, V = V_t, gamma = gamma_t
+ *            [der(v) der(p) der(r) = 0, beta = 0]
+ *       (der(phi) = der(theta) = 0 hold identically with p = q = r = 0.)
+ *   turn    (V, gamma, bank or turn_rate): bank given: fixed phi = bank.
+ *       free u v w p q r theta thrust de da dr [phi if turn_rate given]
+ *       eqs  der(u v w p q r) = 0, der(phi) = der(theta) = 0 (so p, q, r are
+ *            the body components of a turn rate about the vertical:
+ *            p = -W sin(theta), q = W sin(phi) cos(theta),
+ *            r = W cos(phi) cos(theta)), V = V_t, gamma = gamma_t,
+ *            beta = 0 (coordinated) [turn_rate = W_t]
+ *   pullup  (V, gamma, load_factor or pitch_rate): the instant of a symmetric
+ *       pull-up: fixed p = r = 0, q = q_t with q_t = pitch_rate or, from the
+ *       load factor n = (force normal to the flight path in the plane of
+ *       symmetry) / weight = cos(gamma) + V q / g, q_t = g (n - cos(gamma)) / V
+ *       (g = the model's parameter "g"). Free variables and equations as for
+ *       level; der(theta) = q is left free.
+ * Initial guesses: if u = v = w = 0, u starts at V; a turn whose p, q, r are all
+ * 0 starts them (and phi, if free and 0) at the turn rate g tan(phi) / V.
+ * Errors: AEROLIN_ERR_VALUE (condition missing, both of a pair, non-finite),
+ * AEROLIN_ERR_UNKNOWN (model lacks a name the kind needs; message says which). */
+int aerolin_trim_setup(aerolin_trim *t, int kind, const aerolin_trim_condition *c);
+
+typedef struct aerolin_trim_options {
+    int max_iterations; /* 100 (outer, accepted or not) */
+    double tolerance;   /* 1e-10 on max_i |r_i| / s_i */
+    FILE *log;          /* NULL, or one line per iteration */
+} aerolin_trim_options;
+
+void aerolin_trim_options_init(aerolin_trim_options *o);
+
+/* The result. Arrays point into the trim object and stay valid until the next
+ * solve, clear or setup on it. */
+typedef struct aerolin_trim_report {
+    const aerolin_model *model;
+    int status;                       /* as returned by aerolin_trim_solve */
+    int kind;                         /* aerolin_trim_kind */
+    aerolin_trim_condition condition; /* of aerolin_trim_setup (all NaN = not given) */
+    int nfree;
+    const char *const *free_names;    /* model names */
+    const int *free_kind, *free_index;/* aerolin_kind, index in x/u/p */
+    const double *free_initial;       /* the guess */
+    const double *free_value;         /* solution; on failure the last accepted iterate */
+    const double *free_lower, *free_upper;
+    const int *free_at_bound;         /* -1 at lower, +1 at upper, 0 inside */
+    int neq;
+    const char *const *eq_names;      /* "der(q)", "V", ... */
+    const double *eq_target, *eq_value, *eq_residual; /* residual = value - target */
+    const double *eq_scale;           /* s_i */
+    double max_scaled_residual;       /* max_i |r_i| / s_i */
+    int evaluated;                    /* 0: set-up error, eq_value/residual are 0 */
+    int iterations, evaluations;      /* Newton/LM iterations; residual evaluations
+                                         (linearisations), not counting the central
+                                         differences of parameter columns */
+    double condition_number;          /* 2-norm, of the scaled Jacobian S^-1 J D
+                                         at the final iterate (dgesvd) */
+    const char *message;              /* "" on a clean success, a note (e.g. a
+                                         variable at its bound), or the error */
+    int have_linear;                  /* status 0: linear is the linearisation at
+                                         the trim point (workspace-owned) */
+    aerolin_linear linear;
+} aerolin_trim_report;
+
+/* Solves. On success (0) the workspace's current point holds the trim point
+ * (free variables written back). On failure the current point is unchanged and
+ * the report shows the last accepted iterate. out may be NULL (options NULL =
+ * defaults). */
+int aerolin_trim_solve(aerolin_trim *t, const aerolin_trim_options *opts,
+                       aerolin_trim_report *out);
+
+/* Text: kind and condition, status, iterations, condition number, the free
+ * variables (initial, final, bounds, units) and the equations (target, value,
+ * residual, scaled residual). AEROLIN_ERR_IO on a write error. */
+int aerolin_print_trim_text(const aerolin_trim_report *r, FILE *out);
+
+/* JSON: one object, the value of the linearize JSON's "trim" key (no trailing
+ * newline). Keys in this order: "kind" (string), "status" (int),
+ * "status_name" (string), "message" (string), "condition" (object of the
+ * given condition fields: V gamma bank turn_rate load_factor pitch_rate rho h),
+ * "free" (name -> value), "initial" (name -> value), "at_bound" (array of
+ * names), "residuals" (equation -> value - target), "targets" (equation ->
+ * target), "scaled_residuals" (equation -> |r| / s), "max_scaled_residual",
+ * "iterations", "evaluations", "condition_number" (number, or null if
+ * singular). Residual objects are {} when not evaluated. Numbers %.17g. */
+int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out);
+
+/* ---- axes, named derivatives, subsystems and modes ------------------------
+ *
+ * State conventions. States are found by name: u v w (body velocity
+ * components), p q r (body rates), phi theta (Euler angles). A model may have
+ * more states; they are carried along untouched. Inputs are found by name:
+ * elevator de (or delta_e, elevator), aileron da (delta_a, aileron), rudder dr
+ * (delta_r, rudder), thrust (thrust or T). Missing ones simply leave the
+ * corresponding derivatives out.
+ *
+ * Axes. aerolin_linearize works in the model's axes, which are body axes.
+ * Stability axes have x along the trim velocity projected on the plane of
+ * symmetry: a rotation about body y by alpha0 = atan2(w0, u0). The state
+ * transformation is x_s = T x with T = diag(R, R, I) acting on [u v w] and
+ * [p q r] (R rotates the x-z components by alpha0:  u_s = u c + w s,
+ * w_s = -u s + w c, likewise p, r; c = cos alpha0, s = sin alpha0), identity on
+ * every other state. phi and theta stay the body Euler angles (so, when
+ * alpha0 != 0, der(phi) = p + tan(theta) r reads p_s/cos(alpha0) + ... in
+ * stability axes rather than the textbook p_s). Then
+ *     A_s = T A T^T,  B_s = T B,  C_s = C T^T,  D_s = D,
+ *     fx_s = T fx T^T, fxd_s = T fxd T^T, fu_s = T fu,
+ *     yx_s = yx T^T,  yxd_s = yxd T^T,  yu_s = yu,
+ *     x_s = T x, xd_s = T xd, f_s = T f  (u, p, y unchanged)
+ * and lin->deriv is re-read from the rotated blocks at the descriptor's
+ * (block, row, col), so "Z_q" then means the stability-axis Z_q. Eigenvalues
+ * are invariant (T is orthogonal).
+ */
+typedef enum aerolin_axes {
+    AEROLIN_AXES_BODY = 0,
+    AEROLIN_AXES_STABILITY = 1
+} aerolin_axes;
+
+/* "body" / "stability" (NULL for anything else). */
+const char *aerolin_axes_name(int axes);
+/* Parses "body" or "stability" into *axes; AEROLIN_ERR_VALUE otherwise. */
+int aerolin_axes_parse(const char *text, int *axes);
+
+/* Which system: all states, or a 4x4 subsystem of A. */
+typedef enum aerolin_subsystem {
+    AEROLIN_SUB_FULL = 0,         /* every state of the model, in model order */
+    AEROLIN_SUB_LONGITUDINAL = 1, /* [u w q theta] */
+    AEROLIN_SUB_LATERAL = 2       /* [v p r phi] (lateral-directional) */
+} aerolin_subsystem;
+
+/* "full" / "longitudinal" / "lateral" (NULL for anything else). */
+const char *aerolin_subsystem_name(int which);
+
+/* A linear system to analyse: a (sub)system of A and B. Arrays are column-major
+ * with leading dimension n. Fill one by hand to analyse any matrix. */
+typedef struct aerolin_statespace {
+    int which;                      /* aerolin_subsystem (also the result slot
+                                       aerolin_modal_compute writes) */
+    int n, nu;
+    const char *const *state_names; /* n names: u v w p q r phi theta are recognised */
+    const char *const *input_names; /* nu names (may be NULL when nu = 0) */
+    const int *states;              /* n: the model state index of each row (NULL
+                                       for a hand-built system) */
+    const double *A, *B;            /* n x n, n x nu (B may be NULL when nu = 0) */
+    double V0;                      /* trim speed: u v w are divided by it when
+                                       modes are named; must be > 0 if the system
+                                       has any of u v w */
+} aerolin_statespace;
+
+/* ---- the flight workspace: one model, one thread at a time --------------
+ * Owns every buffer for rotations, derivative tables, subsystems and modes;
+ * nothing is allocated after creation. Results point into it. */
+typedef struct aerolin_flight aerolin_flight;
+
+/* NULL on out-of-memory or an invalid descriptor (nx < 1, missing names). */
+aerolin_flight *aerolin_flight_create(const aerolin_model *m);
+aerolin_flight *aerolin_flight_create_ex(const aerolin_model *m, aerolin_alloc_fn alloc, void *ud,
+                                         int *status, char *errbuf, size_t errlen);
+void aerolin_flight_free(aerolin_flight *fl);
+/* Message of the last error ("" if none). */
+const char *aerolin_flight_message(const aerolin_flight *fl);
+
+/* alpha0 = atan2(w0, u0) of a body-axis linearisation: AEROLIN_ERR_UNKNOWN if
+ * the model has no u or w state, AEROLIN_ERR_VALUE if u0 = w0 = 0. */
+int aerolin_axes_alpha0(aerolin_flight *fl, const aerolin_linear *body, double *alpha0);
+
+/* Rotates every state-related quantity of `in` by `angle` (rad) about body y
+ * as described above (angle = alpha0 takes body to stability axes, -alpha0
+ * back). The result lives in fl until the next rotation; `in` may be that
+ * previous result. AEROLIN_ERR_UNKNOWN if u or w (the first pair) is missing;
+ * the p, r pair is rotated only if both exist. */
+int aerolin_axes_rotate(aerolin_flight *fl, const aerolin_linear *in, double angle,
+                        aerolin_linear *out);
+
+/* A body-axis linearisation in the requested axes (AEROLIN_AXES_BODY: a copy).
+ * *alpha0 (may be NULL) receives the rotation angle used. */
+int aerolin_axes_transform(aerolin_flight *fl, const aerolin_linear *body, int axes,
+                           aerolin_linear *out, double *alpha0);
+
+/* ---- named flight-mechanics derivatives ---------------------------------
+ * From a BODY-axis linearisation, in the requested axes (rotated internally;
+ * a previous aerolin_axes_rotate result is not disturbed). Names (rows: the
+ * equation of u -> X, v -> Y, w -> Z, p -> L, q -> M, r -> N):
+ *   dimensional, raw implicit-form entries of fx, fxd, fu (per unit mass or
+ *   inertia, as the model's equations give them, kinematic terms included:
+ *   in body axes Z_q contains +u0, Y_r contains -u0):
+ *     X_u X_w X_q X_de X_dT  Z_u Z_w Z_wdot Z_q Z_de  M_u M_w M_wdot M_q M_de
+ *     Y_v Y_beta Y_p Y_r Y_da Y_dr
+ *   Y_beta = V * Y_v (per radian of sideslip, exact at beta0 = 0), V = |(u,v,w)|.
+ *   primed lateral (the p and r equations as the model states them, after
+ *   solving any der(p)/der(r) coupling between the two rows, i.e. the rows of
+ *   [1 -fxd_pr; -fxd_rp 1]^-1 [fx_p; fx_r], which is the model's own rows when
+ *   it is explicit in der(p), der(r) as aerolin models are):
+ *     L'_beta L'_p L'_r L'_da L'_dr  N'_beta N'_p N'_r N'_da N'_dr
+ *   (L'_beta = V * L'_v.) These are the Ixz-coupled values textbooks call
+ *   primed: L' = (L + (Ixz/Ix) N)/(1 - Ixz^2/(Ix Iz)), N' = (N + (Ixz/Iz) L)/(same).
+ *   unprimed lateral, only if the model has parameters Ix, Iz and Ixz (body
+ *   axes, Ixz = integral of x z dm): the inverse of that coupling,
+ *     L = L' - (Ixz_a/Ix_a) N',   N = N' - (Ixz_a/Iz_a) L'
+ *   with the inertias of the report's axes (stability, angle a = alpha0:
+ *     Ix_a  = Ix c^2 + Iz s^2 - Ixz sin 2a,  Iz_a = Ix s^2 + Iz c^2 + Ixz sin 2a,
+ *     Ixz_a = (Ix - Iz) sin(2a)/2 + Ixz cos 2a):
+ *     L_beta L_p L_r L_da L_dr  N_beta N_p N_r N_da N_dr
+ *   nondimensional, if the model has outputs CL CD Cm (longitudinal) or CY Cl
+ *   Cn (lateral), from the raw output Jacobians yx, yxd, yu (partials at fixed
+ *   xdot: the alphadot effect is its own derivative):
+ *     C*_alpha  = u0 dC/dw - w0 dC/du         (dC/dalpha at fixed V, beta)
+ *     C*_u      = u0 dC/du + v0 dC/dv + w0 dC/dw  (V dC/dV: per unit u/V)
+ *     C*_alphadot = (2V/cbar)(u0 dC/dwdot - w0 dC/dudot)
+ *     C*_q      = (2V/cbar) dC/dq
+ *     C*_beta   = dC/dbeta at fixed V, alpha (V dC/dv at beta0 = 0)
+ *     C*_p, C*_r = (2V/b) dC/dp, (2V/b) dC/dr (rates of the report's axes)
+ *     C*_de, C*_da, C*_dr = dC/d(input)
+ *   for CL, CD, Cm: alpha u alphadot q de; for CY, Cl, Cn: beta p r da dr.
+ *   cbar is the parameter "cbar" (or "c"), b the parameter "b"; without them
+ *   the rate derivatives are left out.
+ * An entry is listed only when its row, column and parameters exist. */
+typedef enum aerolin_deriv_kind {
+    AEROLIN_DERIV_DIMENSIONAL = 0,
+    AEROLIN_DERIV_PRIMED = 1,
+    AEROLIN_DERIV_UNPRIMED = 2,
+    AEROLIN_DERIV_NONDIMENSIONAL = 3
+} aerolin_deriv_kind;
+
+typedef struct aerolin_flight_derivative {
+    const char *name;       /* "X_u", "L'_p", "CL_alpha" (static strings) */
+    double value;
+    int kind;               /* aerolin_deriv_kind */
+    const char *definition; /* how it was formed, e.g. "fxd[q][w]", "V*fx[v][v]" */
+} aerolin_flight_derivative;
+
+typedef struct aerolin_flight_derivs {
+    int axes;           /* aerolin_axes of the values */
+    double alpha0;      /* angle from body to these axes (0 for body) */
+    double V;           /* |(u, v, w)| at the point */
+    int n;
+    const aerolin_flight_derivative *items; /* in the order listed above (fl-owned) */
+} aerolin_flight_derivs;
+
+/* Fills *out (valid until the next call of this function on fl for the same
+ * axes: a body and a stability table can be held side by side). Errors:
+ * AEROLIN_ERR_ARGUMENT, AEROLIN_ERR_UNKNOWN (no u or w state for stability
+ * axes), AEROLIN_ERR_VALUE (V = 0, or singular p-r coupling), AEROLIN_NONFINITE
+ * (a non-finite entry, named). */
+int aerolin_flight_derivatives(aerolin_flight *fl, const aerolin_linear *body, int axes,
+                               aerolin_flight_derivs *out);
+/* Value of one entry by name: 0 or AEROLIN_ERR_UNKNOWN. */
+int aerolin_flight_derivative_get(const aerolin_flight_derivs *d, const char *name, double *value);
+/* Aligned table: name, value, definition. */
+int aerolin_print_flight_derivatives_text(const aerolin_flight_derivs *d, FILE *out);
+/* One JSON object name -> value (%.17g), no trailing newline (to embed). */
+int aerolin_print_flight_derivatives_json(const aerolin_flight_derivs *d, FILE *out);
+
+/* The longitudinal [u w q theta] or lateral [v p r phi] rows and columns of
+ * lin->A with the same rows of lin->B (every input column), or the full
+ * system. V0 = |(u, v, w)| of lin->x. Valid until the next call for the same
+ * `which` on fl. AEROLIN_ERR_UNKNOWN names a missing state. */
+int aerolin_flight_subsystem(aerolin_flight *fl, const aerolin_linear *lin, int which,
+                             aerolin_statespace *out);
+
+/* ---- modes ---------------------------------------------------------------
+ * Eigenvalues and right eigenvectors (LAPACKE dgeev) of a statespace's A, one
+ * mode per real eigenvalue or complex pair (stored with im > 0), sorted by
+ * |lambda| then real part.
+ *
+ * Naming. Each eigenvector x is scaled to comparable units (u, v, w divided
+ * by V0, angles and rates as they are) and its share per state is
+ * |x_i|^2 / sum |x_k|^2. Groups: longitudinal = u w q theta, lateral = v p r
+ * phi, other = any further state. A mode is
+ *   longitudinal if its longitudinal share >= 0.9, lateral if its lateral
+ *   share >= 0.9, "other" if the other states' share >= 0.5, else "coupled".
+ * Within a group (|x| below is a scaled magnitude, "share(a, b)" the sum of
+ * the two states' shares):
+ *   short period:    oscillatory, longitudinal, |w| >= 2 |u| (an angle-of-
+ *                    attack oscillation at nearly constant speed) and
+ *                    share(w, q) >= 0.5
+ *   phugoid:         oscillatory, longitudinal, |u| >= 2 |w| (speed and
+ *                    attitude at nearly constant angle of attack) and
+ *                    share(u, theta) >= 0.8
+ *   roll subsidence: real, lateral, |p| >= 2 |r|, |p| >= 2 |v| (rolling with
+ *                    little yaw or sideslip) and share(p, phi) >= 0.8
+ *   spiral:          real, lateral, phi the largest component, |r| >= |p|
+ *                    (turning more than rolling) and share(phi, r) >= 0.8
+ *   Dutch roll:      oscillatory, lateral, |v| >= 0.2 and |r| >= 0.1 times the
+ *                    largest component (sideslip and yaw take part; a
+ *                    roll-spiral oscillation has little sideslip)
+ * The frequency or the position in the list is never used.
+ * A name that two modes of one system qualify for is given to neither. Every
+ * other mode is reported by its group and character: "longitudinal real",
+ * "longitudinal oscillatory", "lateral real", "lateral oscillatory",
+ * "coupled real", "coupled oscillatory", "other real", "other oscillatory".
+ *
+ * Per mode: wn = |lambda|, zeta = -re/wn (1 for lambda = 0), period 2 pi/im
+ * (0 = real mode), t_half = ln2/|re| if re < 0 else 0, t_double = ln2/re if
+ * re > 0 else 0, tau = 1/|re| (the envelope time constant, as MATLAB's damp;
+ * 0 if re = 0). Eigenvector: x_i / x_ref in the states' own units, as
+ * magnitude and phase (degrees, (-180, 180]); x_ref is theta for longitudinal
+ * modes, phi for lateral ones, the largest scaled component otherwise (and
+ * whenever the preferred reference is below 1e-6 of the largest). */
+typedef enum aerolin_mode_kind {
+    AEROLIN_MODE_SHORT_PERIOD = 0,
+    AEROLIN_MODE_PHUGOID,
+    AEROLIN_MODE_ROLL,
+    AEROLIN_MODE_SPIRAL,
+    AEROLIN_MODE_DUTCH_ROLL,
+    AEROLIN_MODE_LONGITUDINAL_REAL,
+    AEROLIN_MODE_LONGITUDINAL_OSCILLATORY,
+    AEROLIN_MODE_LATERAL_REAL,
+    AEROLIN_MODE_LATERAL_OSCILLATORY,
+    AEROLIN_MODE_COUPLED_REAL,
+    AEROLIN_MODE_COUPLED_OSCILLATORY,
+    AEROLIN_MODE_OTHER_REAL,
+    AEROLIN_MODE_OTHER_OSCILLATORY
+} aerolin_mode_kind;
+
+/* "short period", "phugoid", "roll subsidence", "spiral", "Dutch roll",
+ * "longitudinal real", ... (NULL for an unknown kind). */
+const char *aerolin_mode_kind_name(int kind);
+
+typedef struct aerolin_mode {
+    int kind;             /* aerolin_mode_kind */
+    const char *name;     /* aerolin_mode_kind_name(kind) */
+    int named;            /* 1 for the five classical modes */
+    double re, im;        /* eigenvalue; im > 0 stands for the pair re +- i im */
+    double wn, zeta, period, t_half, t_double, tau; /* 0 = not applicable */
+    int ref;              /* reference state (index into the system's states) */
+    const double *magnitude;  /* n: |x_i / x_ref| */
+    const double *phase_deg;  /* n: arg(x_i / x_ref) in degrees */
+    const double *share;      /* n: scaled share of each state (sums to 1) */
+    double share_longitudinal, share_lateral, share_other;
+} aerolin_mode;
+
+typedef struct aerolin_mode_set {
+    int which;                      /* the statespace's which */
+    int n;                          /* system order */
+    int nmodes;
+    const char *const *state_names; /* n */
+    const aerolin_mode *modes;
+} aerolin_mode_set;
+
+/* The modal workspace: dgeev buffers for systems up to nmax states, with the
+ * optimal workspace queried once for each size used (nmax and 4) at creation.
+ * One result slot per `which`. */
+typedef struct aerolin_modal aerolin_modal;
+aerolin_modal *aerolin_modal_create(int nmax);
+aerolin_modal *aerolin_modal_create_ex(int nmax, aerolin_alloc_fn alloc, void *ud, int *status,
+                                       char *errbuf, size_t errlen);
+void aerolin_modal_free(aerolin_modal *mw);
+const char *aerolin_modal_message(const aerolin_modal *mw);
+
+/* Modes of ss (A is copied). The result stays valid until the next call with
+ * the same ss->which. Errors: AEROLIN_ERR_ARGUMENT (n out of range, missing
+ * arrays, which not a subsystem), AEROLIN_NONFINITE (A[i][j] named),
+ * AEROLIN_ERR_VALUE (V0 <= 0 with velocity states), AEROLIN_NOT_CONVERGED. */
+int aerolin_modal_compute(aerolin_modal *mw, const aerolin_statespace *ss, aerolin_mode_set *out);
+
+/* Convenience: aerolin_flight_subsystem + aerolin_modal_compute with the
+ * flight workspace's own modal workspace. */
+int aerolin_flight_modes(aerolin_flight *fl, const aerolin_linear *lin, int which,
+                         aerolin_mode_set *out);
+
+/* A table in the style of MATLAB's damp (pole, damping, frequency, period,
+ * time constant, time to half/double, name); with eigenvectors != 0, each
+ * mode's normalised eigenvector follows. AEROLIN_NONFINITE (nothing printed)
+ * if a value is not finite, AEROLIN_ERR_IO on a write error. */
+int aerolin_print_modes_text(const aerolin_mode_set *s, int eigenvectors, FILE *out);
+/* A JSON array of mode objects, keys in this order: "name", "named", "re",
+ * "im", "wn", "zeta", "period", "t_half", "t_double", "tau" (null where not
+ * applicable), "reference" (state name), "eigenvector": {state: {"magnitude",
+ * "phase_deg"}}. No trailing newline (to embed as "modes"). */
+int aerolin_print_modes_json(const aerolin_mode_set *s, FILE *out);
+
+/* ---- the full JSON report (schema 2) ---------------------------------------
+ * What `aerolin linearize --format json` prints (docs/json.md): the schema-1
+ * object of aerolin_print_linear_json with "schema": 2 and, after
+ * "derivative_units", these keys in this order:
+ *   "axes":          "body" or "stability": the axes of the u v w and p q r
+ *                    components in "point" and "xdot", of A, B, C and of
+ *                    "derivatives" (lin as rotated by aerolin_axes_transform)
+ *   "alpha0":        the angle from body axes to those axes (rad; 0 for body)
+ *   "flight_derivatives": object name -> value, the aerolin_flight_derivatives
+ *                    table in those axes (X_u ... N'_dr, CL_alpha ...); {} if
+ *                    not given
+ *   "trim":          the trim report object of aerolin_print_trim_json, or
+ *                    null when the point was given rather than trimmed
+ *   "modes_system":  "full", "longitudinal" or "lateral": the system whose
+ *                    modes follow, or null
+ *   "modes":         the array of aerolin_print_modes_json, or null if not
+ *                    computed
+ * As for schema 1, every value is checked before anything is printed
+ * (AEROLIN_NONFINITE names the first non-finite one; the trim condition number
+ * of a singular Jacobian is the one documented null). */
+typedef struct aerolin_report {
+    int axes;                                /* aerolin_axes of lin */
+    double alpha0;                           /* body -> those axes (rad) */
+    const aerolin_flight_derivs *flight;     /* may be NULL */
+    const aerolin_trim_report *trim;         /* may be NULL */
+    const aerolin_mode_set *modes;           /* may be NULL */
+} aerolin_report;
+
+/* report NULL: body axes, nothing else (every added key empty or null). */
+int aerolin_print_report_json(aerolin_ws *ws, const aerolin_linear *lin,
+                              const aerolin_report *report, FILE *out);
 
 #ifdef __cplusplus
 }

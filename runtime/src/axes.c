@@ -1,6 +1,5 @@
 /* axes.c - body/stability-axis rotation of a linearisation, named dimensional and nondimensional flight derivatives, 4x4 subsystems. */
 #include "aerolin.h"
-#include "flight_api.h"
 
 #include <math.h>
 #include <stdarg.h>

@@ -1,6 +1,5 @@
 /* modes.c - eigenvalues and eigenvectors (dgeev) of a linear system, naming of the flight modes from the eigenvectors, damp-style and JSON printers. */
 #include "aerolin.h"
-#include "flight_api.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -15,7 +14,7 @@
 #define SUBSYSTEM_ORDER 4
 #define PI 3.14159265358979323846
 
-/* Naming thresholds (documented in flight_api.h). */
+/* Naming thresholds (documented in aerolin.h). */
 #define GROUP_SHARE 0.9     /* longitudinal / lateral share for a group */
 #define OTHER_SHARE 0.5     /* share of the extra states for "other" */
 #define DOMINANCE 2.0       /* "a dominates b": |a| >= DOMINANCE |b| */

@@ -1,4 +1,4 @@
-/* report.c - text and JSON printers of a linearisation, and the text summary of a Jacobian check. */
+/* report.c - text and JSON printers of a linearisation (JSON schemas 1 and 2), and the text summary of a Jacobian check. */
 #include "rt_internal.h"
 
 #include <math.h>
@@ -237,16 +237,13 @@ static void json_matrix(FILE *out, const char *key, const double *M, int rows, i
     fputs(last ? "\n" : ",\n", out);
 }
 
-int aerolin_print_linear_json(aerolin_ws *ws, const aerolin_linear *lin, FILE *out)
+/* The schema-1 keys, "schema" through "derivative_units", without the
+ * closing newline and brace (so schema 2 can add its keys). */
+static void json_linear_keys(aerolin_ws *ws, const aerolin_linear *lin, int schema, FILE *out)
 {
-    int rc = validate_linear(ws, lin);
-    if (rc != AEROLIN_OK)
-        return rc;
-    if (!out)
-        return rt_fail(ws, AEROLIN_ERR_ARGUMENT, "no output stream");
     const aerolin_model *m = ws->m;
     int nx = m->nx, nu = m->nu, ny = m->ny;
-    fputs("{\n  \"schema\": 1,\n  \"model\": ", out);
+    fprintf(out, "{\n  \"schema\": %d,\n  \"model\": ", schema);
     json_string(out, m->name);
     fputs(",\n  \"point_name\": ", out);
     if (ws->point_name)
@@ -289,7 +286,127 @@ int aerolin_print_linear_json(aerolin_ws *ws, const aerolin_linear *lin, FILE *o
         fputs(": ", out);
         json_string(out, m->derivatives[k].unit ? m->derivatives[k].unit : "");
     }
-    fputs(m->nderiv ? "\n  }\n}\n" : "}\n}\n", out);
+    fputs(m->nderiv ? "\n  }" : "}", out);
+}
+
+int aerolin_print_linear_json(aerolin_ws *ws, const aerolin_linear *lin, FILE *out)
+{
+    int rc = validate_linear(ws, lin);
+    if (rc != AEROLIN_OK)
+        return rc;
+    if (!out)
+        return rt_fail(ws, AEROLIN_ERR_ARGUMENT, "no output stream");
+    json_linear_keys(ws, lin, 1, out);
+    fputs("\n}\n", out);
+    return finish(ws, out);
+}
+
+/* ---- JSON, schema 2: the linearisation with axes, trim and modes ------------ */
+
+static int finite_value(aerolin_ws *ws, const char *what, const char *name, double v)
+{
+    if (isfinite(v))
+        return AEROLIN_OK;
+    return rt_fail(ws, AEROLIN_NONFINITE, "%s %s is %s; nothing printed", what, name,
+                   isnan(v) ? "NaN" : "Inf");
+}
+
+/* Every number the embedded printers would write must be finite (they would
+ * otherwise print null or nothing halfway through the object). */
+static int validate_report(aerolin_ws *ws, const aerolin_report *r)
+{
+    int rc;
+    if (r->axes != AEROLIN_AXES_BODY && r->axes != AEROLIN_AXES_STABILITY)
+        return rt_fail(ws, AEROLIN_ERR_ARGUMENT, "unknown axes %d", r->axes);
+    if ((rc = finite_value(ws, "alpha0", "", r->alpha0)))
+        return rc;
+    if (r->flight) {
+        if (r->flight->n > 0 && !r->flight->items)
+            return rt_fail(ws, AEROLIN_ERR_ARGUMENT, "flight derivatives without items");
+        for (int k = 0; k < r->flight->n; k++)
+            if ((rc = finite_value(ws, "flight derivative", r->flight->items[k].name,
+                                   r->flight->items[k].value)))
+                return rc;
+    }
+    const aerolin_trim_report *t = r->trim;
+    if (t) {
+        for (int j = 0; j < t->nfree; j++)
+            if ((rc = finite_value(ws, "trim variable", t->free_names[j], t->free_value[j])) ||
+                (rc = finite_value(ws, "initial trim variable", t->free_names[j],
+                                   t->free_initial[j])))
+                return rc;
+        for (int i = 0; t->evaluated && i < t->neq; i++)
+            if ((rc = finite_value(ws, "trim residual", t->eq_names[i], t->eq_residual[i])))
+                return rc;
+        if ((rc = finite_value(ws, "trim", "max scaled residual", t->max_scaled_residual)))
+            return rc;
+    }
+    const aerolin_mode_set *s = r->modes;
+    if (s) {
+        if (s->n < 1 || s->nmodes < 0 || (s->nmodes > 0 && !s->modes) || !s->state_names)
+            return rt_fail(ws, AEROLIN_ERR_ARGUMENT, "incomplete mode set");
+        for (int k = 0; k < s->nmodes; k++) {
+            const aerolin_mode *md = &s->modes[k];
+            const double v[] = {md->re, md->im, md->wn, md->zeta, md->period,
+                                md->t_half, md->t_double, md->tau};
+            for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+                if ((rc = finite_value(ws, "mode", md->name, v[i])))
+                    return rc;
+            for (int i = 0; i < s->n; i++)
+                if ((rc = finite_value(ws, "eigenvector entry", s->state_names[i],
+                                       md->magnitude[i])) ||
+                    (rc = finite_value(ws, "eigenvector phase", s->state_names[i],
+                                       md->phase_deg[i])))
+                    return rc;
+        }
+    }
+    return AEROLIN_OK;
+}
+
+int aerolin_print_report_json(aerolin_ws *ws, const aerolin_linear *lin,
+                              const aerolin_report *report, FILE *out)
+{
+    aerolin_report none = {.axes = AEROLIN_AXES_BODY};
+    const aerolin_report *r = report ? report : &none;
+    int rc = validate_linear(ws, lin);
+    if (rc == AEROLIN_OK)
+        rc = validate_report(ws, r);
+    if (rc != AEROLIN_OK)
+        return rc;
+    if (!out)
+        return rt_fail(ws, AEROLIN_ERR_ARGUMENT, "no output stream");
+    json_linear_keys(ws, lin, 2, out);
+    fputs(",\n  \"axes\": ", out);
+    json_string(out, aerolin_axes_name(r->axes));
+    fputs(",\n  \"alpha0\": ", out);
+    json_number(out, r->alpha0);
+    fputs(",\n  \"flight_derivatives\": ", out);
+    if (r->flight) {
+        if ((rc = aerolin_print_flight_derivatives_json(r->flight, out)) != AEROLIN_OK)
+            return rt_fail(ws, rc, "cannot print the flight derivatives");
+    } else {
+        fputs("{}", out);
+    }
+    fputs(",\n  \"trim\": ", out);
+    if (r->trim) {
+        if ((rc = aerolin_print_trim_json(r->trim, out)) != AEROLIN_OK)
+            return rt_fail(ws, rc, "cannot print the trim report");
+    } else {
+        fputs("null", out);
+    }
+    fputs(",\n  \"modes_system\": ", out);
+    if (r->modes)
+        json_string(out, aerolin_subsystem_name(r->modes->which));
+    else
+        fputs("null", out);
+    fputs(",\n  \"modes\": ", out);
+    if (r->modes) {
+        if ((rc = aerolin_print_modes_json(r->modes, out)) != AEROLIN_OK)
+            return rt_fail(ws, rc, "cannot print the modes");
+    } else {
+        fputs("null", out);
+    }
+    fputs("\n}\n", out);
     return finish(ws, out);
 }
 

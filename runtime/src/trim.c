@@ -1,6 +1,5 @@
 /* trim.c - the trim problem (free variables, equations) and its damped Newton / Levenberg-Marquardt solver. */
 #include "rt_internal.h"
-#include "trim_api.h"
 
 #include <ctype.h>
 #include <float.h>

@@ -1,6 +1,5 @@
 /* trim_kinds.c - built-in trim kinds (level, turn, pull-up) over the standard names, and trim report printers. */
 #include "rt_internal.h"
-#include "trim_api.h"
 
 #include <ctype.h>
 #include <math.h>
@@ -347,28 +346,6 @@ int aerolin_trim_add_equation(aerolin_trim *t, const char *text)
     return aerolin_trim_add_target(t, name, target);
 }
 
-/* ---- status names ------------------------------------------------------------------ */
-
-const char *aerolin_trim_status_string(int status)
-{
-#define TRIM_STRING_(name, code, text) \
-    if (status == code)                \
-        return text;
-    AEROLIN_TRIM_STATUS_LIST(TRIM_STRING_)
-#undef TRIM_STRING_
-    return aerolin_status_string(status);
-}
-
-const char *aerolin_trim_status_name(int status)
-{
-#define TRIM_NAME_(name, code, text) \
-    if (status == code)              \
-        return #name;
-    AEROLIN_TRIM_STATUS_LIST(TRIM_NAME_)
-#undef TRIM_NAME_
-    return aerolin_status_name(status);
-}
-
 /* ---- printers ------------------------------------------------------------------------ */
 
 static const char *unit_of(const aerolin_model *m, int kind, int index)
@@ -399,8 +376,8 @@ int aerolin_print_trim_text(const aerolin_trim_report *r, FILE *out)
         return AEROLIN_ERR_ARGUMENT;
     fprintf(out, "trim %s", aerolin_trim_kind_name(r->kind) ? aerolin_trim_kind_name(r->kind) : "?");
     print_condition_text(r, out);
-    fprintf(out, " of model %s: %s (%s)\n", r->model->name, aerolin_trim_status_string(r->status),
-            aerolin_trim_status_name(r->status) ? aerolin_trim_status_name(r->status) : "?");
+    fprintf(out, " of model %s: %s (%s)\n", r->model->name, aerolin_status_string(r->status),
+            aerolin_status_name(r->status) ? aerolin_status_name(r->status) : "?");
     fprintf(out, "  iterations %d, evaluations %d, ", r->iterations, r->evaluations);
     if (isfinite(r->condition_number))
         fprintf(out, "condition number %.4g", r->condition_number);
@@ -489,7 +466,7 @@ int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out)
     fputs("{\"kind\": ", out);
     json_string(out, aerolin_trim_kind_name(r->kind));
     fprintf(out, ", \"status\": %d, \"status_name\": ", r->status);
-    json_string(out, aerolin_trim_status_name(r->status));
+    json_string(out, aerolin_status_name(r->status));
     fputs(", \"message\": ", out);
     json_string(out, r->message);
     fputs(", \"condition\": {", out);

@@ -5,7 +5,6 @@
  * reference file (tests/data/cr96008_navion.tsv) they are also checked against its rows.
  */
 #include "aerolin.h"
-#include "flight_api.h"
 #include "navion.h"
 
 #include <math.h>

@@ -10,7 +10,6 @@
  * them), never this program's own output.
  */
 #include "aerolin.h"
-#include "flight_api.h"
 
 #include <lapacke.h>
 #include <math.h>

@@ -1,7 +1,6 @@
 /* test_trim.c - trim solver tests: level, climb, turn, pull-up, general form and failures, checked against hand physics. */
 #define _POSIX_C_SOURCE 200809L
 #include "aerolin.h"
-#include "trim_api.h"
 #include "test_models.h"
 #ifdef TRIM_WITH_GENERATED
 #include "navion.h"
@@ -730,8 +729,8 @@ static void misc_suite(void)
               aerolin_trim_kind_from_name("climb") == AEROLIN_TRIM_LEVEL &&
               aerolin_trim_kind_from_name("loop") == -1,
           "kind names");
-    CHECK(strcmp(aerolin_trim_status_name(AEROLIN_TRIM_BOUND), "AEROLIN_TRIM_BOUND") == 0 &&
-              strcmp(aerolin_trim_status_name(AEROLIN_OK), "AEROLIN_OK") == 0,
+    CHECK(strcmp(aerolin_status_name(AEROLIN_TRIM_BOUND), "AEROLIN_TRIM_BOUND") == 0 &&
+              strcmp(aerolin_status_name(AEROLIN_OK), "AEROLIN_OK") == 0,
           "status names");
 }
 

@@ -1,0 +1,85 @@
+/* daveml.h - DAVE-ML (AIAA S-119) import: translates a .dml file into aerolin model-language text. */
+#ifndef AEROLIN_GEN_DAVEML_H
+#define AEROLIN_GEN_DAVEML_H
+
+#include "model.h"
+
+/* What a DAVE-ML variableDef is, as far as a model that includes the file cares. */
+typedef enum aero_daveml_role {
+    AERO_DML_INPUT = 0,  /* no calculation and not a function output: bindable. It is an input when it
+                          * has <isInput/>, or has no initialValue; one with an initialValue and no
+                          * <isInput/> is a constant the including model may still override. */
+    AERO_DML_COMPUTED    /* defined by a calculation or as the dependentVarRef of a function */
+} aero_daveml_role;
+
+typedef struct aero_daveml_var {
+    char *varid;         /* as written in the file */
+    char *ident;         /* the model-language name: PREFIX_varID (sanitised) */
+    char *name;          /* the name attribute ("" if none): check cases refer to signals by it */
+    char *units;         /* "" if none */
+    aero_daveml_role role;
+    int is_input;        /* <isInput/> given */
+    int is_output;       /* <isOutput/> given */
+    int has_initial;
+    double initial;      /* initialValue, if has_initial */
+    int line;            /* of the variableDef */
+} aero_daveml_var;
+
+typedef struct aero_daveml_signal {
+    int var;             /* index in aero_daveml_info.vars */
+    double value;
+    int has_tol;
+    double tol;          /* absolute tolerance (from <tol>, or the shot's default) */
+    int line;            /* of the <signal> */
+} aero_daveml_signal;
+
+typedef struct aero_daveml_shot {
+    char *name;
+    int line;            /* of the <staticShot> */
+    int nin, nout, ninternal;
+    aero_daveml_signal *in;       /* checkInputs */
+    aero_daveml_signal *out;      /* checkOutputs (with tolerances) */
+    aero_daveml_signal *internal; /* internalValues (tolerance: has_tol 0, caller chooses) */
+} aero_daveml_shot;
+
+typedef struct aero_daveml_info {
+    char *model_name;    /* fileHeader name attribute or the file's base name ("" if neither) */
+    char *description;   /* first line of the fileHeader description, "" if none */
+    int nvar;
+    aero_daveml_var *vars;   /* in file order */
+    int nshot;
+    aero_daveml_shot *shots;
+} aero_daveml_info;
+
+/* Translates the DAVE-ML file at path into model-language text.
+ *
+ * Every name from the file becomes PREFIX_ID: variables PREFIX_varID (defined with `let`), breakpoint
+ * sets PREFIX_bpID, tables PREFIX_gtID (tables defined inline in a function: PREFIX_varID_table where
+ * varID is the function's dependent variable). prefix must be an identifier. The text contains only
+ * `let`, `breakpoints` and `table` statements (no `output`s, no `inputs`): the including model decides
+ * what to export.
+ *
+ * bindings: bind_names[k] is the varID of a DAVE-ML variable without a calculation (role
+ * AERO_DML_INPUT), bind_exprs[k] a model-language expression (text) it is set to; binding an unknown or
+ * computed variable is an error. Unbound input variables keep their initialValue (an error if they
+ * have none). bind_loc (may be NULL) is where the bindings were written, for those errors.
+ *
+ * On success returns 0 and sets *text (malloc'd, NUL-terminated, lines separated by '\n', the last one
+ * terminated too), *nlines and *lines (malloc'd, for each output line the 1-based line in the .dml
+ * file it came from; 0 for a line made from a binding). Errors name the .dml file and the line of the
+ * offending element (libxml2 gives no columns); as many as can be found are reported to d, nothing is
+ * returned and -1 is the result. info (may be NULL) receives what the file declares; free it with
+ * aero_daveml_info_free (also after a failure: then it is zeroed). */
+int aero_daveml_translate(const char *path, const char *prefix, int nbind,
+                          const char *const *bind_names, const char *const *bind_exprs,
+                          const aero_loc *bind_loc, aero_diag *d, char **text, int **lines,
+                          int *nlines, aero_daveml_info *info);
+
+/* Reads only what the file declares and its check cases (no text is made, so inputs need no
+ * bindings, and expressions are not looked at). Returns 0, or reports errors to d and returns -1
+ * (info is then zeroed); warnings are left to aero_daveml_translate. */
+int aero_daveml_read_info(const char *path, aero_diag *d, aero_daveml_info *info);
+
+void aero_daveml_info_free(aero_daveml_info *info); /* NULL-safe; frees the members, not info */
+
+#endif /* AEROLIN_GEN_DAVEML_H */

@@ -1,0 +1,396 @@
+#!/usr/bin/env python3
+"""cli3_test.py - end-to-end tests of `aerolin trim`, `aerolin modes`, `aerolin linearize --trim/--axes` and `aerolin explain` on the bundled Navion.
+
+Usage: cli3_test.py AEROLIN SOURCE_DIR TEST
+Expected values are derived by hand from the model's equations (models/navion.aero) or taken from
+NASA CR-96008 (tests/data/cr96008_navion.tsv); never from aerolin's own output.
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+
+NAVION = "models/navion.aero"
+DEG = math.pi / 180
+
+# NASA CR-96008 Section X (G. L. Teper, Aircraft Stability and Control Data, 1969), the Navion's
+# roots as recomputed from Tables X-D/X-E; the same numbers Nelson quotes. Rows eig_* of
+# tests/data/cr96008_navion.tsv (checked against the file below).
+PUBLISHED_ROOTS = {
+    "short period": ("eig_short_period", -2.5105, 2.5919),
+    "phugoid": ("eig_phugoid", -0.0171, 0.2130),
+    "roll subsidence": ("eig_roll", -8.4345, 0.0),
+    "spiral": ("eig_spiral", -0.0088, 0.0),
+    "Dutch roll": ("eig_dutch_roll", -0.4868, 2.3348),
+}
+
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+    return ok
+
+
+def run(*args, expect=0):
+    """Runs aerolin with args in the source tree; returns (status, stdout, stderr)."""
+    p = subprocess.run([AEROLIN] + list(args), cwd=SRC, capture_output=True, text=True, timeout=120)
+    label = "aerolin " + " ".join(args)
+    if expect == "nonzero":
+        check(p.returncode != 0, "%s fails (status %d)" % (label, p.returncode))
+    elif expect is not None:
+        if not check(p.returncode == expect, "%s exits %d (got %d)" % (label, expect, p.returncode)):
+            sys.stdout.write(p.stdout[-2000:] + p.stderr[-2000:])
+    return p.returncode, p.stdout, p.stderr
+
+
+def run_json(*args):
+    status, out, err = run(*args)
+    try:
+        return json.loads(out)
+    except ValueError as e:
+        check(False, "JSON of aerolin %s parses (%s)\n%s" % (" ".join(args), e, err))
+        return None
+
+
+def rel(a, b):
+    return abs(a - b) / abs(b)
+
+
+# ---- trim ----------------------------------------------------------------------------------
+
+def level_flight_balance(pt, gamma=0.0):
+    """Residuals of the Navion's steady-flight balance written in wind axes by hand from the
+    model's force and moment definitions (Fx = T - D cos a + L sin a, Fz = -D sin a - L cos a,
+    thrust along body x; q = 0, no alpha-dot): along the velocity T cos a - D - W sin g = 0,
+    normal to it L + T sin a - W cos g = 0, and Cm = 0. Returned relative to the weight."""
+    a = math.atan2(pt["w"], pt["u"])
+    V = math.sqrt(pt["u"] ** 2 + pt["v"] ** 2 + pt["w"] ** 2)
+    qS = 0.5 * pt["rho"] * V * V * pt["S"]
+    dmach = V / pt["a_sound"] - pt["Mach0"]
+    CL = pt["CL0"] + pt["CL_alpha"] * a + pt["CL_de"] * pt["de"] + pt["CL_M"] * dmach
+    CD = pt["CD0"] + pt["CD_alpha"] * a + pt["CD_de"] * pt["de"] + pt["CD_M"] * dmach
+    Cm = pt["Cm0"] + pt["Cm_alpha"] * a + pt["Cm_de"] * pt["de"] + pt["Cm_M"] * dmach
+    W = pt["m"] * pt["g"]
+    T = pt["thrust"]
+    return ((T * math.cos(a) - qS * CD - W * math.sin(gamma)) / W,
+            (qS * CL + T * math.sin(a) - W * math.cos(gamma)) / W, Cm)
+
+
+def test_trim_level():
+    doc = run_json("trim", NAVION, "--kind", "level", "--set", "V=176", "--format", "json")
+    if not doc:
+        return
+    t, pt = doc["trim"], doc["point"]
+    check(doc["schema"] == 2 and doc["model"] == "navion", "trim document schema 2 of navion")
+    check(t["status"] == 0 and t["status_name"] == "AEROLIN_OK" and t["kind"] == "level",
+          "trim status ok (%s, %s)" % (t["status_name"], t["message"]))
+    worst = max(abs(r) for r in t["residuals"].values())
+    check(len(t["residuals"]) == len(t["free"]) and worst < 1e-8,
+          "%d residuals, all below 1e-8 (worst %.3g)" % (len(t["residuals"]), worst))
+    check(set(t["free"]) >= {"u", "w", "theta", "thrust", "de"}, "u w theta thrust de are free")
+    check(t["iterations"] >= 1 and t["condition_number"] is not None and
+          math.isfinite(t["condition_number"]), "iterations and a finite condition number")
+    alpha = math.atan2(pt["w"], pt["u"])
+    check(abs(alpha - pt["theta"]) < 1e-9,
+          "wings level, gamma = 0: alpha %.6g deg = theta %.6g deg" % (alpha / DEG, pt["theta"] / DEG))
+    V = math.sqrt(pt["u"] ** 2 + pt["v"] ** 2 + pt["w"] ** 2)
+    check(abs(V - 176) < 1e-9, "V = 176 ft/s at the trim (%.12g)" % V)
+    check(all(abs(pt[s]) < 1e-12 for s in ("v", "p", "q", "r", "phi")) and abs(pt["da"]) < 1e-12,
+          "symmetric flight: v p q r phi da are 0")
+    for name, r in zip(("drag = thrust", "lift = weight", "Cm = 0"), level_flight_balance(pt)):
+        check(abs(r) < 1e-9, "hand balance %s (residual %.3g)" % (name, r))
+    for k, v in t["free"].items():
+        if not check(v == pt[k], "point holds the solved %s" % k):
+            break
+
+    # The same trim from a perturbed guess reaches the same point.
+    far = run_json("trim", NAVION, "--kind", "level", "--set", "V=176", "--set", "u=140",
+                   "--set", "w=15", "--set", "theta=0.2", "--set", "thrust=800", "--set", "de=-0.1",
+                   "--format", "json")
+    if far:
+        check(far["trim"]["status"] == 0 and far["trim"]["initial"]["u"] == 140,
+              "perturbed guess (u 140, w 15, theta 0.2, thrust 800, de -0.1) converges")
+        diff = max(abs(far["point"][k] - pt[k]) / max(abs(pt[k]), 1.0) for k in t["free"])
+        check(diff < 1e-9, "perturbed guess: same trim point (largest difference %.3g)" % diff)
+
+    # Text form and a climb at 5 deg (a condition in degrees).
+    status, out, err = run("trim", NAVION, "--kind", "level", "--set", "V=176")
+    check("success" in out and "der(q)" in out, "text report names status and equations")
+    climb = run_json("trim", NAVION, "--kind", "climb", "--set", "V=150", "--set", "gamma=5deg",
+                     "--format", "json")
+    if climb:
+        cp = climb["point"]
+        a = math.atan2(cp["w"], cp["u"])
+        check(climb["trim"]["status"] == 0 and abs(cp["theta"] - a - 5 * DEG) < 1e-9,
+              "climb: theta - alpha = gamma = 5 deg (%.9g deg)" % ((cp["theta"] - a) / DEG))
+        res = level_flight_balance(cp, 5 * DEG)
+        check(max(abs(r) for r in res) < 1e-9, "climb: hand balance (worst %.3g)" % max(map(abs, res)))
+
+
+def test_trim_turn_pullup():
+    turn = run_json("trim", NAVION, "--kind", "turn", "--set", "V=176", "--set", "bank=30deg",
+                    "--format", "json")
+    if turn:
+        pt = turn["point"]
+        check(turn["trim"]["status"] == 0 and abs(pt["phi"] - 30 * DEG) < 1e-12,
+              "turn: converged with phi fixed at 30 deg")
+        # psi dot from the body rates (3-2-1 Euler kinematics).
+        psidot = (pt["q"] * math.sin(pt["phi"]) + pt["r"] * math.cos(pt["phi"])) / math.cos(pt["theta"])
+        # The level coordinated turn by hand, in wind axes (beta = 0, gamma = 0): the force normal
+        # to the path in the plane of symmetry N = L + T sin(a) and the side force Y, banked by the
+        # wind-axis bank mu (sin mu = sin phi cos theta at beta = gamma = 0), carry the weight and
+        # the centripetal force: N cos mu - Y sin mu = W, N sin mu + Y cos mu = m V psidot.
+        # Coefficients as models/navion.aero defines them (rates in stability axes).
+        a = math.atan2(pt["w"], pt["u"])
+        V = math.sqrt(pt["u"] ** 2 + pt["v"] ** 2 + pt["w"] ** 2)
+        qS = 0.5 * pt["rho"] * V * V * pt["S"]
+        dmach = V / pt["a_sound"] - pt["Mach0"]
+        phat = (pt["p"] * math.cos(a) + pt["r"] * math.sin(a)) * pt["b"] / (2 * V)
+        rhat = (pt["r"] * math.cos(a) - pt["p"] * math.sin(a)) * pt["b"] / (2 * V)
+        CL = (pt["CL0"] + pt["CL_alpha"] * a + pt["CL_de"] * pt["de"] +
+              pt["CL_q"] * pt["q"] * pt["cbar"] / (2 * V) + pt["CL_M"] * dmach)
+        CY = (pt["CY_beta"] * math.asin(pt["v"] / V) + pt["CY_p"] * phat + pt["CY_r"] * rhat +
+              pt["CY_da"] * pt["da"] + pt["CY_dr"] * pt["dr"])
+        N, Y = qS * CL + pt["thrust"] * math.sin(a), qS * CY
+        mu = math.asin(math.sin(pt["phi"]) * math.cos(pt["theta"]))
+        W = pt["m"] * pt["g"]
+        check(abs(N * math.cos(mu) - Y * math.sin(mu) - W) < 1e-9 * W,
+              "turn: the banked lift and side force carry the weight")
+        want = (N * math.sin(mu) + Y * math.cos(mu)) / (pt["m"] * V)
+        check(rel(psidot, want) < 1e-9, "turn rate %.9g rad/s = centripetal force / (m V) = %.9g"
+              % (psidot, want))
+        # The textbook g tan(phi) / V leaves out the side force of the rudder that coordinates it.
+        check(rel(psidot, pt["g"] * math.tan(30 * DEG) / 176) < 0.02, "turn rate near g tan(phi)/V")
+        check(abs(turn["trim"]["residuals"]["beta"]) < 1e-9, "turn: coordinated (beta = 0)")
+    pull = run_json("trim", NAVION, "--kind", "pullup", "--set", "V=176", "--set", "n=2",
+                    "--format", "json")
+    if pull:
+        pt = pull["point"]
+        # n = cos(gamma) + V q / g at gamma = 0: q = g (n - 1) / V.
+        q = pt["g"] * (2 - 1) / 176
+        check(pull["trim"]["status"] == 0 and abs(pt["q"] - q) < 1e-12,
+              "pull-up at n = 2: q = g (n - 1)/V = %.9g (%.9g)" % (q, pt["q"]))
+
+
+def test_trim_general():
+    # Longitudinal equilibrium written out: free u w theta thrust de; der(u w q) = 0, V = 160,
+    # flight-path angle 0 through the output gamma.
+    doc = run_json("trim", NAVION, "--free", "u", "--free", "w", "--free", "theta", "--free",
+                   "thrust[0,]", "--free", "de[-0.5,0.5]", "--xdot", "u", "--xdot", "w=0",
+                   "--xdot", "q", "--target", "V=160", "--target", "gamma=0", "--format", "json")
+    if doc:
+        pt = doc["point"]
+        check(doc["trim"]["kind"] == "general" and doc["trim"]["status"] == 0,
+              "general form converges (%s)" % doc["trim"]["message"])
+        res = level_flight_balance(pt)
+        check(abs(math.hypot(pt["u"], pt["w"]) - 160) < 1e-9 and max(map(abs, res)) < 1e-9,
+              "general form: V = 160 and the hand balance holds")
+
+
+# ---- modes ---------------------------------------------------------------------------------
+
+def published_from_tsv():
+    rows = {}
+    with open(os.path.join(SRC, "tests/data/cr96008_navion.tsv")) as f:
+        for line in f:
+            if line.startswith("#"):
+                continue
+            cols = line.rstrip("\n").split("\t")
+            if len(cols) > 2 and cols[1].startswith("eig_"):
+                rows[cols[1]] = cols[2]
+    return rows
+
+
+def check_published(modes, label):
+    rows = published_from_tsv()
+    names = [m["name"] for m in modes]
+    check(len(modes) == 5 and sorted(names) == sorted(PUBLISHED_ROOTS) and
+          all(m["named"] for m in modes), "%s: the five classical modes, once each (%s)" % (label, names))
+    for name, (row, re, im) in PUBLISHED_ROOTS.items():
+        text = "%.4f +/- %.4fi" % (re, im) if im else "%.4f" % re
+        check(rows.get(row) == text, "carried %s root %s is the TSV's (%s)" % (name, text, rows.get(row)))
+        got = [m for m in modes if m["name"] == name]
+        if not got:
+            continue
+        m = got[0]
+        if im:
+            wn, zeta = math.hypot(re, im), -re / math.hypot(re, im)
+            check(rel(m["wn"], wn) <= 0.02 and rel(m["zeta"], zeta) <= 0.02 and
+                  m["period"] is not None and abs(m["period"] - 2 * math.pi / m["im"]) < 1e-12,
+                  "%s: %s %.4f+-%.4fi wn %.4f (published %.4f) zeta %.4f (%.4f)"
+                  % (label, name, m["re"], m["im"], m["wn"], wn, m["zeta"], zeta))
+        else:
+            check(m["im"] == 0 and rel(-m["re"], -re) <= 0.02 and m["period"] is None,
+                  "%s: %s 1/T %.5f (published %.5f)" % (label, name, -m["re"], -re))
+        if m["re"] < 0:
+            check(abs(m["t_half"] - math.log(2) / -m["re"]) < 1e-9 * m["t_half"] and
+                  m["t_double"] is None and abs(m["tau"] * -m["re"] - 1) < 1e-12,
+                  "%s: %s t_half = ln2/|re|, tau = 1/|re|" % (label, name))
+        ev = m["eigenvector"]
+        ref = "theta" if name in ("short period", "phugoid") else "phi"
+        check(m["reference"] == ref and abs(ev[ref]["magnitude"] - 1) < 1e-12 and
+              abs(ev[ref]["phase_deg"]) < 1e-9,
+              "%s: %s eigenvector normalised to %s" % (label, name, ref))
+
+
+def test_modes():
+    doc = run_json("modes", NAVION, "--trim", "level", "--set", "V=176", "--format", "json")
+    if doc:
+        check(doc["schema"] == 2 and doc["trim"]["status"] == 0 and doc["modes_system"] == "full",
+              "modes JSON: schema 2, trimmed, full system")
+        check_published(doc["modes"], "trim V=176, full 8x8")
+    status, out, err = run("modes", NAVION, "--trim", "level", "--set", "V=176")
+    check(all(n in out for n in PUBLISHED_ROOTS) and "Damping" in out and "Frequency" in out,
+          "text: a damp-style table with the five names")
+    status, out, err = run("modes", NAVION, "--trim", "level", "--set", "V=176", "--vectors",
+                           "--subsystem", "longitudinal")
+    check("short period" in out and "phugoid" in out and "Dutch roll" not in out and
+          "eigenvector relative to theta" in out, "--subsystem longitudinal --vectors")
+    lat = run_json("modes", NAVION, "--trim", "level", "--set", "V=176", "--subsystem", "lateral",
+                   "--format", "json")
+    if lat:
+        check(lat["modes_system"] == "lateral" and
+              sorted(m["name"] for m in lat["modes"]) == ["Dutch roll", "roll subsidence", "spiral"],
+              "lateral 4x4: Dutch roll, roll subsidence, spiral")
+
+
+# ---- axes ----------------------------------------------------------------------------------
+
+def test_axes():
+    body = run_json("linearize", NAVION, "--trim", "level", "--set", "V=120", "--format", "json")
+    stab = run_json("linearize", NAVION, "--trim", "level", "--set", "V=120", "--axes",
+                    "stability", "--format", "json")
+    if not body or not stab:
+        return
+    a0 = math.atan2(body["point"]["w"], body["point"]["u"])
+    check(body["axes"] == "body" and body["alpha0"] == 0 and stab["axes"] == "stability",
+          "axes keys")
+    check(abs(a0) > 3 * DEG and abs(stab["alpha0"] - a0) < 1e-12,
+          "trimmed at V = 120: alpha0 = %.4f deg, reported %.4f" % (a0 / DEG, stab["alpha0"] / DEG))
+    check(abs(stab["point"]["u"] - 120) < 1e-9 and abs(stab["point"]["w"]) < 1e-9,
+          "stability axes: u_s = V, w_s = 0")
+    key = lambda m: (m["re"], m["im"])
+    eb, es = sorted(map(key, body["modes"])), sorted(map(key, stab["modes"]))
+    worst = max(math.hypot(b[0] - s[0], b[1] - s[1]) / math.hypot(*b) for b, s in zip(eb, es))
+    check(len(eb) == len(es) == 5 and worst < 1e-9,
+          "the same eigenvalues in both axes (largest relative difference %.3g)" % worst)
+    db, ds = body["derivatives"], stab["derivatives"]
+    check(rel(ds["X_w"], db["X_w"]) > 0.05, "X_w differs: body %.6g, stability %.6g" % (db["X_w"], ds["X_w"]))
+    # u_s = c u + s w, w_s = -s u + c w: X_w(stab) = d(du_s/dt)/dw_s
+    #   = -c s X_u + c^2 X_w - s^2 Z_u + c s Z_w   (body-axis derivatives, c = cos a0, s = sin a0)
+    c, s = math.cos(a0), math.sin(a0)
+    want = -c * s * db["X_u"] + c * c * db["X_w"] - s * s * db["Z_u"] + c * s * db["Z_w"]
+    check(rel(ds["X_w"], want) < 1e-9, "stability X_w = rotation of the body derivatives (%.9g, %.9g)"
+          % (ds["X_w"], want))
+    check(stab["flight_derivatives"]["X_w"] == ds["X_w"] and
+          body["flight_derivatives"]["X_w"] == db["X_w"], "flight_derivatives agree with derivatives")
+    A = stab["A"]
+    iu, iw = stab["states"].index("u"), stab["states"].index("w")
+    check(A[iu][iw] == ds["X_w"], "A[u][w] is X_w (no X_wdot in the Navion)")
+
+
+# ---- linearize JSON --------------------------------------------------------------------------
+
+SCHEMA1 = ["schema", "model", "point_name", "states", "inputs", "outputs", "parameters",
+           "state_units", "input_units", "output_units", "parameter_units", "point", "xdot", "y",
+           "A", "B", "C", "D", "derivatives", "derivative_units"]
+ADDED = ["axes", "alpha0", "flight_derivatives", "trim", "modes_system", "modes"]
+
+
+def test_linearize_json():
+    doc = run_json("linearize", NAVION, "--point", "reference", "--format", "json")
+    if doc:
+        check(list(doc) == SCHEMA1 + ADDED, "schema 2 keys in order: %s" % list(doc)[len(SCHEMA1):])
+        check(doc["schema"] == 2 and doc["trim"] is None and doc["point_name"] == "reference" and
+              len(doc["modes"]) == 5, "at a point: trim null, five modes")
+        check(rel(doc["flight_derivatives"]["X_u"], -0.0451) < 0.005,
+              "X_u at the reference is CR-96008's -0.0451 (%.5g)" % doc["flight_derivatives"]["X_u"])
+    doc = run_json("linearize", NAVION, "--trim", "level", "--set", "V=176", "--set", "m=95",
+                   "--cond", "gamma=0", "--format", "json")
+    if doc:
+        t = doc["trim"]
+        check(t is not None and list(t)[:5] == ["kind", "status", "status_name", "message", "condition"]
+              and t["kind"] == "level" and t["status"] == 0, "trim object in the linearize JSON")
+        check(t["condition"] == {"V": 176, "gamma": 0}, "conditions V (from --set) and gamma (--cond)")
+        check(doc["point"]["m"] == 95, "--set m=95 with --trim sets the parameter m")
+        res = level_flight_balance(doc["point"])
+        check(max(map(abs, res)) < 1e-9, "trimmed at m = 95: hand balance holds")
+        check(all(k in t for k in ("free", "residuals", "iterations", "condition_number")),
+              "trim: free, residuals, iterations, condition_number")
+
+
+# ---- failures and help -------------------------------------------------------------------------
+
+def test_failures():
+    # Level flight at 176 ft/s needs about 336 lbf: capped at 100 lbf the drag cannot be balanced.
+    status, out, err = run("trim", NAVION, "--kind", "level", "--set", "V=176", "--free",
+                           "thrust[0,100]", "--format", "json", expect=1)
+    check("did not vanish" in err and "der(" in err and "thrust" in err,
+          "unreachable trim: the message names the equation and the variable at its bound")
+    try:
+        t = json.loads(out)["trim"]
+        check(t["status"] != 0 and t["at_bound"] == ["thrust"] and t["free"]["thrust"] == 100,
+              "failed trim: JSON report with status %s, thrust at its bound" % t["status_name"])
+    except (ValueError, KeyError):
+        check(False, "failed trim still prints its JSON report")
+    status, out, err = run("trim", NAVION, "--kind", "loop", "--set", "V=176", expect=2)
+    check("loop" in err, "unknown --kind is named")
+    status, out, err = run("trim", NAVION, "--kind", "level", "--set", "V=176", "--free", "nosuch",
+                           expect=2)
+    check("nosuch" in err, "unknown name in --free is named")
+    status, out, err = run("trim", NAVION, "--free", "theta", "--xdot", "u", "--xdot", "q",
+                           expect=2)
+    check("2 equations" in err, "more equations than free variables")
+    run("trim", NAVION, "--kind", "level", expect=2)                       # no V
+    run("trim", NAVION, "--set", "V=176", expect=2)                        # nothing to trim
+    run("trim", NAVION, "--kind", "general", "--set", "V=176", expect=2)   # condition, no kind
+    run("trim", NAVION, "--kind", "level", "--cond", "speed=3", expect=2)  # unknown condition
+    run("trim", NAVION, "--kind", "level", "--set", "V=fast", expect=2)    # malformed value
+    run("linearize", NAVION, "--axes", "wind", expect=2)
+    run("linearize", NAVION, "--cond", "V=176", expect=2)                  # a condition, no trim
+    run("modes", NAVION, "--subsystem", "vertical", expect=2)
+    run("trim", NAVION, "--kind", "level", "--set", "V=176", "--axes", "body", expect=2)
+
+
+def test_help():
+    status, out, err = run("--help")
+    check(all(c in out for c in ("trim", "modes", "explain", "linearize")), "main help lists commands")
+    for cmd in ("gen", "linearize", "trim", "modes", "check", "explain"):
+        status, out, err = run(cmd, "--help")
+        check(out.startswith("usage: aerolin " + cmd), "%s --help" % cmd)
+    status, out, err = run("linearize", "--help")
+    check("--cond" in out and "--axes" in out and "condition" in out, "linearize help explains --set/--cond")
+
+
+def test_explain():
+    status, out, err = run("explain", NAVION, "--only", "X_u,M_q")
+    check("X_u" in out and "M_q" in out and "M_w " not in out, "explain --only X_u,M_q")
+    status, out, err = run("explain", NAVION, "--only", "X_u", "--format", "markdown")
+    check("$$" in out, "explain --format markdown has display math")
+    run("explain", NAVION, "--format", "pdf", expect=2)
+    run("explain", NAVION, "--only", "X_nosuch", expect="nonzero")
+
+
+TESTS = {
+    "trim_level": test_trim_level,
+    "trim_turn_pullup": test_trim_turn_pullup,
+    "trim_general": test_trim_general,
+    "modes": test_modes,
+    "axes": test_axes,
+    "linearize_json": test_linearize_json,
+    "failures": test_failures,
+    "help": test_help,
+    "explain": test_explain,
+}
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4 or sys.argv[3] not in TESTS:
+        sys.exit("usage: cli3_test.py AEROLIN SOURCE_DIR {%s}" % ",".join(TESTS))
+    AEROLIN, SRC = sys.argv[1], sys.argv[2]
+    TESTS[sys.argv[3]]()
+    print("%s: %d failed" % (sys.argv[3], len(failures)))
+    sys.exit(1 if failures else 0)
