@@ -274,7 +274,8 @@ static int is_negative_term(const pctx *c, int n)
 
 /* For a product with a coefficient: its first factor that is a sum
  * printed inline, which can absorb the product's sign (b - a rather than
- * -(a - b)); else -1. (Factors in a shared prefix are never inline sums.) */
+ * -(a - b)); else -1. (A factor in a shared pair is used twice, so it is a
+ * temporary, never an inline sum.) */
 static int sign_sum(const pctx *c, int n)
 {
     const aero_dag *g = c->g;
@@ -463,14 +464,12 @@ static void print_item(pctx *c, int code, int first)
     }
 }
 
-/* Elements [from, to) of product n, joined by '*'; `already` elements were
- * printed before them; the element flip (a sum) is printed negated. */
-static void print_elements(pctx *c, int n, const int *el, int from, int to, int already,
-                           int flip)
+/* The numerator factors el[0..nel) of product n, joined by '*'; the
+ * factor flip (a sum) is printed negated. */
+static void print_elements(pctx *c, int n, const int *el, int nel, int flip)
 {
-    int printed = already;
-    for (int i = from; i < to; i++) {
-        if (printed) aero_buf_putn(c->b, "*", 1);
+    for (int i = 0; i < nel; i++) {
+        if (i) aero_buf_putn(c->b, "*", 1);
         if (el[i] < 0) {
             print_number(c, fabs(c->g->nodes[aero_kids(c->g, n)[0]].v));
         } else if (el[i] == flip) {
@@ -479,9 +478,8 @@ static void print_elements(pctx *c, int n, const int *el, int from, int to, int 
             aero_buf_putn(c->b, ")", 1);
         } else {
             int p = prec_of(c, el[i], 0, 0);
-            print_wrapped(c, el[i], p == P_UNARY || (printed ? p <= P_MUL : p < P_MUL));
+            print_wrapped(c, el[i], p == P_UNARY || (i ? p <= P_MUL : p < P_MUL));
         }
-        printed++;
     }
 }
 
@@ -526,7 +524,7 @@ static void print_mul(pctx *c, int n, int negated)
             }
         }
     } else {
-        print_elements(c, n, el, 0, nel, 0, flip);
+        print_elements(c, n, el, nel, flip);
         elements = nel;
     }
     free(el);

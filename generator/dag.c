@@ -840,7 +840,8 @@ int aero_dag_pow(aero_dag *g, int base, int expo)
                 v = pow(b.v, e.v);
             if (!isfinite(v)) {
                 snprintf(g->err, sizeof g->err,
-                         "the constant %.17g^%.17g is not a finite real number", b.v, e.v);
+                         "the constant (%.17g)^(%.17g) is not a finite real number", b.v,
+                         e.v);
                 return -1;
             }
             return mk_num(g, nv_from_double(v));

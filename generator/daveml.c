@@ -557,7 +557,7 @@ static const char *wrap(translator *t, ex e, int min_prec)
 /* The right operand of a binary operator: a sign right after the operator is parenthesised too. */
 static const char *right_operand(translator *t, ex e, int min_prec)
 {
-    return e.prec >= min_prec && e.prec != P_NEG ? e.s : kprintf(t, "(%s)", e.s);
+    return e.prec >= min_prec && e.s[0] != '-' ? e.s : kprintf(t, "(%s)", e.s);
 }
 
 static ex number_ex(translator *t, double v)
@@ -950,7 +950,7 @@ static ex translate_apply(translator *t, xmlNode *n)
         if (o.n == 1)
             return a[0];
         sbuf b = {0};
-        sb_puts(&b, wrap(t, a[0], P_NEG));
+        sb_puts(&b, wrap(t, a[0], P_MUL));
         for (int k = 1; k < o.n; k++) {
             sb_puts(&b, "*");
             sb_puts(&b, wrap(t, a[k], P_POW));
@@ -960,7 +960,7 @@ static ex translate_apply(translator *t, xmlNode *n)
     if (is_el(op, "divide")) {
         if (want_args(t, op, &o, 2, 2) != 0)
             return EX_FAIL;
-        return mk(kprintf(t, "%s/%s", wrap(t, a[0], P_NEG), wrap(t, a[1], P_POW)), P_MUL);
+        return mk(kprintf(t, "%s/%s", wrap(t, a[0], P_MUL), wrap(t, a[1], P_POW)), P_MUL);
     }
     if (is_el(op, "power")) {
         if (want_args(t, op, &o, 2, 2) != 0)
@@ -1015,10 +1015,10 @@ static ex translate_apply(translator *t, xmlNode *n)
         if (want_args(t, op, &o, 2, 2) != 0)
             return EX_FAIL;
         if (is_el(op, "quotient"))
-            return mk(trunc_text(t, kprintf(t, "%s/%s", wrap(t, a[0], P_NEG), wrap(t, a[1], P_POW))),
+            return mk(trunc_text(t, kprintf(t, "%s/%s", wrap(t, a[0], P_MUL), wrap(t, a[1], P_POW))),
                       P_ATOM);
         const char *b = reusable(t, a[1].s);
-        const char *q = trunc_text(t, kprintf(t, "%s/%s", wrap(t, a[0], P_NEG), wrap(t, mk(b, a[1].prec),
+        const char *q = trunc_text(t, kprintf(t, "%s/%s", wrap(t, a[0], P_MUL), wrap(t, mk(b, a[1].prec),
                                                                                       P_POW)));
         return mk(kprintf(t, "%s - %s*%s", a[0].s, wrap(t, mk(b, a[1].prec), P_POW), q), P_ADD);
     }
@@ -1104,6 +1104,9 @@ static void collect_variable(translator *t, xmlNode *n)
     v->line = node_line(n);
     const char *name = attr(t, n, "name");
     v->name = trim_inplace(kstrdup(t, name ? name : ""));
+    for (char *p = v->name; *p; p++)
+        if ((unsigned char)*p < 0x20)
+            *p = ' ';
     v->units = (char *)unit_text(t, attr(t, n, "units"));
     v->ident = (char *)make_ident(t, varid, NULL);
     claim_name(t, v->ident, kprintf(t, "variableDef '%s'", varid), n);
@@ -1746,6 +1749,9 @@ static void collect_checks(translator *t, xmlNode *cd, aero_daveml_info *info)
         aero_daveml_shot shot = {0};
         const char *name = attr(t, c, "name");
         shot.name = xstrdup(name ? name : "");
+        for (char *p = shot.name; *p; p++)
+            if ((unsigned char)*p < 0x20)
+                *p = ' ';
         shot.line = node_line(c);
         for (xmlNode *e = first_el(c->children); e; e = next_el(e)) {
             if (is_documentation(e))
@@ -1814,13 +1820,28 @@ void aero_daveml_info_free(aero_daveml_info *info)
     memset(info, 0, sizeof *info);
 }
 
-static char *first_line(const char *s)
+/* A description as one line: white space runs become one space, and a long text is cut at a word. */
+static char *one_line(const char *s)
 {
-    while (*s && isspace((unsigned char)*s))
-        s++;
-    size_t n = strcspn(s, "\r\n");
-    char *r = xalloc(n + 1);
-    memcpy(r, s, n);
+    size_t n = strlen(s), k = 0;
+    char *r = xalloc(n + 4);
+    for (const char *p = s; *p; p++) {
+        if (isspace((unsigned char)*p) || (unsigned char)*p < 0x20) {
+            if (k > 0 && r[k - 1] != ' ')
+                r[k++] = ' ';
+        } else {
+            r[k++] = *p;
+        }
+    }
+    while (k > 0 && r[k - 1] == ' ')
+        k--;
+    r[k] = '\0';
+    if (k > 100) {
+        size_t cut = 100;
+        while (cut > 40 && r[cut] != ' ')
+            cut--;
+        strcpy(r + cut, "...");
+    }
     return r;
 }
 
@@ -1845,7 +1866,7 @@ static void fill_info(translator *t, xmlNode *root, aero_daveml_info *info)
         name = b;
     }
     info->model_name = xstrdup(name);
-    info->description = first_line(desc ? desc : "");
+    info->description = one_line(desc ? desc : "");
     info->nvar = t->nvar;
     info->vars = xalloc((size_t)(t->nvar ? t->nvar : 1) * sizeof *info->vars);
     for (int k = 0; k < t->nvar; k++) {

@@ -44,7 +44,7 @@ typedef struct aero_daveml_shot {
 
 typedef struct aero_daveml_info {
     char *model_name;    /* fileHeader name attribute or the file's base name ("" if neither) */
-    char *description;   /* first line of the fileHeader description, "" if none */
+    char *description;   /* the fileHeader description on one line (long ones cut), "" if none */
     int nvar;
     aero_daveml_var *vars;   /* in file order */
     int nshot;

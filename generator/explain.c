@@ -1306,11 +1306,8 @@ static gx_ex apply_sign_assumption(xctx *X, gx_ex e)
     return e;
 }
 
-/* Up to this printed length the factored forms are tried on a general (point) expression:
- * normal() of the long general forms of a six-degree-of-freedom model costs far more than it
- * shortens them (Navion: 0.5 s for 0.3 % shorter), while on short ones it finds forms like
- * -w/(u^2 + w^2). */
-enum { TIDY_LIMIT_GENERAL = 600, TIDY_LIMIT_POINT = 6000 };
+/* Up to this printed length the factored forms are tried. */
+enum { TIDY_LIMIT = 6000 };
 
 static size_t printed_length(xctx *X, gx_ex e)
 {
@@ -1320,16 +1317,62 @@ static size_t printed_length(xctx *X, gx_ex e)
     return n;
 }
 
-/* The form to show. Candidates: e as it is and expand(e) (at a point); and the factored ones,
- * tidy() of normal(e) (one fraction, as the textbooks write a derivative) and of e. A factored
- * form is kept unless it is over a fifth longer than the shorter plain one; normal() first on a
- * tie, the plain e first on a tie. */
+/* 1 if e is a rational function of symbols with exact rational numbers: no function calls, no
+ * fractional powers, no floats. Only then is normal() canonical (coprime numerator and
+ * denominator, unique up to a constant that tidy() and the printer fix). With such atoms or
+ * floats GiNaC's result depends on its internal term order, which follows hash values that
+ * change from run to run (the report must not), and normal() of the long general forms of a
+ * six-degree-of-freedom model costs far more than it saves (Navion: 0.5 s for 0.3 %). */
+static int rational_exact(xctx *X, gx_ex e)
+{
+    gx_ctx *g = X->g;
+    switch (gx_kind_of(g, e)) {
+    case GX_SYMBOL: return 1;
+    case GX_NUMERIC: {
+        long num = 0, den = 0;
+        int is_int = 0;
+        if (gx_numeric(g, e, NULL, &is_int, NULL, &num, &den) != 0)
+            return 0;
+        if (is_int || den > 0)
+            return 1;
+        char *t = gx_to_text(g, e); /* an exact number too large for a long has no '.' */
+        int exact = t && !strchr(t, '.') && !strchr(t, 'E') && !strchr(t, 'e');
+        free(t);
+        return exact;
+    }
+    case GX_POWER: {
+        gx_ex expo = gx_op(g, e, 1);
+        int is_int = 0;
+        if (expo < 0 || gx_kind_of(g, expo) != GX_NUMERIC ||
+            gx_numeric(g, expo, NULL, &is_int, NULL, NULL, NULL) != 0 || !is_int)
+            return 0;
+        gx_ex base = gx_op(g, e, 0);
+        return base >= 0 && rational_exact(X, base);
+    }
+    case GX_ADD:
+    case GX_MUL: {
+        int n = gx_nops(g, e);
+        for (int i = 0; i < n; i++) {
+            gx_ex o = gx_op(g, e, i);
+            if (o < 0 || !rational_exact(X, o))
+                return 0;
+        }
+        return n >= 0;
+    }
+    default: return 0;
+    }
+}
+
+/* The form to show. Candidates: e as it is and expand(e) (at a point); and the factored ones:
+ * tidy() of normal(e), one fraction as the textbooks write a derivative (when e is a rational
+ * function, see rational_exact), and tidy() of e itself. A factored form is kept unless it is
+ * over a fifth longer than the shorter plain one; each step depends only on the expression, not
+ * on GiNaC's term order, so the report is the same in every run. */
 static gx_ex simplest(xctx *X, gx_ex e, int at_point)
 {
     size_t len = printed_length(X, e);
     if (len == SIZE_MAX)
         return -1;
-    size_t limit = at_point ? TIDY_LIMIT_POINT : TIDY_LIMIT_GENERAL;
     gx_ex plain = e;
     if (at_point) {
         gx_ex x = gx_expand(X->g, e);
@@ -1339,11 +1382,11 @@ static gx_ex simplest(xctx *X, gx_ex e, int at_point)
             len = lx;
         }
     }
-    if (len > limit)
+    if (len > TIDY_LIMIT)
         return plain;
     gx_ex best = -1;
     size_t best_len = SIZE_MAX;
-    for (int with_normal = 1; with_normal >= 0; with_normal--) {
+    for (int with_normal = rational_exact(X, e); with_normal >= 0; with_normal--) {
         gx_ex t = tidy(X, e, with_normal);
         size_t lt = printed_length(X, t);
         if (lt < best_len) {

@@ -1,4 +1,4 @@
-/* main.c - the `aerolin` command: gen, linearize and check subcommands. */
+/* main.c - the `aerolin` command: dispatch, and the gen, check and explain subcommands (linearize, trim, modes: cli_flight.c). */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
 #include <dlfcn.h>
@@ -9,14 +9,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "aerolin.h"
+#include "cli.h"
+#include "explain.h"
 #include "model.h"
 
 #ifndef AEROLIN_C_COMPILER
 #define AEROLIN_C_COMPILER "cc"
 #endif
 
-enum { EXIT_FAIL = 1, EXIT_USAGE = 2 };
+enum { EXIT_FAIL = CLI_EXIT_FAIL, EXIT_USAGE = CLI_EXIT_USAGE };
 
 static const char *usage_main =
     "usage: aerolin <command> [options]\n"
@@ -26,8 +27,11 @@ static const char *usage_main =
     "commands:\n"
     "  gen MODEL -o DIR        write the generated C for MODEL into DIR\n"
     "  linearize MODEL ...     generate, compile, load and print f, A, B, C, D and\n"
-    "                          the named derivatives at an operating point\n"
+    "                          the named derivatives at an operating point or a trim\n"
+    "  trim MODEL ...          find an equilibrium (level, turn, pull-up, general)\n"
+    "  modes MODEL ...         eigenvalues and named modes (damp-style table)\n"
     "  check MODEL ...         compare symbolic and numeric Jacobians\n"
+    "  explain MODEL ...       the symbolic formula behind each named derivative\n"
     "\n"
     "`aerolin <command> --help` describes each command. `aerolin --version`.\n";
 
@@ -44,19 +48,6 @@ static const char *usage_gen =
     "                    derivative NAME wrong by REL (default 1e-3) relative, so\n"
     "                    the derivative check must fail\n";
 
-static const char *usage_linearize =
-    "usage: aerolin linearize MODEL [--point NAME] [--set NAME=VALUE ...]\n"
-    "                         [--format text|json]\n"
-    "\n"
-    "Generates MODEL, compiles it with the system C compiler ($CC, default cc),\n"
-    "loads it and linearises at an operating point: the model's first named\n"
-    "point unless --point names another, with --set overriding states, inputs\n"
-    "and parameters. Implicit der() terms are resolved, then\n"
-    "A = (I - df/dxdot)^-1 df/dx, B = (I - df/dxdot)^-1 df/du, C, D.\n"
-    "  --point NAME      named operating point from the model file\n"
-    "  --set NAME=VALUE  set a state, input or parameter (repeatable)\n"
-    "  --format FORMAT   text (default) or json (schema in docs/json.md)\n";
-
 static const char *usage_check =
     "usage: aerolin check MODEL [--rtol X] [--samples N] [--seed N] [--verbose]\n"
     "\n"
@@ -64,6 +55,29 @@ static const char *usage_check =
     "with central differences at every named operating point and at N random\n"
     "points around each (default 10). Prints the worst entries by name; exit\n"
     "status 0 if all agree within tolerance, 1 if not.\n";
+
+static const char *usage_explain =
+    "usage: aerolin explain MODEL [--format text|markdown] [--point NAME]\n"
+    "                       [--only NAME,...] [--outputs] [--no-chain] [--no-general]\n"
+    "                       [--no-sign-assumption]\n"
+    "\n"
+    "Prints, for each named derivative of MODEL (X_u, M_wdot, L_da, ...), its\n"
+    "symbolic expression: through the model's named intermediates (chain rule),\n"
+    "in general with every definition substituted, and simplified at an operating\n"
+    "point (the model's first named point unless --point names another; states\n"
+    "and inputs it does not set are 0), with the parameters left symbolic; each as\n"
+    "plain text and as LaTeX.\n"
+    "  --format FORMAT     text (default) or markdown (Markdown with $$ math)\n"
+    "  --point NAME        the operating point of the simplified forms\n"
+    "  --only NAME,...     only these derivatives, in this order (outputs' as\n"
+    "                      OUTPUT_VAR, e.g. alpha_u)\n"
+    "  --outputs           also the derivatives of the outputs (C and D entries)\n"
+    "  --no-chain          leave out the chain-rule forms\n"
+    "  --no-general        leave out the fully expanded general forms\n"
+    "  --no-sign-assumption  keep sqrt(p^2), abs(p), sign(p) of a parameter p as\n"
+    "                      they are (by default simplified with the sign of p's value)\n"
+    "Exit status: 0; 1 if the model has errors or a name or point is unknown; 2 for\n"
+    "a bad command line.\n";
 
 static const char *template_dir_default(void)
 {
@@ -155,13 +169,6 @@ static int cmd_gen(int argc, char **argv)
     return generate(model, &opt, NULL);
 }
 
-/* A generated model compiled into a temporary shared object and loaded. */
-typedef struct loaded_model {
-    char dir[64];
-    void *handle;
-    const aerolin_model *model;
-} loaded_model;
-
 static void remove_tree(const char *dir)
 {
     DIR *dp = opendir(dir);
@@ -195,8 +202,7 @@ static int run_compiler(const char *cc, const char *src, const char *so)
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-/* Generates MODEL into a fresh temporary directory, compiles and loads it. */
-static int load_model(const char *path, loaded_model *lm)
+int cli_load_model(const char *path, cli_model *lm)
 {
     memset(lm, 0, sizeof *lm);
     const char *tmp = getenv("TMPDIR");
@@ -240,85 +246,12 @@ static int load_model(const char *path, loaded_model *lm)
     return 0;
 }
 
-static void unload_model(loaded_model *lm)
+void cli_unload_model(cli_model *lm)
 {
     if (lm->handle)
         dlclose(lm->handle);
     if (lm->dir[0])
         remove_tree(lm->dir);
-}
-
-static int cmd_linearize(int argc, char **argv)
-{
-    const char *model = NULL, *point = NULL, *format = "text";
-    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int nsets = 0, rc = EXIT_USAGE;
-    if (!sets)
-        return EXIT_FAIL;
-    for (int i = 0; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--point") && i + 1 < argc)
-            point = argv[++i];
-        else if (!strcmp(a, "--set") && i + 1 < argc)
-            sets[nsets++] = argv[++i];
-        else if (!strcmp(a, "--format") && i + 1 < argc)
-            format = argv[++i];
-        else if (a[0] == '-') {
-            fprintf(stderr, "aerolin linearize: unknown or incomplete option '%s'\n%s", a,
-                    usage_linearize);
-            goto out;
-        } else if (!model)
-            model = a;
-        else {
-            fprintf(stderr, "aerolin linearize: more than one model given ('%s')\n", a);
-            goto out;
-        }
-    }
-    if (!model) {
-        fprintf(stderr, "aerolin linearize: no model file given\n%s", usage_linearize);
-        goto out;
-    }
-    if (strcmp(format, "text") && strcmp(format, "json")) {
-        fprintf(stderr, "aerolin linearize: unknown format '%s' (text or json)\n", format);
-        goto out;
-    }
-
-    loaded_model lm;
-    rc = load_model(model, &lm);
-    aerolin_ws *ws = NULL;
-    if (rc == 0) {
-        rc = EXIT_FAIL;
-        ws = aerolin_ws_create(lm.model);
-        if (!ws) {
-            fprintf(stderr, "aerolin: invalid model descriptor or out of memory\n");
-            goto unload;
-        }
-        int st = 0;
-        if (point)
-            st = aerolin_ws_use_point(ws, point);
-        else if (lm.model->npoints > 0)
-            st = aerolin_ws_apply_point(ws, &lm.model->points[0]);
-        for (int k = 0; st == 0 && k < nsets; k++)
-            st = aerolin_ws_set_assignment(ws, sets[k]);
-        aerolin_linear lin;
-        if (st == 0)
-            st = aerolin_linearize(ws, &lin);
-        if (st == 0)
-            st = !strcmp(format, "json") ? aerolin_print_linear_json(ws, &lin, stdout)
-                                         : aerolin_print_linear_text(ws, &lin, stdout);
-        if (st != 0) {
-            fprintf(stderr, "aerolin linearize: %s: %s\n", aerolin_status_string(st),
-                    aerolin_ws_message(ws));
-            goto unload;
-        }
-        rc = 0;
-    }
-unload:
-    aerolin_ws_free(ws);
-    unload_model(&lm);
-out:
-    free(sets);
-    return rc;
 }
 
 static int cmd_check(int argc, char **argv)
@@ -345,12 +278,85 @@ static int cmd_check(int argc, char **argv)
         free(rest);
         return EXIT_USAGE;
     }
-    loaded_model lm;
-    int rc = load_model(model, &lm);
+    cli_model lm;
+    int rc = cli_load_model(model, &lm);
     if (rc == 0)
         rc = aerolin_check_main(lm.model, nrest, rest);
-    unload_model(&lm);
+    cli_unload_model(&lm);
     free(rest);
+    return rc;
+}
+
+/* Splits "A,B,C" into names (pointers into the copy *storage, which the caller frees). */
+static int split_names(const char *list, char **storage, const char ***names, int *n)
+{
+    *storage = strdup(list);
+    *names = calloc(strlen(list) / 2 + 2, sizeof **names);
+    *n = 0;
+    if (!*storage || !*names)
+        return -1;
+    for (char *tok = strtok(*storage, ","); tok; tok = strtok(NULL, ","))
+        (*names)[(*n)++] = tok;
+    return *n > 0 ? 0 : -1;
+}
+
+static int cmd_explain(int argc, char **argv)
+{
+    aero_explain_options opt = {0};
+    const char *model = NULL;
+    char *storage = NULL;
+    const char **names = NULL;
+    int rc = EXIT_USAGE;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--format") && val) {
+            i++;
+            if (!strcmp(val, "text") || !strcmp(val, "markdown")) {
+                opt.format = !strcmp(val, "text") ? AERO_EXPLAIN_TEXT : AERO_EXPLAIN_MARKDOWN;
+            } else {
+                fprintf(stderr, "aerolin explain: unknown format '%s' (text or markdown)\n", val);
+                goto out;
+            }
+        } else if (!strcmp(a, "--point") && val) {
+            opt.point = argv[++i];
+        } else if (!strcmp(a, "--only") && val && !names) {
+            i++;
+            if (split_names(val, &storage, &names, &opt.nnames) != 0) {
+                fprintf(stderr, "aerolin explain: bad --only list '%s'\n", val);
+                goto out;
+            }
+            opt.names = names;
+        } else if (!strcmp(a, "--outputs")) {
+            opt.include_outputs = 1;
+        } else if (!strcmp(a, "--no-chain")) {
+            opt.omit_chain = 1;
+        } else if (!strcmp(a, "--no-general")) {
+            opt.omit_general = 1;
+        } else if (!strcmp(a, "--no-sign-assumption")) {
+            opt.no_sign_assumption = 1;
+        } else if (a[0] == '-') {
+            fprintf(stderr, "aerolin explain: unknown, repeated or incomplete option '%s'\n%s", a,
+                    usage_explain);
+            goto out;
+        } else if (!model) {
+            model = a;
+        } else {
+            fprintf(stderr, "aerolin explain: more than one model given ('%s')\n", a);
+            goto out;
+        }
+    }
+    if (!model) {
+        fprintf(stderr, "aerolin explain: no model file given\n%s", usage_explain);
+        goto out;
+    }
+    rc = aero_explain_file(model, &opt, stdout);
+    if (rc == 0 && (fflush(stdout) != 0 || ferror(stdout))) {
+        fprintf(stderr, "aerolin explain: write error\n");
+        rc = EXIT_FAIL;
+    }
+out:
+    free(names);
+    free(storage);
     return rc;
 }
 
@@ -369,8 +375,11 @@ int main(int argc, char **argv)
         int (*run)(int, char **);
     } commands[] = {
         {"gen", usage_gen, cmd_gen},
-        {"linearize", usage_linearize, cmd_linearize},
+        {"linearize", cli_usage_linearize, cli_linearize},
+        {"trim", cli_usage_trim, cli_trim},
+        {"modes", cli_usage_modes, cli_modes},
         {"check", usage_check, cmd_check},
+        {"explain", usage_explain, cmd_explain},
     };
     for (size_t k = 0; k < sizeof commands / sizeof commands[0]; k++) {
         if (strcmp(argv[1], commands[k].name))

@@ -62,11 +62,19 @@ static int sb_printf(strbuf *b, const char *fmt, ...)
     return 0;
 }
 
+/* Shortest text that reads back as v (plain notation where reasonable). */
 static void num_text(double v, char buf[40])
 {
     if (v == 0) {
         strcpy(buf, "0");
         return;
+    }
+    if (fabs(v) >= 1e-4 && fabs(v) < 1e15) {
+        for (int dec = 0; dec <= 20; dec++) {
+            snprintf(buf, 40, "%.*f", dec, v);
+            if (strtod(buf, NULL) == v)
+                return;
+        }
     }
     for (int prec = 1; prec <= 17; prec++) {
         snprintf(buf, 40, "%.*g", prec, v);
@@ -204,10 +212,8 @@ static int build_text(const char *path, aero_diag *d, const aero_daveml_info *in
         }
         sb_printf(&b, "\n");
     }
-    /* A DAVE-ML file is a static function; the back end expects a state vector, so the model gets one
-     * state that nothing depends on. */
-    sb_printf(&b, "states verify_dummy\nder(verify_dummy) = 0\n\n");
-    sb_printf(&b, "%s\n", body);
+    /* A DAVE-ML file is a static function: the model has no states. */
+    sb_printf(&b, "\n%s\n", body);
     for (int k = 0; k < info->nvar; k++)
         if (p->out_index[k] >= 0)
             sb_printf(&b, "output %s\n", info->vars[k].ident);
@@ -399,9 +405,10 @@ int aero_verify_file(const char *dml_path, const aero_verify_options *opt, int *
     /* Messages about the verification model name it after the .dml file (FILE.dml.aero); its text is
      * what --model-out writes. */
     char label[1024];
-    snprintf(label, sizeof label, "%s.aero", opt->model_out ? opt->model_out : dml_path);
     if (opt->model_out)
         snprintf(label, sizeof label, "%s", opt->model_out);
+    else
+        snprintf(label, sizeof label, "%s.aero", dml_path);
     name = generate(label, text, dir, opt->template_dir ? opt->template_dir : default_templates(), &d);
     if (!name) {
         fprintf(errf, "aerolin verify: the model made from %s does not generate%s\n", dml_path,
@@ -490,7 +497,7 @@ int aero_verify_file(const char *dml_path, const aero_verify_options *opt, int *
             pass++;
         else
             fail++;
-        fprintf(out, "  %s  %d %-40s", ok ? "pass" : "FAIL", s + 1, sh->name);
+        fprintf(out, "  %s %*d %-40s", ok ? "pass" : "FAIL", info.nshot > 9 ? 2 : 1, s + 1, sh->name);
         if (w.what) {
             char e[40], tl[40];
             snprintf(e, sizeof e, "%.3g", w.err);

@@ -12,8 +12,7 @@
 
 /* Builds the verification model for a DAVE-ML file: `model NAME "..."`, the file's inputs as model
  * inputs in_VARID (every variable with <isInput/>, without an initialValue, or set by a check case),
- * one state verify_dummy with der(verify_dummy) = 0 (so the model is complete for the back end), the
- * translated definitions (prefix dml_), every DAVE-ML output and every variable a check case looks at
+ * no states (the file is a static function), the translated definitions (prefix dml_), every DAVE-ML output and every variable a check case looks at
  * as an `output`, and one `point shotN` per staticShot (inputs a shot does not set take their
  * initialValue, else 0). On success returns 0 and sets *text (malloc'd) and fills *info (free with
  * aero_daveml_info_free); on failure reports to d and returns -1. */

@@ -45,6 +45,7 @@ endfunction()
 backend_generate(toy tests/backend/toy.aero)
 backend_generate(toy_perturbed tests/backend/toy.aero --perturb b_c=0.01)
 backend_generate(navion models/navion.aero)
+backend_generate(bare tests/backend/bare.aero)
 
 # The generated toy against hand-derived values; and with an injected fault,
 # which must show in jac and eval only.
@@ -61,14 +62,14 @@ add_test(NAME backend_toy_perturbed COMMAND backend_toy_perturbed)
 
 # The generated C is strict C99 for gcc and clang, and its header is C++-clean.
 add_custom_target(backend_generated ALL
-  DEPENDS ${be_gen_dir}/toy/toy.c ${be_gen_dir}/navion/navion.c)
+  DEPENDS ${be_gen_dir}/toy/toy.c ${be_gen_dir}/navion/navion.c ${be_gen_dir}/bare/bare.c)
 set(strict -std=c99 -O2 -Wall -Wextra -Wpedantic -Werror -c)
 find_program(BE_GCC gcc)
 find_program(BE_CLANG clang)
 foreach(cc_name GCC CLANG)
   string(TOLOWER ${cc_name} lower)
   if(BE_${cc_name})
-    foreach(m toy navion)
+    foreach(m toy navion bare)
       add_test(NAME backend_compile_${lower}_${m}
                COMMAND ${BE_${cc_name}} ${strict} ${be_gen_dir}/${m}/${m}.c
                        -o ${CMAKE_CURRENT_BINARY_DIR}/${m}_${lower}.o)

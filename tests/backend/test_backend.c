@@ -351,6 +351,24 @@ static void test_cse(void)
     CHECK(body && temps_declared_before_use(body));
     free(body);
 
+    /* A pair shared away from the front of the products: x0*x2 once. */
+    int z2 = X(2);
+    int sc[3] = {mul3(P(0), x, z2), mul3(P(1), x, z2), mul3(U(0), x, z2)};
+    body = body_of(sc, 3, NULL);
+    CHECK(body && count_of(body, "x[0]*x[2]") == 1);
+    CHECK(body && count_of(body, "*") == 4); /* x0*x2, then one product each */
+    CHECK(body && temps_declared_before_use(body));
+    free(body);
+
+    /* 1/b^2 from 1/b, and 1/b from 1/sqrt(b): one division, one sqrt. */
+    int rb = add2(x, y);
+    int rc[3] = {pw(rb, N(-1)), mul2(P(0), pw(rb, N(-2))), pw(rb, Q(-1, 2))};
+    body = body_of(rc, 3, NULL);
+    CHECK(body && count_of(body, "1.0/") == 1);
+    CHECK(body && count_of(body, "sqrt(") == 1);
+    CHECK(body && temps_declared_before_use(body));
+    free(body);
+
     /* One sqrt for all the half powers of a base; the reciprocal reuses it. */
     int b = add2(x, y);
     int hp[3] = {pw(b, Q(1, 2)), pw(b, Q(-1, 2)), mul2(P(0), pw(b, Q(-3, 2)))};

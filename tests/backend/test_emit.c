@@ -246,6 +246,9 @@ static void test_rewrite_rules(void)
     CHECK(run("tests/backend/toy.aero", "/nonexistent/out", templates, NULL, NULL) != 0);
     CHECK(run("tests/backend/no_such_model.aero", none, templates, NULL, NULL) != 0);
     CHECK(count_entries(none) == 0);
+    /* What the printer cannot write correctly is refused, not printed. */
+    CHECK(run("tests/backend/bad_constant.aero", none, templates, NULL, NULL) == 1);
+    CHECK(count_entries(none) == 0);
 
     /* Fault injection is stated in the banner. */
     CHECK(run("tests/backend/toy.aero", none, templates, "--perturb", "b_c=0.01") == 0);

@@ -1,0 +1,612 @@
+/* cli_flight.c - the flight subcommands of `aerolin`: linearize (at a point or a trim), trim and modes. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+enum { CMD_LINEARIZE, CMD_TRIM, CMD_MODES };
+static const char *const command_names[] = {"linearize", "trim", "modes"};
+
+#define TRIM_CONDITIONS_HELP                                                                  \
+    "Trim conditions: V airspeed (required); gamma flight-path angle (default 0);\n"         \
+    "bank or turn_rate (turn: exactly one); n (load factor) or pitch_rate (pullup:\n"         \
+    "exactly one); rho density and h altitude, which set the model's parameter of\n"          \
+    "that name. Model units; angles in rad or with a deg suffix (bank=30deg).\n"              \
+    "When a trim is asked for, --set NAME=VALUE is a trim condition if NAME is a\n"           \
+    "condition name and not a state, input or parameter of the model (rho and h are\n"        \
+    "conditions either way); otherwise it sets that variable of the starting point\n"         \
+    "(a fixed value, or the initial guess of a free variable). --cond NAME=VALUE is\n"        \
+    "always a condition, for a model that has a variable named like one.\n"
+
+const char cli_usage_linearize[] =
+    "usage: aerolin linearize MODEL [--point NAME] [--set NAME=VALUE ...]\n"
+    "                         [--trim KIND [--cond NAME=VALUE ...] [trim options]]\n"
+    "                         [--axes body|stability]\n"
+    "                         [--subsystem full|longitudinal|lateral] [--format text|json]\n"
+    "\n"
+    "Generates MODEL, compiles it with the system C compiler ($CC, default cc),\n"
+    "loads it and linearises it: at an operating point (the model's first named\n"
+    "point unless --point names another, with --set overriding states, inputs and\n"
+    "parameters) or, with --trim, at the equilibrium found from that point.\n"
+    "Implicit der() terms are resolved, then A = (I - df/dxdot)^-1 df/dx,\n"
+    "B = (I - df/dxdot)^-1 df/du, C, D, the model's named derivatives and the\n"
+    "flight-mechanics derivatives (X_u ... N'_dr, CL_alpha ...); JSON adds the\n"
+    "trim report and the modes.\n"
+    "  --point NAME      named operating point (with --trim: the initial guess)\n"
+    "  --set NAME=VALUE  set a state, input or parameter (repeatable); with\n"
+    "                    --trim it may also be a trim condition (below)\n"
+    "  --trim KIND       trim first: level, turn, pullup or general; the trim\n"
+    "                    options --cond, --free, --xdot, --target, --max-iter and\n"
+    "                    --verbose are those of `aerolin trim --help`\n"
+    "  --axes AXES       body (default) or stability: the axes of A, B, C, of the\n"
+    "                    point's u v w and p q r, and of the derivatives\n"
+    "  --subsystem SYS   whose modes the JSON lists: full (default), longitudinal\n"
+    "                    [u w q theta] or lateral [v p r phi]\n"
+    "  --format FORMAT   text (default) or json (schema 2, docs/json.md)\n"
+    "\n" TRIM_CONDITIONS_HELP
+    "\n"
+    "Exit status: 0; 1 if generation, the trim or the linearisation failed; 2 for a\n"
+    "bad command line (unknown option, kind or name, malformed value).\n";
+
+const char cli_usage_trim[] =
+    "usage: aerolin trim MODEL --kind level|turn|pullup [--set NAME=VALUE ...]\n"
+    "                    [--cond NAME=VALUE ...] [--free NAME[LO,HI] ...]\n"
+    "                    [--xdot STATE[=VALUE] ...] [--target NAME=VALUE ...]\n"
+    "                    [--point NAME] [--max-iter N] [--verbose] [--format text|json]\n"
+    "       aerolin trim MODEL --free NAME[LO,HI] ... --xdot STATE ... [--target ...]\n"
+    "\n"
+    "Finds an equilibrium of MODEL by Newton's method (Levenberg-Marquardt when far\n"
+    "away) on the generated Jacobians, starting from the model's first named point\n"
+    "(or --point NAME) with the --set variables applied, and prints the report:\n"
+    "iterations, condition number, free variables, residual of every equation.\n"
+    "Kinds (--kind, also spelt --trim):\n"
+    "  level    steady wings-level flight at V and gamma (climbing or descending):\n"
+    "           frees u w theta thrust de [v phi da dr]; der(u w q) = 0, V, gamma\n"
+    "           [der(v p r) = 0, beta = 0]\n"
+    "  turn     steady coordinated turn at V, gamma and bank or turn_rate: also\n"
+    "           frees p q r; der(phi) = der(theta) = 0\n"
+    "  pullup   the instant of a symmetric pull-up at V, gamma and n or pitch_rate\n"
+    "  general  only what --free, --xdot and --target give (the default when they\n"
+    "           appear without --kind); as many equations as free variables\n"
+    "  --set NAME=VALUE    a trim condition or a starting-point variable (below)\n"
+    "  --cond NAME=VALUE   a trim condition\n"
+    "  --free NAME[LO,HI]  a free variable (state, input or parameter) with optional\n"
+    "                      bounds (either may be empty: thrust[0,]); for a variable\n"
+    "                      the kind frees already, sets its bounds\n"
+    "  --xdot STATE[=VALUE]  the equation der(STATE) = VALUE (default 0)\n"
+    "  --target NAME=VALUE   the equation NAME = VALUE: an output of the model, or V,\n"
+    "                      alpha, beta, gamma, turn_rate computed from the states\n"
+    "  --point NAME        starting point (default: the model's first named point)\n"
+    "  --max-iter N        iteration limit (default 100)\n"
+    "  --verbose           one line per iteration on stderr\n"
+    "  --format FORMAT     text (default) or json: {\"schema\", \"model\", \"point_name\",\n"
+    "                      \"point\", \"trim\"} as in docs/json.md\n"
+    "\n" TRIM_CONDITIONS_HELP
+    "\n"
+    "Exit status: 0 converged; 1 the trim failed (the report is printed and the\n"
+    "message names the equation that did not vanish and the variables involved);\n"
+    "2 bad command line (unknown option, kind or name, more equations than free\n"
+    "variables).\n";
+
+const char cli_usage_modes[] =
+    "usage: aerolin modes MODEL [--point NAME] [--set NAME=VALUE ...]\n"
+    "                     [--trim KIND [trim options]] [--axes body|stability]\n"
+    "                     [--subsystem full|longitudinal|lateral] [--vectors]\n"
+    "                     [--format text|json]\n"
+    "\n"
+    "Linearises MODEL as `aerolin linearize` does (at a point, or with --trim at an\n"
+    "equilibrium) and prints the modes of A, or of a 4x4 subsystem, in the style\n"
+    "of MATLAB's damp: pole, damping ratio, natural frequency, period, time\n"
+    "constant, time to half or to double amplitude, and the name: short period,\n"
+    "phugoid, roll subsidence, spiral, Dutch roll (named from the eigenvectors), or\n"
+    "the group and character of a mode that fits none (\"coupled oscillatory\"...).\n"
+    "  --point, --set, --trim and the trim options as for `aerolin linearize`\n"
+    "  --axes AXES       body (default) or stability: the eigenvectors' axes (the\n"
+    "                    eigenvalues are the same in both)\n"
+    "  --subsystem SYS   full (default), longitudinal [u w q theta] or lateral\n"
+    "                    [v p r phi]\n"
+    "  --vectors         also each eigenvector relative to theta (longitudinal\n"
+    "                    modes) or phi (lateral): magnitude, phase (deg), share\n"
+    "  --format FORMAT   text (default) or json: the linearize document (schema 2)\n"
+    "                    whose \"modes\" are those of --subsystem\n"
+    "Exit status as for `aerolin linearize`.\n";
+
+/* ---- the command line ------------------------------------------------------------- */
+
+enum { ITEM_SET, ITEM_COND, ITEM_FREE, ITEM_XDOT, ITEM_TARGET };
+
+typedef struct item {
+    int what; /* ITEM_* */
+    const char *text;
+} item;
+
+typedef struct flight_args {
+    int cmd;
+    const char *model, *point, *format;
+    int kind;  /* aerolin_trim_kind, or -1: no trim asked for */
+    int axes, subsystem, vectors, verbose, max_iterations;
+    int nitems;
+    item *items; /* --set, --cond, --free, --xdot, --target in command-line order */
+} flight_args;
+
+static int usage_error(const flight_args *a, const char *fmt, const char *arg)
+{
+    fprintf(stderr, "aerolin %s: ", command_names[a->cmd]);
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, " (see aerolin %s --help)\n", command_names[a->cmd]);
+    return CLI_EXIT_USAGE;
+}
+
+static int parse_subsystem(const char *text)
+{
+    for (int k = AEROLIN_SUB_FULL; k <= AEROLIN_SUB_LATERAL; k++)
+        if (strcmp(text, aerolin_subsystem_name(k)) == 0)
+            return k;
+    return -1;
+}
+
+/* Fills *a from argv; 0 or CLI_EXIT_USAGE after a message. */
+static int parse_args(int cmd, int argc, char **argv, flight_args *a)
+{
+    *a = (flight_args){.cmd = cmd, .format = "text", .kind = -1};
+    a->items = calloc((size_t)argc + 1, sizeof *a->items);
+    if (!a->items) {
+        fprintf(stderr, "aerolin: out of memory\n");
+        return CLI_EXIT_FAIL;
+    }
+    int want_trim = 0;
+    for (int i = 0; i < argc; i++) {
+        const char *opt = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+        int takes_value = 1, what = -1;
+        if (!strcmp(opt, "--set"))
+            what = ITEM_SET;
+        else if (!strcmp(opt, "--cond"))
+            what = ITEM_COND;
+        else if (!strcmp(opt, "--free"))
+            what = ITEM_FREE;
+        else if (!strcmp(opt, "--xdot"))
+            what = ITEM_XDOT;
+        else if (!strcmp(opt, "--target"))
+            what = ITEM_TARGET;
+        if (what >= 0) {
+            if (!val)
+                return usage_error(a, "option %s needs a value", opt);
+            a->items[a->nitems++] = (item){what, val};
+            want_trim |= what != ITEM_SET;
+        } else if (!strcmp(opt, "--point") && val) {
+            a->point = val;
+        } else if (!strcmp(opt, "--format") && val) {
+            a->format = val;
+            if (strcmp(val, "text") && strcmp(val, "json"))
+                return usage_error(a, "unknown format '%s' (text or json)", val);
+        } else if ((!strcmp(opt, "--kind") || !strcmp(opt, "--trim")) && val) {
+            a->kind = aerolin_trim_kind_from_name(val);
+            if (a->kind < 0)
+                return usage_error(a, "unknown trim kind '%s' (level, turn, pullup or general)",
+                                   val);
+        } else if (!strcmp(opt, "--axes") && val && cmd != CMD_TRIM) {
+            if (aerolin_axes_parse(val, &a->axes) != AEROLIN_OK)
+                return usage_error(a, "unknown axes '%s' (body or stability)", val);
+        } else if (!strcmp(opt, "--subsystem") && val && cmd != CMD_TRIM) {
+            a->subsystem = parse_subsystem(val);
+            if (a->subsystem < 0)
+                return usage_error(a, "unknown subsystem '%s' (full, longitudinal or lateral)",
+                                   val);
+        } else if (!strcmp(opt, "--max-iter") && val) {
+            char *end;
+            long n = strtol(val, &end, 10);
+            if (*end || end == val || n < 1 || n > 100000)
+                return usage_error(a, "bad --max-iter '%s' (a count from 1)", val);
+            a->max_iterations = (int)n;
+        } else {
+            takes_value = 0;
+            if (!strcmp(opt, "--verbose"))
+                a->verbose = 1;
+            else if (!strcmp(opt, "--vectors") && cmd == CMD_MODES)
+                a->vectors = 1;
+            else if (opt[0] == '-')
+                return usage_error(a, "unknown or incomplete option '%s'", opt);
+            else if (!a->model)
+                a->model = opt;
+            else
+                return usage_error(a, "more than one model given ('%s')", opt);
+        }
+        i += takes_value;
+    }
+    if (!a->model)
+        return usage_error(a, "no model file given%s", "");
+    if (a->kind < 0 && want_trim)
+        a->kind = AEROLIN_TRIM_GENERAL;
+    if (cmd == CMD_TRIM && a->kind < 0)
+        return usage_error(a, "nothing to trim: give --kind%s or --free/--xdot/--target",
+                           " level|turn|pullup");
+    for (int k = 0; k < a->nitems; k++)
+        if (a->kind < 0 && a->items[k].what == ITEM_COND)
+            return usage_error(a, "--cond %s needs a trim (--trim KIND)", a->items[k].text);
+    return 0;
+}
+
+/* ---- the starting point and the trim problem ------------------------------------ */
+
+/* Condition names --set may mean (the aliases phi and q are states: only --cond takes them). */
+static const char *const condition_names[] = {"V", "gamma", "bank", "turn_rate", "n",
+                                              "load_factor", "pitch_rate", "rho", "h"};
+
+static int is_condition_for_set(const aerolin_model *m, const char *name)
+{
+    for (size_t k = 0; k < sizeof condition_names / sizeof condition_names[0]; k++)
+        if (strcmp(name, condition_names[k]) == 0)
+            return !strcmp(name, "rho") || !strcmp(name, "h") ||
+                   aerolin_find_name(m, name, NULL, NULL) != AEROLIN_OK;
+    return 0;
+}
+
+/* Splits "name = value" into name (trimmed, at most size-1 chars) and the value text. */
+static const char *split_assignment(const char *text, char *name, size_t size)
+{
+    const char *eq = strchr(text, '=');
+    if (!eq)
+        return NULL;
+    const char *b = text, *e = eq;
+    while (b < e && (*b == ' ' || *b == '\t'))
+        b++;
+    while (e > b && (e[-1] == ' ' || e[-1] == '\t'))
+        e--;
+    if (e == b || (size_t)(e - b) >= size)
+        return NULL;
+    memcpy(name, b, (size_t)(e - b));
+    name[e - b] = '\0';
+    return eq + 1;
+}
+
+/* A condition value: a finite number, optionally with "deg" (converted to rad). */
+static int parse_condition_value(const char *text, double *value)
+{
+    char *end;
+    double v = strtod(text, &end);
+    if (end == text)
+        return 0;
+    while (*end == ' ')
+        end++;
+    if (!strcmp(end, "deg"))
+        v *= 3.14159265358979323846 / 180.0;
+    else if (*end)
+        return 0;
+    *value = v;
+    return isfinite(v);
+}
+
+static int set_condition(const flight_args *a, aerolin_trim_condition *c, const char *text)
+{
+    char name[64];
+    const char *value_text = split_assignment(text, name, sizeof name);
+    double v;
+    if (!value_text || !parse_condition_value(value_text, &v))
+        return usage_error(a, "bad trim condition '%s' (expected NAME=VALUE)", text);
+    if (a->kind == AEROLIN_TRIM_GENERAL)
+        return usage_error(a, "the trim condition '%s' needs --trim level, turn or pullup (the "
+                              "general form takes --target NAME=VALUE)", text);
+    if (aerolin_trim_condition_set(c, name, v) != AEROLIN_OK)
+        return usage_error(a, "unknown trim condition '%s' (V, gamma, bank, turn_rate, n, "
+                              "load_factor, pitch_rate, rho, h)", name);
+    return 0;
+}
+
+/* Exit status for a runtime status, after printing the message. */
+static int report_status(const flight_args *a, int status, const char *message)
+{
+    fprintf(stderr, "aerolin %s: %s: %s\n", command_names[a->cmd], aerolin_status_string(status),
+            message && *message ? message : "(no details)");
+    return status < 0 ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
+}
+
+/* Applies the point and the --set variables; collects the trim conditions. */
+static int start_point(const flight_args *a, aerolin_ws *ws, aerolin_trim_condition *cond)
+{
+    const aerolin_model *m = aerolin_ws_model(ws);
+    int st = AEROLIN_OK;
+    if (a->point)
+        st = aerolin_ws_use_point(ws, a->point);
+    else if (m->npoints > 0)
+        st = aerolin_ws_apply_point(ws, &m->points[0]);
+    if (st != AEROLIN_OK)
+        return report_status(a, st, aerolin_ws_message(ws));
+    aerolin_trim_condition_init(cond);
+    for (int k = 0; k < a->nitems; k++) {
+        const item *it = &a->items[k];
+        char name[64];
+        int rc = 0;
+        if (it->what == ITEM_COND ||
+            (it->what == ITEM_SET && a->kind >= 0 &&
+             split_assignment(it->text, name, sizeof name) && is_condition_for_set(m, name))) {
+            rc = set_condition(a, cond, it->text);
+        } else if (it->what == ITEM_SET) {
+            st = aerolin_ws_set_assignment(ws, it->text);
+            if (st != AEROLIN_OK)
+                rc = report_status(a, st, aerolin_ws_message(ws));
+            if (st == AEROLIN_ERR_UNKNOWN && a->kind < 0 &&
+                split_assignment(it->text, name, sizeof name) && is_condition_for_set(m, name))
+                fprintf(stderr, "  ('%s' is a trim condition: add --trim level, turn or pullup)\n",
+                        name);
+        }
+        if (rc)
+            return rc;
+    }
+    return 0;
+}
+
+/* --free NAME[LO,HI]: a new free variable, or new bounds for one the kind frees. */
+static int add_free(aerolin_trim *t, const char *spec)
+{
+    const char *open = strchr(spec, '[');
+    if (!open)
+        return aerolin_trim_add_free_spec(t, spec);
+    char name[128];
+    size_t n = (size_t)(open - spec);
+    while (n > 0 && spec[n - 1] == ' ')
+        n--;
+    const char *comma = strchr(open, ','), *close = strchr(open, ']');
+    if (n == 0 || n >= sizeof name || !comma || !close || comma > close || close[1] != '\0')
+        return aerolin_trim_add_free_spec(t, spec); /* its message says what is wrong */
+    memcpy(name, spec, n);
+    name[n] = '\0';
+    char lo_text[64], hi_text[64];
+    size_t nl = (size_t)(comma - open - 1), nh = (size_t)(close - comma - 1);
+    if (nl >= sizeof lo_text || nh >= sizeof hi_text)
+        return aerolin_trim_add_free_spec(t, spec);
+    memcpy(lo_text, open + 1, nl);
+    lo_text[nl] = '\0';
+    memcpy(hi_text, comma + 1, nh);
+    hi_text[nh] = '\0';
+    double lo = -HUGE_VAL, hi = HUGE_VAL;
+    char *end;
+    if (strspn(lo_text, " ") != nl && ((lo = strtod(lo_text, &end)), end[strspn(end, " ")]))
+        return aerolin_trim_add_free_spec(t, spec);
+    if (strspn(hi_text, " ") != nh && ((hi = strtod(hi_text, &end)), end[strspn(end, " ")]))
+        return aerolin_trim_add_free_spec(t, spec);
+    int st = aerolin_trim_set_bounds(t, name, lo, hi);
+    return st == AEROLIN_ERR_UNKNOWN ? aerolin_trim_add_free_spec(t, spec) : st;
+}
+
+/* --xdot STATE or STATE=VALUE: 0 and the state's name and target, or -1 if malformed. */
+static int parse_xdot(const char *text, char *name, size_t size, double *target)
+{
+    const char *value = split_assignment(text, name, size);
+    *target = 0.0;
+    if (!value) {
+        if (strchr(text, '=') || strlen(text) >= size)
+            return -1;
+        strcpy(name, text);
+        return 0;
+    }
+    char *end;
+    *target = strtod(value, &end);
+    return end == value || end[strspn(end, " ")] || !isfinite(*target) ? -1 : 0;
+}
+
+/* Sets up and solves the trim. 0 with *report filled (status 0), or an exit status. */
+static int run_trim(const flight_args *a, aerolin_trim *t, const aerolin_trim_condition *cond,
+                    aerolin_trim_report *report, int *solved)
+{
+    aerolin_ws *ws = aerolin_trim_ws(t);
+    int st = AEROLIN_OK;
+    *solved = 0;
+    if (a->kind != AEROLIN_TRIM_GENERAL)
+        st = aerolin_trim_setup(t, a->kind, cond);
+    for (int k = 0; st == AEROLIN_OK && k < a->nitems; k++) {
+        const item *it = &a->items[k];
+        if (it->what == ITEM_FREE)
+            st = add_free(t, it->text);
+        else if (it->what == ITEM_XDOT) {
+            char name[128];
+            double target;
+            if (parse_xdot(it->text, name, sizeof name, &target) != 0)
+                return usage_error(a, "bad --xdot '%s' (expected STATE or STATE=VALUE)", it->text);
+            st = aerolin_trim_add_xdot(t, name, target);
+        }
+        else if (it->what == ITEM_TARGET)
+            st = aerolin_trim_add_equation(t, it->text);
+    }
+    if (st != AEROLIN_OK)
+        return report_status(a, st, aerolin_ws_message(ws));
+    aerolin_trim_options opts;
+    aerolin_trim_options_init(&opts);
+    if (a->max_iterations > 0)
+        opts.max_iterations = a->max_iterations;
+    if (a->verbose)
+        opts.log = stderr;
+    st = aerolin_trim_solve(t, &opts, report);
+    *solved = 1;
+    if (st != AEROLIN_OK)
+        return report_status(a, st, report->message && *report->message
+                                        ? report->message : aerolin_ws_message(ws));
+    return 0;
+}
+
+/* ---- output -------------------------------------------------------------------------- */
+
+static void json_text(FILE *out, const char *s)
+{
+    fputc('"', out);
+    for (const unsigned char *c = (const unsigned char *)(s ? s : ""); *c; c++) {
+        if (*c == '"' || *c == '\\')
+            fprintf(out, "\\%c", *c);
+        else if (*c < 0x20)
+            fprintf(out, "\\u%04x", *c);
+        else
+            fputc(*c, out);
+    }
+    fputc('"', out);
+}
+
+static void json_point_entries(FILE *out, int *first, const char *const *names, const double *v,
+                               int n)
+{
+    for (int i = 0; i < n; i++) {
+        fputs(*first ? "\n    " : ",\n    ", out);
+        *first = 0;
+        json_text(out, names[i]);
+        fprintf(out, ": %.17g", v[i]);
+    }
+}
+
+/* The trim document of `aerolin trim --format json` (docs/json.md). */
+static int print_trim_document(aerolin_ws *ws, const aerolin_trim_report *r, FILE *out)
+{
+    const aerolin_model *m = aerolin_ws_model(ws);
+    fputs("{\n  \"schema\": 2,\n  \"model\": ", out);
+    json_text(out, m->name);
+    fputs(",\n  \"point_name\": ", out);
+    if (aerolin_ws_point_name(ws))
+        json_text(out, aerolin_ws_point_name(ws));
+    else
+        fputs("null", out);
+    fputs(",\n  \"point\": {", out);
+    int first = 1;
+    json_point_entries(out, &first, m->state_names, aerolin_ws_x(ws), m->nx);
+    json_point_entries(out, &first, m->input_names, aerolin_ws_u(ws), m->nu);
+    json_point_entries(out, &first, m->param_names, aerolin_ws_p(ws), m->np);
+    fputs(first ? "},\n  \"trim\": " : "\n  },\n  \"trim\": ", out);
+    int st = aerolin_print_trim_json(r, out);
+    fputs("\n}\n", out);
+    if (st == AEROLIN_OK && (fflush(out) != 0 || ferror(out)))
+        st = AEROLIN_ERR_IO;
+    return st;
+}
+
+/* "trim level of model navion: 2 iterations, ..." and the free variables on one line. */
+static void print_trim_line(const aerolin_trim_report *r, FILE *out)
+{
+    fprintf(out, "trim %s of model %s: %d iterations, max scaled residual %.3g\n ",
+            aerolin_trim_kind_name(r->kind), r->model->name, r->iterations,
+            r->max_scaled_residual);
+    for (int j = 0; j < r->nfree; j++)
+        fprintf(out, "%s %s = %.8g", j ? "," : "", r->free_names[j], r->free_value[j]);
+    fputc('\n', out);
+}
+
+/* The linear model in the asked axes, its flight derivatives and modes, printed. */
+static int print_linear(const flight_args *a, aerolin_ws *ws, aerolin_flight *fl,
+                        const aerolin_linear *body, const aerolin_trim_report *trim)
+{
+    aerolin_linear lin;
+    aerolin_report rep = {.axes = a->axes, .trim = trim};
+    int st = aerolin_axes_transform(fl, body, a->axes, &lin, &rep.alpha0);
+    if (st != AEROLIN_OK)
+        return report_status(a, st, aerolin_flight_message(fl));
+    /* The flight-mechanics table and the modes need the standard states (u v w p q r phi
+     * theta) and a non-zero speed; linearize leaves them out for a model without them. */
+    aerolin_flight_derivs derivs;
+    st = aerolin_flight_derivatives(fl, body, a->axes, &derivs);
+    if (st == AEROLIN_OK)
+        rep.flight = &derivs;
+    else if (st != AEROLIN_ERR_UNKNOWN)
+        fprintf(stderr, "aerolin %s: note: no flight-mechanics derivatives: %s\n",
+                command_names[a->cmd], aerolin_flight_message(fl));
+    aerolin_mode_set modes;
+    st = aerolin_flight_modes(fl, &lin, a->subsystem, &modes);
+    if (st == AEROLIN_OK)
+        rep.modes = &modes;
+    else if (a->cmd == CMD_MODES)
+        return report_status(a, st, aerolin_flight_message(fl));
+    else if (st != AEROLIN_ERR_UNKNOWN)
+        fprintf(stderr, "aerolin linearize: note: no modes: %s\n", aerolin_flight_message(fl));
+
+    if (!strcmp(a->format, "json")) {
+        st = aerolin_print_report_json(ws, &lin, &rep, stdout);
+        return st == AEROLIN_OK ? 0 : report_status(a, st, aerolin_ws_message(ws));
+    }
+    if (a->cmd == CMD_MODES) {
+        const aerolin_model *m = aerolin_ws_model(ws);
+        if (trim)
+            print_trim_line(trim, stdout);
+        else
+            printf("model %s at point %s\n", m->name,
+                   aerolin_ws_point_name(ws) ? aerolin_ws_point_name(ws) : "(default)");
+        printf("%s axes (alpha0 = %.6g deg)\n\n", aerolin_axes_name(a->axes),
+               rep.alpha0 * (180.0 / 3.14159265358979323846));
+        st = aerolin_print_modes_text(&modes, a->vectors, stdout);
+        return st == AEROLIN_OK ? 0 : report_status(a, st, "cannot print the modes");
+    }
+    st = trim ? aerolin_print_trim_text(trim, stdout) : AEROLIN_OK;
+    if (trim && st == AEROLIN_OK)
+        fputc('\n', stdout);
+    if (a->axes == AEROLIN_AXES_STABILITY)
+        printf("stability axes (alpha0 = %.6g deg): u v w and p q r below, A, B, C and the "
+               "derivatives are stability-axis components\n\n",
+               rep.alpha0 * (180.0 / 3.14159265358979323846));
+    if (st == AEROLIN_OK)
+        st = aerolin_print_linear_text(ws, &lin, stdout);
+    if (st == AEROLIN_OK && rep.flight) {
+        fputc('\n', stdout);
+        st = aerolin_print_flight_derivatives_text(rep.flight, stdout);
+    }
+    return st == AEROLIN_OK ? 0 : report_status(a, st, aerolin_ws_message(ws));
+}
+
+/* ---- the three commands ------------------------------------------------------------- */
+
+static int run(int cmd, int argc, char **argv)
+{
+    flight_args a;
+    int rc = parse_args(cmd, argc, argv, &a);
+    cli_model lm = {{0}, NULL, NULL};
+    aerolin_ws *ws = NULL;
+    aerolin_flight *fl = NULL;
+    aerolin_trim *t = NULL;
+    if (rc)
+        goto out;
+    if ((rc = cli_load_model(a.model, &lm)))
+        goto out;
+    rc = CLI_EXIT_FAIL;
+    char err[256] = "";
+    int st = AEROLIN_OK;
+    ws = aerolin_ws_create_ex(lm.model, NULL, NULL, &st, err, sizeof err);
+    if (ws && cmd != CMD_TRIM)
+        fl = aerolin_flight_create_ex(lm.model, NULL, NULL, &st, err, sizeof err);
+    if (!ws || (cmd != CMD_TRIM && !fl)) {
+        fprintf(stderr, "aerolin %s: %s\n", command_names[cmd], err[0] ? err : "out of memory");
+        goto out;
+    }
+    aerolin_trim_condition cond;
+    if ((rc = start_point(&a, ws, &cond)))
+        goto out;
+    aerolin_trim_report report;
+    const aerolin_trim_report *trim = NULL;
+    aerolin_linear lin;
+    if (a.kind >= 0) {
+        int solved;
+        if (!(t = aerolin_trim_create(ws))) {
+            rc = report_status(&a, AEROLIN_ERR_NOMEM, aerolin_ws_message(ws));
+            goto out;
+        }
+        rc = run_trim(&a, t, &cond, &report, &solved);
+        if (cmd == CMD_TRIM && solved) {
+            int pst = !strcmp(a.format, "json") ? print_trim_document(ws, &report, stdout)
+                                                : aerolin_print_trim_text(&report, stdout);
+            if (pst != AEROLIN_OK && rc == 0)
+                rc = report_status(&a, pst, "cannot print the trim report");
+        }
+        if (rc || cmd == CMD_TRIM)
+            goto out;
+        trim = &report;
+        lin = report.linear;
+    } else if ((st = aerolin_linearize(ws, &lin)) != AEROLIN_OK) {
+        rc = report_status(&a, st, aerolin_ws_message(ws));
+        goto out;
+    }
+    rc = print_linear(&a, ws, fl, &lin, trim);
+out:
+    aerolin_trim_free(t);
+    aerolin_flight_free(fl);
+    aerolin_ws_free(ws);
+    cli_unload_model(&lm);
+    free(a.items);
+    return rc;
+}
+
+int cli_linearize(int argc, char **argv) { return run(CMD_LINEARIZE, argc, argv); }
+int cli_trim(int argc, char **argv) { return run(CMD_TRIM, argc, argv); }
+int cli_modes(int argc, char **argv) { return run(CMD_MODES, argc, argv); }

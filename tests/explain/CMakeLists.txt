@@ -1,0 +1,39 @@
+# tests/explain - the derivation report (generator/explain.c): textbook derivations, Navion, determinism.
+if(NOT TARGET aerolin_gen)
+  return()
+endif()
+
+add_executable(explain_test test_explain.c)
+target_link_libraries(explain_test PRIVATE aerolin_gen m)
+# The Navion checks compare with the generated code, an independent path (diff -> CSE -> C).
+if(TARGET navion_model)
+  target_link_libraries(explain_test PRIVATE navion_model)
+  target_compile_definitions(explain_test PRIVATE EXPLAIN_HAVE_NAVION_MODEL)
+endif()
+
+# GiNaC/CLN leak the half-built object when an evaluation throws (the 1/0 of the singular point).
+set(explain_env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+
+# Relative model paths, so the reports name the files as a user in the source tree would.
+add_test(NAME explain_derivations
+         COMMAND explain_test tests/explain/textbook.aero models/navion.aero
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The same report from separate processes, one of which loaded another model first (other GiNaC
+# serial numbers, so another internal term order), must be byte-identical.
+set(explain_warmup_navion tests/explain/textbook.aero)
+set(explain_warmup_textbook models/navion.aero)
+foreach(model models/navion.aero tests/explain/textbook.aero)
+  get_filename_component(name ${model} NAME_WE)
+  foreach(format text md)
+    add_test(NAME explain_deterministic_${name}_${format}
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:explain_test> -DMODEL=${model}
+                     -DFORMAT=${format} -DWARMUP=${explain_warmup_${name}}
+                     -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/deterministic.cmake
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endforeach()
+endforeach()
+
+get_property(explain_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${explain_tests} PROPERTIES ENVIRONMENT "${explain_env}")
