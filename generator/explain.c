@@ -1190,16 +1190,32 @@ static gx_ex tidy(xctx *X, gx_ex e, int with_normal)
     return out;
 }
 
-/* The sign of parameter symbol e's value (default or override): 1, -1, or 0 (zero, or not a
- * parameter). */
-static int param_sign(xctx *X, gx_ex e)
+/* Numeric value of an expression of parameters only, with the point's parameter values. */
+static int param_numeric(xctx *X, gx_ex e, double *v)
 {
-    if (gx_kind_of(X->g, e) != GX_SYMBOL)
+    const aero_model *m = X->m;
+    gx_ex *syms = malloc((size_t)(m->np ? m->np : 1) * sizeof *syms);
+    gx_ex *vals = malloc((size_t)(m->np ? m->np : 1) * sizeof *vals);
+    int rc = syms && vals ? 0 : -1;
+    for (int i = 0; i < m->np && rc == 0; i++) {
+        syms[i] = m->params[i].sym;
+        vals[i] = gx_number(X->g, X->param_value[i]);
+        if (vals[i] < 0)
+            rc = -1;
+    }
+    gx_ex r = rc == 0 ? gx_subs(X->g, e, m->np, syms, vals) : -1;
+    free(syms);
+    free(vals);
+    return r >= 0 && gx_to_double(X->g, r, v) == 0 ? 0 : -1;
+}
+
+/* The sign of e's value at the point's parameter values: 1, -1, or 0 (zero, or e depends on
+ * more than parameters). */
+static int value_sign(xctx *X, gx_ex e)
+{
+    double v;
+    if (param_numeric(X, e, &v) != 0)
         return 0;
-    int id = gx_symbol_id(X->g, e);
-    if (id < 0 || id >= X->m->nsyms || X->m->roles[id].role != AERO_ROLE_PARAM)
-        return 0;
-    double v = X->param_value[X->m->roles[id].index];
     return v > 0 ? 1 : v < 0 ? -1 : 0;
 }
 
@@ -1233,7 +1249,113 @@ static void add_replacement(replacements *r, gx_ex from, gx_ex to)
     r->to[r->n++] = to;
 }
 
-/* Finds (p^(2k))^(j/2), abs(p), sign(p) and atan2(0, p) for parameters p of known sign. */
+static int is_call(gx_ctx *g, gx_ex e, const char *name)
+{
+    const char *f = gx_kind_of(g, e) == GX_FUNCTION ? gx_func_name(g, e) : NULL;
+    return f && !strcmp(f, name);
+}
+
+static int equal_ex(gx_ctx *g, gx_ex a, gx_ex b)
+{
+    gx_ex d = a >= 0 && b >= 0 ? gx_sub(g, a, b) : -1;
+    return d >= 0 && gx_is_zero(g, d) == 1;
+}
+
+/* In product e, the skip-th factor fn(arg)^expo (fn "sin" or "cos"): the call fn(arg), or -1. */
+static gx_ex trig_factor(gx_ctx *g, gx_ex e, const char *fn, long expo, int skip)
+{
+    gx_ex coef, call = -1;
+    pfactor *fs = NULL;
+    int nf = 0;
+    if (split_product(g, e, &coef, &fs, &nf) == 0)
+        for (int k = 0; k < nf && call < 0; k++) {
+            int is_int = 0;
+            long ival = 0;
+            gx_numeric(g, fs[k].expo, NULL, &is_int, &ival, NULL, NULL);
+            if (is_int && ival == expo && is_call(g, fs[k].base, fn) && skip-- <= 0)
+                call = fs[k].base;
+        }
+    free(fs);
+    return call;
+}
+
+/* (x1^(2k1) x2^(2k2) ... c)^(j/2) with c > 0: |x1^k1 x2^k2 ...|^j c^(j/2), the sign taken from the
+ * value. -1 when e is not of that form or the sign is unknown. */
+static gx_ex even_root(xctx *X, gx_ex base, gx_ex expo)
+{
+    gx_ctx *g = X->g;
+    gx_ex coef, inner = gx_integer(g, 1);
+    pfactor *fs = NULL;
+    int nf = 0, ok = split_product(g, base, &coef, &fs, &nf) == 0 && nf > 0;
+    double c = 0;
+    ok = ok && gx_numeric(g, coef, &c, NULL, NULL, NULL, NULL) == 0 && c > 0;
+    for (int k = 0; k < nf && ok; k++) {
+        int is_int = 0;
+        long ival = 0;
+        gx_numeric(g, fs[k].expo, NULL, &is_int, &ival, NULL, NULL);
+        ok = is_int && ival % 2 == 0;
+        if (ok)
+            inner = gx_mul(g, inner, gx_pow(g, fs[k].base, gx_integer(g, ival / 2)));
+    }
+    free(fs);
+    int sign = ok ? value_sign(X, inner) : 0;
+    if (!sign)
+        return -1;
+    gx_ex two_q = gx_mul(g, expo, gx_integer(g, 2));
+    return gx_mul(g, gx_pow(g, coef, expo), gx_pow(g, gx_mul(g, inner, gx_integer(g, sign)), two_q));
+}
+
+/* atan2(k*sin(a), k*cos(a)) = a when k > 0 and -pi < a < pi at the parameter values; -1 if the
+ * arguments are not of that form. */
+static gx_ex atan2_of_angle(xctx *X, gx_ex y, gx_ex x)
+{
+    gx_ctx *g = X->g;
+    for (int skip = 0; skip < 4; skip++) {
+        gx_ex cx = trig_factor(g, x, "cos", 1, skip);
+        if (cx < 0)
+            return -1;
+        gx_ex a = gx_op(g, cx, 0), kx = gx_div(g, x, cx);
+        for (int s2 = 0; s2 < 4; s2++) {
+            gx_ex sy = trig_factor(g, y, "sin", 1, s2);
+            if (sy < 0)
+                break;
+            if (!equal_ex(g, a, gx_op(g, sy, 0)) || !equal_ex(g, kx, gx_div(g, y, sy)))
+                continue;
+            double av;
+            if (value_sign(X, kx) <= 0 || param_numeric(X, a, &av) != 0 ||
+                !(av > -3.14159265358979 && av < 3.14159265358979))
+                return -1;
+            return a;
+        }
+    }
+    return -1;
+}
+
+/* A sum with terms r*cos(a)^2 and r*sin(a)^2: the sum with the two replaced by r; -1 if none. */
+static gx_ex pythagoras(gx_ctx *g, gx_ex sum)
+{
+    int n = gx_nops(g, sum);
+    for (int i = 0; i < n; i++) {
+        gx_ex ti = gx_op(g, sum, i), c = ti >= 0 ? trig_factor(g, ti, "cos", 2, 0) : -1;
+        if (c < 0)
+            continue;
+        gx_ex a = gx_op(g, c, 0), ri = gx_div(g, ti, gx_pow(g, c, gx_integer(g, 2)));
+        for (int j = 0; j < n; j++) {
+            gx_ex tj = j == i ? -1 : gx_op(g, sum, j);
+            gx_ex sn = tj >= 0 ? trig_factor(g, tj, "sin", 2, 0) : -1;
+            if (sn < 0 || !equal_ex(g, a, gx_op(g, sn, 0)))
+                continue;
+            gx_ex rj = gx_div(g, tj, gx_pow(g, sn, gx_integer(g, 2)));
+            if (equal_ex(g, ri, rj))
+                return gx_add(g, gx_sub(g, gx_sub(g, sum, ti), tj), ri);
+        }
+    }
+    return -1;
+}
+
+/* The rewrites valid for the signs (and, for atan2, the ranges) of the values at the point:
+ * (x^2)^(j/2) = |x|^j, abs(x), sign(x), atan2(0, x), atan2(k*sin(a), k*cos(a)) = a, and
+ * r*cos(a)^2 + r*sin(a)^2 = r. Stops at a node it rewrites (the next round looks inside). */
 static void find_sign_rewrites(xctx *X, gx_ex e, replacements *r)
 {
     gx_ctx *g = X->g;
@@ -1242,42 +1364,42 @@ static void find_sign_rewrites(xctx *X, gx_ex e, replacements *r)
         return;
     if (k == GX_POWER) {
         gx_ex base = gx_op(g, e, 0), expo = gx_op(g, e, 1);
-        int is_int = 1, inner_int = 0;
-        long inner = 0;
-        if (base >= 0 && expo >= 0 && gx_kind_of(g, base) == GX_POWER &&
-            gx_kind_of(g, expo) == GX_NUMERIC &&
-            gx_numeric(g, expo, NULL, &is_int, NULL, NULL, NULL) == 0 && !is_int) {
-            gx_ex p = gx_op(g, base, 0), pe = gx_op(g, base, 1);
-            int s = p >= 0 ? param_sign(X, p) : 0;
-            if (s && pe >= 0 && gx_kind_of(g, pe) == GX_NUMERIC &&
-                gx_numeric(g, pe, NULL, &inner_int, &inner, NULL, NULL) == 0 && inner_int &&
-                inner % 2 == 0) {
-                gx_ex mag = s > 0 ? p : gx_mul(g, p, gx_integer(g, -1));
-                add_replacement(r, e, gx_pow(g, mag, gx_mul(g, pe, expo)));
+        int is_int = 1;
+        long num = 0, den = 0;
+        if (base >= 0 && expo >= 0 && gx_kind_of(g, expo) == GX_NUMERIC &&
+            gx_numeric(g, expo, NULL, &is_int, NULL, &num, &den) == 0 && !is_int && den == 2) {
+            gx_ex root = even_root(X, base, expo);
+            if (root >= 0) {
+                add_replacement(r, e, root);
                 return;
             }
         }
     } else if (k == GX_FUNCTION) {
-        const char *name = gx_func_name(g, e);
         int n = gx_nops(g, e);
         gx_ex a0 = n >= 1 ? gx_op(g, e, 0) : -1;
-        if (name && n == 1 && a0 >= 0 && param_sign(X, a0)) {
-            int s = param_sign(X, a0);
-            if (!strcmp(name, "fabs")) {
-                add_replacement(r, e, s > 0 ? a0 : gx_mul(g, a0, gx_integer(g, -1)));
-                return;
-            }
-            if (!strcmp(name, "sign")) {
-                add_replacement(r, e, gx_integer(g, s));
+        int s = n == 1 && a0 >= 0 ? value_sign(X, a0) : 0;
+        if (s && is_call(g, e, "fabs")) {
+            add_replacement(r, e, gx_mul(g, a0, gx_integer(g, s)));
+            return;
+        }
+        if (s && is_call(g, e, "sign")) {
+            add_replacement(r, e, gx_integer(g, s));
+            return;
+        }
+        if (n == 2 && a0 >= 0 && is_call(g, e, "atan2")) {
+            gx_ex a1 = gx_op(g, e, 1);
+            gx_ex angle = gx_is_zero(g, a0) == 1 && value_sign(X, a1) > 0 ? gx_integer(g, 0)
+                                                                          : atan2_of_angle(X, a0, a1);
+            if (angle >= 0) {
+                add_replacement(r, e, angle);
                 return;
             }
         }
-        if (name && n == 2 && !strcmp(name, "atan2") && a0 >= 0 && gx_is_zero(g, a0) == 1) {
-            gx_ex a1 = gx_op(g, e, 1);
-            if (a1 >= 0 && param_sign(X, a1) > 0) {
-                add_replacement(r, e, gx_integer(g, 0));
-                return;
-            }
+    } else if (k == GX_ADD) {
+        gx_ex reduced = pythagoras(g, e);
+        if (reduced >= 0) {
+            add_replacement(r, e, reduced);
+            return;
         }
     }
     int n = gx_nops(g, e);
@@ -1292,7 +1414,7 @@ static void find_sign_rewrites(xctx *X, gx_ex e, replacements *r)
 
 static gx_ex apply_sign_assumption(xctx *X, gx_ex e)
 {
-    for (int round = 0; round < 4 && e >= 0; round++) {
+    for (int round = 0; round < 8 && e >= 0; round++) {
         replacements r = {0};
         find_sign_rewrites(X, e, &r);
         gx_ex next = r.failed ? -1 : r.n ? gx_subs(X->g, e, r.n, r.from, r.to) : e;
@@ -1306,8 +1428,10 @@ static gx_ex apply_sign_assumption(xctx *X, gx_ex e)
     return e;
 }
 
-/* Up to this printed length the factored forms are tried. */
-enum { TIDY_LIMIT = 6000 };
+/* Up to these printed lengths the factored forms are tried, and normal() on a general form:
+ * normal() of the long general forms of a six-degree-of-freedom model costs far more than it
+ * saves (Navion: 0.5 s for 0.3 % shorter). */
+enum { TIDY_LIMIT = 6000, NORMAL_LIMIT_GENERAL = 600 };
 
 static size_t printed_length(xctx *X, gx_ex e)
 {
@@ -1317,12 +1441,11 @@ static size_t printed_length(xctx *X, gx_ex e)
     return n;
 }
 
-/* 1 if e is a rational function of symbols with exact rational numbers: no function calls, no
- * fractional powers, no floats. Only then is normal() canonical (coprime numerator and
- * denominator, unique up to a constant that tidy() and the printer fix). With such atoms or
- * floats GiNaC's result depends on its internal term order, which follows hash values that
- * change from run to run (the report must not), and normal() of the long general forms of a
- * six-degree-of-freedom model costs far more than it saves (Navion: 0.5 s for 0.3 %). */
+/* 1 if e is a rational function of symbols and of function calls whose arguments are such, with
+ * exact rational numbers: no fractional powers, no floats. Only then is normal() canonical
+ * (coprime numerator and denominator, unique up to a constant that tidy() and the printer fix).
+ * With sqrt() atoms or floats GiNaC's result depends on its internal term order, which follows
+ * hash values that change from run to run (the report must not). */
 static int rational_exact(xctx *X, gx_ex e)
 {
     gx_ctx *g = X->g;
@@ -1359,6 +1482,15 @@ static int rational_exact(xctx *X, gx_ex e)
         }
         return n >= 0;
     }
+    case GX_FUNCTION: {
+        int n = gx_nops(g, e);
+        for (int i = 0; i < n; i++) {
+            gx_ex o = gx_op(g, e, i);
+            if (o < 0 || !rational_exact(X, o))
+                return 0;
+        }
+        return n >= 0;
+    }
     default: return 0;
     }
 }
@@ -1386,7 +1518,8 @@ static gx_ex simplest(xctx *X, gx_ex e, int at_point)
         return plain;
     gx_ex best = -1;
     size_t best_len = SIZE_MAX;
-    for (int with_normal = rational_exact(X, e); with_normal >= 0; with_normal--) {
+    int try_normal = (at_point || len <= NORMAL_LIMIT_GENERAL) && rational_exact(X, e);
+    for (int with_normal = try_normal; with_normal >= 0; with_normal--) {
         gx_ex t = tidy(X, e, with_normal);
         size_t lt = printed_length(X, t);
         if (lt < best_len) {
@@ -1472,25 +1605,6 @@ static gx_ex at_point(xctx *X, gx_ex e)
     if (r >= 0 && X->sign_assumption)
         r = apply_sign_assumption(X, r);
     return r < 0 ? -1 : simplest(X, r, 1);
-}
-
-/* Numeric value of an expression of parameters only, with the point's parameter values. */
-static int param_numeric(xctx *X, gx_ex e, double *v)
-{
-    const aero_model *m = X->m;
-    gx_ex *syms = malloc((size_t)(m->np ? m->np : 1) * sizeof *syms);
-    gx_ex *vals = malloc((size_t)(m->np ? m->np : 1) * sizeof *vals);
-    int rc = syms && vals ? 0 : -1;
-    for (int i = 0; i < m->np && rc == 0; i++) {
-        syms[i] = m->params[i].sym;
-        vals[i] = gx_number(X->g, X->param_value[i]);
-        if (vals[i] < 0)
-            rc = -1;
-    }
-    gx_ex r = rc == 0 ? gx_subs(X->g, e, m->np, syms, vals) : -1;
-    free(syms);
-    free(vals);
-    return r >= 0 && gx_to_double(X->g, r, v) == 0 ? 0 : -1;
 }
 
 /* ---- the derivatives ------------------------------------------------------------------------ */
@@ -1925,11 +2039,13 @@ static void emit_header(report *R)
     if (X->nover)
         sb_add(o, " except the point's overrides");
     if (X->sign_assumption && X->pt)
-        sb_add(o, R->md ? "; at the point, $\\sqrt{p^2}$, $|p|$, $\\operatorname{sign}(p)$ and "
-                          "$\\operatorname{atan2}(0, p)$ of a parameter $p$ use the sign of its "
-                          "value.\n\n"
-                        : "; at the point, sqrt(p^2), abs(p), sign(p) and atan2(0, p) of a "
-                          "parameter p use the sign of its value\n");
+        sb_add(o, R->md ? "; at the point, $\\sqrt{x^2}$, $|x|$, $\\operatorname{sign}(x)$ and "
+                          "$\\operatorname{atan2}(k \\sin a, k \\cos a)$ are resolved with the signs "
+                          "(and ranges) of $x$, $k$ and $a$ at the parameter values, so the formulas "
+                          "hold for parameters near those values.\n\n"
+                        : "; at the point, sqrt(x^2), abs(x), sign(x) and atan2(k*sin(a), k*cos(a)) "
+                          "are resolved with the signs (and ranges) of x, k and a at the parameter "
+                          "values, so the formulas hold for parameters near those values\n");
     else
         sb_add(o, R->md ? ".\n\n" : "\n");
     if (!R->md)

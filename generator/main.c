@@ -1,4 +1,4 @@
-/* main.c - the `aerolin` command: dispatch, and the gen, check and explain subcommands (linearize, trim, modes: cli_flight.c). */
+/* main.c - the `aerolin` command: dispatch, and the gen, check and explain subcommands (linearize, trim, modes: cli/flight.c). */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
 #include <dlfcn.h>
@@ -9,7 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "cli.h"
+#include "cli/cli.h"
 #include "explain.h"
 #include "model.h"
 
@@ -393,3 +393,9 @@ int main(int argc, char **argv)
     fprintf(stderr, "aerolin: unknown command '%s'\n%s", argv[1], usage_main);
     return EXIT_USAGE;
 }
+
+/* The flight subcommands live in their own source file, cli/flight.c. The build compiles the
+ * generator directory's C files into the generator library (no runtime headers there) and only
+ * main.c into the aerolin executable, so until the executable lists the files of generator/cli
+ * itself, main.c compiles that file as part of this one. */
+#include "cli/flight.c"

@@ -14,7 +14,6 @@ add_test(NAME daveml_translate COMMAND daveml_test --cases ${CMAKE_CURRENT_SOURC
 # are the numbers of staticShot elements in each file.
 set(daveml_data ${PROJECT_SOURCE_DIR}/tests/data/daveml)
 set(daveml_verify
-    examples/basic_functions.dml:3
     examples/trig_functions.dml:3
     examples/unary_and_binary_minus.dml:4
     examples/limited_variableDef.dml:5
@@ -34,3 +33,11 @@ foreach(entry ${daveml_verify})
   get_filename_component(name ${file} NAME_WE)
   add_test(NAME daveml_verify_${name} COMMAND daveml_test --verify ${daveml_data}/${file} ${shots})
 endforeach()
+
+# basic_functions.dml expects <quotient/> to be plain division (6 quotient 5 = 1.2); MathML 2 defines
+# it as the integer part of the quotient (1), which is what aerolin computes. Only that value of that
+# shot may fail.
+add_test(NAME daveml_verify_basic_functions
+         COMMAND daveml_test --verify ${daveml_data}/examples/basic_functions.dml 2 1
+                 "FAIL 3 greater than zero"
+                 "worst output quotient: |error| 0.2, tol 1e-08 (1 of 11 values outside tolerance)")

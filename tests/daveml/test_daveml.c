@@ -555,19 +555,36 @@ static void test_verify_failure(const char *dir)
     fclose(err);
 }
 
-static int verify_file(const char *path, int expect_shots)
+/* --verify FILE NPASS [NFAIL [TEXT ...]]: verify FILE; NPASS shots must pass and NFAIL (default 0)
+ * fail, and the report must contain every TEXT (to pin down which value of which shot fails). */
+static int verify_file(int argc, char **argv)
 {
+    const char *path = argv[0];
+    int want_pass = atoi(argv[1]), want_fail = argc > 2 ? atoi(argv[2]) : 0;
+    FILE *out = tmpfile();
+    aero_verify_options opt = {0};
+    opt.out = out;
     int p = -1, f = -1;
-    int rc = aero_verify_file(path, NULL, &p, &f);
-    int ok = rc == 0 && p == expect_shots && f == 0;
-    printf("%s: expected %d passed, 0 failed: %s\n", path, expect_shots, ok ? "ok" : "MISMATCH");
+    int rc = aero_verify_file(path, &opt, &p, &f);
+    char *report = slurp(out);
+    fclose(out);
+    fputs(report, stdout);
+    int ok = rc == (want_fail ? 1 : 0) && p == want_pass && f == want_fail;
+    for (int k = 3; k < argc; k++) {
+        if (!strstr(report, argv[k])) {
+            printf("missing from the report: %s\n", argv[k]);
+            ok = 0;
+        }
+    }
+    printf("%s: expected %d passed, %d failed: %s\n", path, want_pass, want_fail, ok ? "ok" : "MISMATCH");
+    free(report);
     return ok ? 0 : 1;
 }
 
 int main(int argc, char **argv)
 {
-    if (argc == 4 && !strcmp(argv[1], "--verify"))
-        return verify_file(argv[2], atoi(argv[3]));
+    if (argc >= 4 && !strcmp(argv[1], "--verify"))
+        return verify_file(argc - 2, argv + 2);
     const char *cases = argc == 3 && !strcmp(argv[1], "--cases") ? argv[2] : NULL;
     const char *tmp = getenv("TMPDIR");
     snprintf(tmpdir, sizeof tmpdir, "%s/daveml-test-XXXXXX", tmp && *tmp && strlen(tmp) < 200 ? tmp : "/tmp");

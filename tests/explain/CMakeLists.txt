@@ -10,13 +10,17 @@ if(TARGET navion_model)
   target_link_libraries(explain_test PRIVATE navion_model)
   target_compile_definitions(explain_test PRIVATE EXPLAIN_HAVE_NAVION_MODEL)
 endif()
+if(TARGET b747_fc2_model)
+  target_link_libraries(explain_test PRIVATE b747_fc2_model)
+  target_compile_definitions(explain_test PRIVATE EXPLAIN_HAVE_B747_MODEL)
+endif()
 
 # GiNaC/CLN leak the half-built object when an evaluation throws (the 1/0 of the singular point).
 set(explain_env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
 # Relative model paths, so the reports name the files as a user in the source tree would.
 add_test(NAME explain_derivations
-         COMMAND explain_test tests/explain/textbook.aero models/navion.aero
+         COMMAND explain_test tests/explain/textbook.aero models/navion.aero models/b747_fc2.aero
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The same report from separate processes, one of which loaded another model first (other GiNaC

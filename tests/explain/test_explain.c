@@ -1,7 +1,8 @@
 /* test_explain.c - the derivation report: textbook derivatives checked against hand derivations, Navion against its generated code. */
 /*
  * Usage:
- *   explain_test TEXTBOOK.aero NAVION.aero      every check below; prints "N passed, M failed"
+ *   explain_test TEXTBOOK.aero NAVION.aero [B747.aero]
+ *                                               every check below; prints "N passed, M failed"
  *   explain_test --report MODEL [md] [--warmup OTHER]
  *                                               prints the report (for the determinism test, which
  *                                               compares runs in separate processes; --warmup first
@@ -21,6 +22,9 @@
 #include "explain.h"
 #ifdef EXPLAIN_HAVE_NAVION_MODEL
 #include "navion.h"
+#endif
+#ifdef EXPLAIN_HAVE_B747_MODEL
+#include "b747_fc2.h"
 #endif
 
 static int passed, failed;
@@ -429,6 +433,25 @@ static void test_points(void)
         unload(&L);
     }
 
+    /* Without a point the report gives the general forms only; d der(x)/dx = -2*k*x. */
+    const char *nopoint = "model nopoint \"no operating point\"\n"
+                          "states x\nparam k = 2\nder(x) = -k*x^2\n";
+    CHECK(load_text("nopoint.aero", nopoint, &L) == 0, "cannot load the model without a point");
+    if (L.m) {
+        gx_ex general = -1, at = 0;
+        CHECK(aero_explain_derivative(L.m, L.dv, "x_x", NULL, 1, &general, &at) == 2 &&
+                  same(&L, general, parse(&L, "-2*k*x")) && at == -1,
+              "x_x without a point: the general form only");
+        aero_explain_options opt = {0};
+        int status = -1;
+        char *text = report(&L, &opt, &status);
+        CHECK(status == 0 && text && strstr(text, "no operating point") &&
+                  strstr(text, "general:") && !strstr(text, "at "),
+              "the report of a model without a point must give the general forms only");
+        free(text);
+        unload(&L);
+    }
+
     /* d sqrt(x)/dx = 1/(2 sqrt(x)) is undefined at x = 0: reported, not a crash, not NaN. */
     const char *sing = "model sing \"singular at its point\"\n"
                        "states x\nparam a = 1\nlet r = sqrt(x)\n"
@@ -455,23 +478,36 @@ static void test_points(void)
     }
 }
 
-/* ---- Navion ------------------------------------------------------------------------------------ */
+/* ---- the bundled models against their generated code ------------------------------------------ */
 
-#ifdef EXPLAIN_HAVE_NAVION_MODEL
+#if defined(EXPLAIN_HAVE_NAVION_MODEL) || defined(EXPLAIN_HAVE_B747_MODEL)
 /* Independent values: the generated C (diff -> CSE -> C, compiled), at the point the descriptor
  * carries, with xd = 0 as the report takes it. */
-typedef struct navion_point {
-    double x[NAVION_NX], xd[NAVION_NX], u[NAVION_NU], p[NAVION_NP];
-} navion_point;
+typedef struct model_point {
+    const aerolin_model *M;
+    double *x, *xd, *u, *p;
+    double *fx, *fxd, *fu, *fp, *fm;
+} model_point;
 
-static int navion_reference(navion_point *P)
+static int model_point_init(model_point *P, const aerolin_model *M, const char *point)
 {
-    const aerolin_model *M = &navion_model;
-    memset(P, 0, sizeof *P);
-    memcpy(P->p, M->param_defaults, sizeof P->p);
+    int nx = M->nx, nu = M->nu, np = M->np;
+    P->M = M;
+    P->x = calloc((size_t)nx, sizeof(double));
+    P->xd = calloc((size_t)nx, sizeof(double));
+    P->u = calloc((size_t)(nu ? nu : 1), sizeof(double));
+    P->p = calloc((size_t)(np ? np : 1), sizeof(double));
+    P->fx = calloc((size_t)(nx * nx), sizeof(double));
+    P->fxd = calloc((size_t)(nx * nx), sizeof(double));
+    P->fu = calloc((size_t)(nx * (nu ? nu : 1)), sizeof(double));
+    P->fp = calloc((size_t)nx, sizeof(double));
+    P->fm = calloc((size_t)nx, sizeof(double));
+    if (!P->x || !P->xd || !P->u || !P->p || !P->fx || !P->fxd || !P->fu || !P->fp || !P->fm)
+        return -1;
+    memcpy(P->p, M->param_defaults, (size_t)np * sizeof(double));
     const aerolin_point *pt = NULL;
     for (int k = 0; k < M->npoints; k++)
-        if (!strcmp(M->points[k].name, "reference"))
+        if (!strcmp(M->points[k].name, point))
             pt = &M->points[k];
     if (!pt)
         return -1;
@@ -483,57 +519,73 @@ static int navion_reference(navion_point *P)
     return 0;
 }
 
-static double generated_entry(const navion_point *P, const aerolin_derivative *d)
+static void model_point_free(model_point *P)
 {
-    static double fx[NAVION_NX * NAVION_NX], fxd[NAVION_NX * NAVION_NX], fu[NAVION_NX * NAVION_NU];
-    navion_model.jac(P->x, P->xd, P->u, P->p, fx, fxd, fu);
-    int k = d->row + d->col * NAVION_NX;
-    return d->block == AEROLIN_BLOCK_FX ? fx[k] : d->block == AEROLIN_BLOCK_FXD ? fxd[k] : fu[k];
+    free(P->x);
+    free(P->xd);
+    free(P->u);
+    free(P->p);
+    free(P->fx);
+    free(P->fxd);
+    free(P->fu);
+    free(P->fp);
+    free(P->fm);
+}
+
+static double generated_entry(model_point *P, const aerolin_derivative *d)
+{
+    P->M->jac(P->x, P->xd, P->u, P->p, P->fx, P->fxd, P->fu);
+    int k = d->row + d->col * P->M->nx;
+    return d->block == AEROLIN_BLOCK_FX ? P->fx[k] : d->block == AEROLIN_BLOCK_FXD ? P->fxd[k]
+                                                                               : P->fu[k];
 }
 
 /* Central difference of the generated f along the derivative's variable. */
-static double central_difference(const navion_point *P0, const aerolin_derivative *d)
+static double central_difference(model_point *P, const aerolin_derivative *d)
 {
-    navion_point P = *P0;
-    double *var = d->block == AEROLIN_BLOCK_FX ? &P.x[d->col]
-                  : d->block == AEROLIN_BLOCK_FXD ? &P.xd[d->col] : &P.u[d->col];
-    double x0 = *var, h = 1e-5 * (1 + fabs(x0)), fp[NAVION_NX], fm[NAVION_NX];
+    double *var = d->block == AEROLIN_BLOCK_FX ? &P->x[d->col]
+                  : d->block == AEROLIN_BLOCK_FXD ? &P->xd[d->col] : &P->u[d->col];
+    double x0 = *var, h = 1e-5 * (1 + fabs(x0));
     *var = x0 + h;
-    navion_model.f(P.x, P.xd, P.u, P.p, fp);
+    P->M->f(P->x, P->xd, P->u, P->p, P->fp);
     *var = x0 - h;
-    navion_model.f(P.x, P.xd, P.u, P.p, fm);
-    return (fp[d->row] - fm[d->row]) / (2 * h);
+    P->M->f(P->x, P->xd, P->u, P->p, P->fm);
+    *var = x0;
+    return (P->fp[d->row] - P->fm[d->row]) / (2 * h);
 }
 
-static void test_navion(const char *path)
+/* The report of the model in path names every derivative the generated code lists, and each
+ * one's value at the point (the formula with the parameter defaults) is the generated Jacobian's
+ * entry there and the central difference of the generated f. */
+static void test_generated(const char *path, const aerolin_model *M, const char *point)
 {
     loaded L;
     CHECK(load_text(path, NULL, &L) == 0, "cannot load %s", path);
     if (!L.m)
         return;
-    navion_point P;
-    CHECK(navion_reference(&P) == 0, "the generated Navion has no point 'reference'");
+    model_point P = {0};
+    CHECK(model_point_init(&P, M, point) == 0, "%s: no point '%s' (or no memory)", M->name, point);
 
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     aero_explain_options opt = {0};
     opt.include_outputs = 1;
+    opt.point = point;
     int status = -1;
     char *text = report(&L, &opt, &status);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     double seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-    printf("navion report: %.3f s, %zu bytes\n", seconds, text ? strlen(text) : 0);
-    CHECK(text && status == 0, "the Navion report failed (status %d)", status);
+    printf("%s report: %.3f s, %zu bytes\n", M->name, seconds, text ? strlen(text) : 0);
+    CHECK(text && status == 0, "the %s report failed (status %d)", M->name, status);
     /* Generous: the report takes ~0.2 s; this only catches a normal() on the general forms. */
-    CHECK(seconds < 5, "the Navion report took %.1f s", seconds);
+    CHECK(seconds < 5, "the %s report took %.1f s", M->name, seconds);
     opt.format = AERO_EXPLAIN_MARKDOWN;
     char *md = report(&L, &opt, &status);
-    CHECK(md && status == 0 && tex_balanced(md), "the Markdown Navion report failed");
+    CHECK(md && status == 0 && tex_balanced(md), "the Markdown %s report failed", M->name);
 
-    const aerolin_model *M = &navion_model;
-    CHECK(M->nderiv > 30, "the generated Navion lists only %d derivatives", M->nderiv);
+    CHECK(M->nderiv > 30, "the generated %s lists only %d derivatives", M->name, M->nderiv);
     int compared = 0;
-    for (int k = 0; k < M->nderiv; k++) {
+    for (int k = 0; k < M->nderiv && P.x; k++) {
         const aerolin_derivative *d = &M->derivatives[k];
         char head[80];
         snprintf(head, sizeof head, "\n%s = d ", d->name);
@@ -542,18 +594,20 @@ static void test_navion(const char *path)
         CHECK(md && strstr(md, head), "%s is missing from the Markdown report", d->name);
 
         gx_ex general, at;
-        int rc = aero_explain_derivative(L.m, L.dv, d->name, "reference", 1, &general, &at);
+        int rc = aero_explain_derivative(L.m, L.dv, d->name, point, 1, &general, &at);
         double value = NAN;
-        gx_ex syms[128], vals[128];
-        int n = 0;
-        for (int i = 0; i < L.m->np && n < 128; i++, n++) {
-            syms[n] = L.m->params[i].sym;
-            vals[n] = gx_number(L.m->gx, L.m->params[i].value);
+        int np = L.m->np;
+        gx_ex *syms = malloc((size_t)(np ? np : 1) * sizeof *syms);
+        gx_ex *vals = malloc((size_t)(np ? np : 1) * sizeof *vals);
+        for (int i = 0; syms && vals && i < np; i++) {
+            syms[i] = L.m->params[i].sym;
+            vals[i] = gx_number(L.m->gx, L.m->params[i].value);
         }
-        gx_ex num = rc == 0 ? gx_subs(L.m->gx, at, n, syms, vals) : -1;
+        gx_ex num = rc == 0 && syms && vals ? gx_subs(L.m->gx, at, np, syms, vals) : -1;
+        free(syms);
+        free(vals);
         CHECK(num >= 0 && gx_to_double(L.m->gx, num, &value) == 0,
-              "%s at the reference is not a number with the parameter defaults (rc %d)", d->name,
-              rc);
+              "%s at the point is not a number with the parameter defaults (rc %d)", d->name, rc);
         double want = generated_entry(&P, d);
         CHECK(fabs(value - want) <= 1e-9 * (1 + fabs(want)),
               "%s: the report's value %.12g, the generated Jacobian %.12g", d->name, value, want);
@@ -564,9 +618,10 @@ static void test_navion(const char *path)
         check_round_trip(&L, d->name, general, 0);
         compared++;
     }
-    printf("navion: %d derivatives compared with the generated code\n", compared);
+    printf("%s: %d derivatives compared with the generated code\n", M->name, compared);
     free(text);
     free(md);
+    model_point_free(&P);
     unload(&L);
 }
 #endif
@@ -601,17 +656,21 @@ int main(int argc, char **argv)
         }
         return print_report(argv[2], markdown, warmup);
     }
-    if (argc != 3) {
-        fprintf(stderr, "usage: explain_test TEXTBOOK.aero NAVION.aero\n"
+    if (argc != 3 && argc != 4) {
+        fprintf(stderr, "usage: explain_test TEXTBOOK.aero NAVION.aero [B747.aero]\n"
                         "       explain_test --report MODEL [md] [--warmup OTHER]\n");
         return 2;
     }
     test_textbook(argv[1]);
     test_points();
 #ifdef EXPLAIN_HAVE_NAVION_MODEL
-    test_navion(argv[2]);
+    test_generated(argv[2], &navion_model, "reference");
 #else
-    printf("navion checks skipped: no generated navion_model\n");
+    printf("Navion checks skipped: no generated navion_model\n");
+#endif
+#ifdef EXPLAIN_HAVE_B747_MODEL
+    if (argc > 3)
+        test_generated(argv[3], &b747_fc2_model, "reference");
 #endif
     printf("%d passed, %d failed\n", passed, failed);
     return failed ? 1 : 0;

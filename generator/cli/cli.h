@@ -1,4 +1,4 @@
-/* cli.h - what the files of the `aerolin` command (main.c, cli_*.c) share: exit codes, loading a compiled model, subcommands. */
+/* cli.h - what the source files of the `aerolin` command (main.c and those in cli/) share: exit codes, loading a compiled model, subcommands. */
 #ifndef AEROLIN_CLI_H
 #define AEROLIN_CLI_H
 
@@ -22,7 +22,7 @@ typedef struct cli_model {
 int cli_load_model(const char *path, cli_model *lm);
 void cli_unload_model(cli_model *lm);
 
-/* The subcommands of cli_flight.c: argv holds the arguments after the
+/* The subcommands of cli/flight.c: argv holds the arguments after the
  * subcommand's name. Each returns the exit status. */
 extern const char cli_usage_linearize[], cli_usage_trim[], cli_usage_modes[];
 int cli_linearize(int argc, char **argv);

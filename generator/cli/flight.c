@@ -1,4 +1,4 @@
-/* cli_flight.c - the flight subcommands of `aerolin`: linearize (at a point or a trim), trim and modes. */
+/* flight.c - the flight subcommands of `aerolin`: linearize (at a point or a trim), trim and modes. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
