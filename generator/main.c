@@ -12,6 +12,7 @@
 #include "cli/cli.h"
 #include "explain.h"
 #include "model.h"
+#include "verify.h"
 
 #ifndef AEROLIN_C_COMPILER
 #define AEROLIN_C_COMPILER "cc"
@@ -32,6 +33,7 @@ static const char *usage_main =
     "  modes MODEL ...         eigenvalues and named modes (damp-style table)\n"
     "  check MODEL ...         compare symbolic and numeric Jacobians\n"
     "  explain MODEL ...       the symbolic formula behind each named derivative\n"
+    "  verify FILE.dml         run a DAVE-ML file's check cases through generated C\n"
     "\n"
     "`aerolin <command> --help` describes each command. `aerolin --version`.\n";
 
@@ -380,6 +382,7 @@ int main(int argc, char **argv)
         {"modes", cli_usage_modes, cli_modes},
         {"check", usage_check, cmd_check},
         {"explain", usage_explain, cmd_explain},
+        {"verify", aero_verify_usage, aero_verify_main},
     };
     for (size_t k = 0; k < sizeof commands / sizeof commands[0]; k++) {
         if (strcmp(argv[1], commands[k].name))
@@ -393,9 +396,3 @@ int main(int argc, char **argv)
     fprintf(stderr, "aerolin: unknown command '%s'\n%s", argv[1], usage_main);
     return EXIT_USAGE;
 }
-
-/* The flight subcommands live in their own source file, cli/flight.c. The build compiles the
- * generator directory's C files into the generator library (no runtime headers there) and only
- * main.c into the aerolin executable, so until the executable lists the files of generator/cli
- * itself, main.c compiles that file as part of this one. */
-#include "cli/flight.c"
