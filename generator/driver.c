@@ -13,6 +13,12 @@ static double now_ms(void)
 
 int aero_generate(const char *model_path, const aero_gen_options *opt, aero_diag *d)
 {
+    return aero_generate_ex(model_path, opt, d, NULL);
+}
+
+int aero_generate_ex(const char *model_path, const aero_gen_options *opt, aero_diag *d,
+                     aero_model **model_out)
+{
     double t0 = now_ms(), t_parse = t0, t_sym = t0, t_diff = t0, t_emit = t0;
     aero_derived *dv = NULL;
     int rc = -1;
@@ -35,6 +41,9 @@ int aero_generate(const char *model_path, const aero_gen_options *opt, aero_diag
                 t_emit - t0);
 done:
     aero_derived_free(dv);
-    aero_model_free(m);
+    if (rc == 0 && model_out)
+        *model_out = m;
+    else
+        aero_model_free(m);
     return rc;
 }

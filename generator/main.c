@@ -95,34 +95,15 @@ static int wants_help(int argc, char **argv)
     return 0;
 }
 
-/* Runs parse -> symbols -> differentiate -> emit. On success *model_out holds
- * the model (caller frees) when model_out is not NULL. */
+/* aero_generate_ex with the error count printed; the model comes back on success. */
 static int generate(const char *path, const aero_gen_options *opt, aero_model **model_out)
 {
     aero_diag d;
     aero_diag_init(&d, stderr);
-    aero_model *m = aero_parse_file(path, &d);
-    aero_derived *dv = NULL;
-    int rc = EXIT_FAIL;
-    if (!m || d.errors)
-        goto done;
-    if (aero_symbols(m, &d) != 0 || d.errors)
-        goto done;
-    dv = aero_differentiate(m, &d);
-    if (!dv || d.errors)
-        goto done;
-    if (aero_emit(m, dv, opt, &d) != 0 || d.errors)
-        goto done;
-    rc = 0;
-done:
+    int rc = aero_generate_ex(path, opt, &d, model_out);
     if (d.errors)
         fprintf(stderr, "%d error%s generated.\n", d.errors, d.errors == 1 ? "" : "s");
-    aero_derived_free(dv);
-    if (rc == 0 && model_out)
-        *model_out = m;
-    else
-        aero_model_free(m);
-    return rc;
+    return rc == 0 ? 0 : EXIT_FAIL;
 }
 
 static int cmd_gen(int argc, char **argv)

@@ -196,6 +196,10 @@ int aero_emit(aero_model *m, aero_derived *dv, const aero_gen_options *opt,
 /* The whole pipeline from a file (parse, symbols, differentiate, emit). */
 int aero_generate(const char *model_path, const aero_gen_options *opt,
                   aero_diag *d);
+/* The same, handing the model back on success when model_out is not NULL
+ * (caller frees with aero_model_free), e.g. to learn its name. */
+int aero_generate_ex(const char *model_path, const aero_gen_options *opt,
+                     aero_diag *d, aero_model **model_out);
 
 /* Named derivative of equation i with respect to variable (state/xdot/input)
  * per the naming rule (X_u, M_wdot, L_da ...); caller frees. */
