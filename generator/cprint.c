@@ -236,6 +236,7 @@ double aero_node_ops(const aero_dag *g, int node, const int *temp_of)
         }
         return 1;
     case AN_CALL:
+    case AN_LOOKUP:
         return 1;
     default:
         return 0;
@@ -666,6 +667,49 @@ static void print_call(pctx *c, int n)
     }
 }
 
+/* A lookup's result: tK (a value-only lookup) or tK[j] (the lookup filled
+ * an array: value, partials). */
+static void print_table_result(pctx *c, int n)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    int lookup = aero_kids(c->g, n)[0];
+    if (!is_temp(c->temp_of, lookup)) {
+        refuse(c, "a table lookup is printed by its own statement");
+        return;
+    }
+    int grad = c->L && c->L->lookup_grad ? c->L->lookup_grad[lookup] : 1;
+    if (grad)
+        aero_buf_printf(c->b, "t%d[%d]", c->temp_of[lookup], nd->fn);
+    else if (nd->fn == 0)
+        aero_buf_printf(c->b, "t%d", c->temp_of[lookup]);
+    else
+        refuse(c, "a partial of a value-only table lookup");
+}
+
+/* The statement of a lookup: const double tK = NAME_lookup__T(args); or,
+ * when partials are used, double tK[1 + N]; NAME_lookup__T__grad(args, tK); */
+static void print_lookup(pctx *c, int n, int temp)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    const int *k = aero_kids(c->g, n);
+    if (nd->leaf < 0 || nd->leaf >= c->g->ntab || !c->g->tab_fn || !c->g->tab_fn[nd->leaf]) {
+        refuse(c, "a lookup of a table without a C function");
+        return;
+    }
+    int grad = c->L && c->L->lookup_grad ? c->L->lookup_grad[n] : 1;
+    if (grad)
+        aero_buf_printf(c->b, "    double t%d[%d];\n    %s__grad(", temp, nd->nkids + 1,
+                        c->g->tab_fn[nd->leaf]);
+    else
+        aero_buf_printf(c->b, "    const double t%d = %s(", temp, c->g->tab_fn[nd->leaf]);
+    for (int i = 0; i < nd->nkids; i++) {
+        if (i) aero_buf_puts(c->b, ", ");
+        print_node(c, k[i], 0, 0);
+    }
+    if (grad) aero_buf_printf(c->b, ", t%d", temp);
+    aero_buf_putn(c->b, ")", 1);
+}
+
 static void print_node(pctx *c, int n, int root, int negated)
 {
     const aero_node *nd = &c->g->nodes[n];
@@ -684,6 +728,8 @@ static void print_node(pctx *c, int n, int root, int negated)
     case AN_MUL: print_mul(c, n, negated); return;
     case AN_POW: print_pow(c, n); return;
     case AN_CALL: print_call(c, n); return;
+    case AN_TABV: print_table_result(c, n); return;
+    case AN_LOOKUP: refuse(c, "a table lookup is printed by its own statement"); return;
     default: refuse(c, "unknown kind of expression node"); return;
     }
 }
@@ -712,6 +758,10 @@ int aero_print_body(aero_buf *b, const aero_dag *g, const aero_lowered *L,
         if (s->kind == AERO_STMT_PAIR) {
             aero_buf_printf(b, "    const double t%d = ", L->pair[s->id].temp);
             print_pair(&c, &L->pair[s->id]);
+        } else if (s->kind == AERO_STMT_TEMP && g->nodes[s->node].kind == AN_LOOKUP) {
+            int v = L->lookup_value ? L->lookup_value[s->node] : -1;
+            note = labels && v >= 0 ? labels[v] : NULL;
+            print_lookup(&c, s->node, s->id);
         } else if (s->kind == AERO_STMT_TEMP) {
             aero_buf_printf(b, "    const double t%d = ", s->id);
             note = labels ? labels[s->node] : NULL;

@@ -263,6 +263,7 @@ int aero_dag_compare(const aero_dag *g, int a, int b)
     }
     if (AN_IS_LEAF(x->kind)) return x->leaf < y->leaf ? -1 : x->leaf > y->leaf;
     if (x->fn != y->fn) return x->fn < y->fn ? -1 : 1;
+    if (x->leaf != y->leaf) return x->leaf < y->leaf ? -1 : 1; /* lookups: the table */
     /* Lexicographic on the (sorted) kids, then shorter first: readable
      * (x[0] before x[1], p-terms before x-terms) and, the kids being
      * canonical nodes, a total order. Equal kids are the same node and cost
@@ -905,6 +906,7 @@ static const struct {
     {"sin", 1},  {"cos", 1},   {"tan", 1},   {"asin", 1},  {"acos", 1},
     {"atan", 1}, {"exp", 1},   {"log", 1},   {"atan2", 2}, {"fabs", 1},
     {"sign", 1}, {"fmin", 2},  {"fmax", 2},  {"ifpos", 3}, {"ifnonneg", 3},
+    {"floor", 1}, {"ceil", 1},
 };
 
 const char *aero_fn_name(aero_fn fn)
@@ -944,6 +946,8 @@ static double fold_call(aero_fn fn, const double *a)
     case AF_FMAX: return fmax(a[0], a[1]);
     case AF_IFPOS: return a[0] > 0 ? a[1] : a[2];
     case AF_IFNONNEG: return a[0] >= 0 ? a[1] : a[2];
+    case AF_FLOOR: return floor(a[0]);
+    case AF_CEIL: return ceil(a[0]);
     default: return NAN;
     }
 }
@@ -977,6 +981,25 @@ int aero_dag_call(aero_dag *g, aero_fn fn, int n, const int *args)
         return mk_num(g, nv_from_double(v));
     }
     return intern(g, AN_CALL, (int)fn, -1, nv_inexact(0.0), args, n);
+}
+
+/* A lookup is never folded, even at constant arguments (GiNaC folds those
+ * when it can): the generated code calls it. */
+int aero_dag_lookup(aero_dag *g, int table, int n, const int *args)
+{
+    if (table < 0 || n < 1 || n > AERO_TABLE_MAX_DIMS) return fail(g, "bad table lookup");
+    for (int i = 0; i < n; i++)
+        if (args[i] < 0) return -1;
+    return intern(g, AN_LOOKUP, -1, table, nv_inexact(0.0), args, n);
+}
+
+int aero_dag_table_result(aero_dag *g, int lookup, int component)
+{
+    if (lookup < 0) return -1;
+    if (g->nodes[lookup].kind != AN_LOOKUP || component < 0 ||
+        component > g->nodes[lookup].nkids)
+        return fail(g, "bad table lookup result");
+    return intern(g, AN_TABV, component, -1, nv_inexact(0.0), &lookup, 1);
 }
 
 /* ---- from GiNaC ---------------------------------------------------------- */
@@ -1103,6 +1126,22 @@ static int from_gx(builder *b, gx_ex e)
     case GX_POWER:
     case GX_FUNCTION: {
         int n = gx_nops(gx, e), fn = -1, id = -1;
+        int table, partial, nargs, first;
+        if (kind == GX_FUNCTION && gx_table_ref(gx, e, &table, &partial, &nargs, &first) == 0) {
+            if (table >= b->m->ntable || b->m->tables[table].ndims != nargs) {
+                report_ex(b, e, "a lookup of an unknown table:");
+                return -1;
+            }
+            int args[AERO_TABLE_MAX_DIMS];
+            for (int i = 0; i < nargs; i++) {
+                args[i] = from_gx(b, gx_op(gx, e, first + i));
+                if (args[i] < 0) return -1;
+            }
+            g->err[0] = '\0';
+            id = aero_dag_table_result(g, aero_dag_lookup(g, table, nargs, args), partial + 1);
+            if (id < 0) report(b, g->err[0] ? g->err : "internal error");
+            return id;
+        }
         if (kind == GX_FUNCTION) {
             const char *name = gx_func_name(gx, e);
             if (name && !strcmp(name, "sqrt") && n == 1) {

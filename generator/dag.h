@@ -46,7 +46,12 @@ typedef enum aero_nkind {
     AN_ADD,      /* n-ary sum */
     AN_MUL,      /* n-ary product; a numeric coefficient is always kid 0 */
     AN_POW,      /* kid 0 ^ kid 1 */
-    AN_CALL      /* fn(kids) */
+    AN_CALL,     /* fn(kids) */
+    AN_LOOKUP,   /* a table lookup at the kids (one per table argument): the
+                  * value and every partial at once; leaf = the table's index
+                  * in aero_model.tables. Always a statement of its own. */
+    AN_TABV      /* one result of the lookup kid 0: fn = 0 the value, 1 + k the
+                  * partial with respect to argument k */
 } aero_nkind;
 
 #define AN_IS_LEAF(k) ((k) < AN_ADD)
@@ -54,6 +59,7 @@ typedef enum aero_nkind {
 typedef enum aero_fn {
     AF_SIN = 0, AF_COS, AF_TAN, AF_ASIN, AF_ACOS, AF_ATAN, AF_EXP, AF_LOG,
     AF_ATAN2, AF_FABS, AF_SIGN, AF_FMIN, AF_FMAX, AF_IFPOS, AF_IFNONNEG,
+    AF_FLOOR, AF_CEIL,
     AF_COUNT
 } aero_fn;
 
@@ -81,6 +87,10 @@ typedef struct aero_dag {
     int *table;      /* hash-consing table of node ids, -1 = empty */
     size_t tcap;
     char err[512];   /* the last failure ("" if none) */
+    /* For the printer: per table (aero_model.tables index) the C function of
+     * its lookup (NAME_lookup__T; the gradient variant adds __grad). */
+    int ntab;
+    const char *const *tab_fn;
 } aero_dag;
 
 static inline const int *aero_kids(const aero_dag *g, int node)
@@ -102,6 +112,10 @@ int aero_dag_add(aero_dag *g, int n, const int *ops);
 int aero_dag_mul(aero_dag *g, int n, const int *ops);
 int aero_dag_pow(aero_dag *g, int base, int expo);
 int aero_dag_call(aero_dag *g, aero_fn fn, int n, const int *args);
+/* The lookup of table `table` at args[n], and one of its results (component
+ * 0: the value, 1 + k: the partial with respect to argument k). */
+int aero_dag_lookup(aero_dag *g, int table, int n, const int *args);
+int aero_dag_table_result(aero_dag *g, int lookup, int component);
 /* Two-operand conveniences. */
 int aero_dag_add2(aero_dag *g, int a, int b);
 int aero_dag_mul2(aero_dag *g, int a, int b);
@@ -176,6 +190,11 @@ typedef struct aero_lowered {
     int *items_of, *nitems, *items;
     double *coef;
     int uses_leaf[AN_U + 1]; /* 1 if leaves of that kind are read */
+    /* Per DAG node (g->n), for lookups: lookup_grad 1 when this function uses
+     * a partial (the lookup then fills an array: value, partials), and
+     * lookup_value the node of its value if used, else -1. */
+    char *lookup_grad;
+    int *lookup_value;
     double ops_before;   /* + - * / and calls, as trees without sharing */
     double ops_after;    /* the same in the printed code */
 } aero_lowered;

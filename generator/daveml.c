@@ -97,6 +97,9 @@ static void sb_printf(sbuf *b, const char *fmt, ...)
     va_end(ap);
 }
 
+/* The model language's tables have 1 to 5 dimensions (GX_TABLE_MAX_DIMS). */
+#define AERO_DML_MAX_DIMS 5
+
 /* ---- what the file defines ------------------------------------------------------------------------ */
 typedef struct dml_bp {
     const char *id;      /* bpID ("" for the breakpoints of an independentVarPts) */
@@ -1154,8 +1157,9 @@ static int add_bp(translator *t, const char *id, const char *ident, xmlNode *n, 
     int cnt = parse_list(t, vals, el_name(vals), &v);
     if (cnt < 0)
         return -1;
-    if (cnt == 0) {
-        err(t, vals, "<%s> holds no breakpoints", el_name(vals));
+    if (cnt < 2) {
+        err(t, vals, "<%s> holds %d breakpoint%s; aerolin's tables need at least 2 per dimension",
+            el_name(vals), cnt, cnt == 1 ? "" : "s");
         return -1;
     }
     for (int k = 1; k < cnt; k++) {
@@ -1242,6 +1246,12 @@ static int collect_table(translator *t, xmlNode *n, const char *id, const char *
             err(t, c, "<bpRef bpID=\"%s\">: no breakpointDef has that bpID", bp ? bp : "");
             ok = 0;
             continue;
+        }
+        if (tb.nbp == AERO_DML_MAX_DIMS) {
+            err(t, c, "table '%s' has more than %d dimensions, the most aerolin's tables have",
+                id ? id : ident_base, AERO_DML_MAX_DIMS);
+            ok = 0;
+            break;
         }
         tb.bps = xgrow(tb.bps, (size_t)(tb.nbp + 1) * sizeof *tb.bps);
         tb.bps[tb.nbp++] = k;
@@ -1371,7 +1381,7 @@ static void collect_function(translator *t, xmlNode *n)
     const char *fname = attr(t, n, "name");
     xmlNode *dep = NULL, *defn = NULL, *deppts = NULL;
     int nindep_pts = 0, nindep_ref = 0, ok = 1;
-    xmlNode *pts[16];
+    xmlNode *pts[AERO_DML_MAX_DIMS];
     for (xmlNode *c = first_el(n->children); c; c = next_el(c)) {
         if (is_documentation(c))
             continue;
@@ -1383,8 +1393,9 @@ static void collect_function(translator *t, xmlNode *n)
             else
                 ok = 0;
         } else if (is_el(c, "independentVarPts")) {
-            if (nindep_pts == 16) {
-                err(t, c, "more than 16 independentVarPts");
+            if (nindep_pts == AERO_DML_MAX_DIMS) {
+                err(t, c, "function '%s' has more than %d independentVarPts, the most aerolin's tables have",
+                    fname ? fname : "", AERO_DML_MAX_DIMS);
                 ok = 0;
                 continue;
             }

@@ -307,6 +307,13 @@ typedef struct emitter {
     int *jac_node[3];      /* fx, fxd, fu as the jac and eval functions see them */
     char **comment[NBLK];  /* comment of each element */
     fn_stats stats[5];
+    /* Tables (per aero_model.tables index): the C name of the lookup, whether
+     * some evaluator calls the value-only / the gradient lookup, and its index
+     * in the generated table list (-1: not emitted). */
+    char **tab_fn;
+    char *tab_value, *tab_grad;
+    int *tab_index;
+    aero_lowered eval_lowered; /* NAME_eval's statements: the lookups in order */
 } emitter;
 
 static void oom(emitter *E)
@@ -413,6 +420,445 @@ static int apply_perturbation(emitter *E)
 static const char *const in_params[4] = {"x", "xd", "u", "p"};
 static const int in_kind[4] = {AN_X, AN_XD, AN_U, AN_P};
 
+/* ---- gridded tables ----------------------------------------------------------
+ * The generated file holds, for the tables its lookups use: the breakpoint sets
+ * and values as static const arrays, the model's table list (the descriptor's
+ * `tables`), one interpolation routine shared by every table, and per table a
+ * value-only lookup NAME_lookup__T(args) and/or a lookup that fills value and
+ * partials, NAME_lookup__T__grad(args, out), each only if some evaluator calls
+ * it. A lookup computes every partial in one pass (lower.c makes it one
+ * statement per lookup point and evaluator). The routine is the one shim.cpp
+ * evaluates numerically (keep the two in step). */
+
+/* The interpolation routine, with '@' standing for the model name. */
+static const char *const interp_code[] = {
+    "/* Three-point (parabolic) slope at node j of one dimension (n >= 3): weights\n"
+    " * c[0..2] of the values at nodes start..start+2; returns start. */\n"
+    "static int @_interp_slope(const double *bp, int n, int j, double *c)\n"
+    "{\n"
+    "    double h0, h1;\n"
+    "    if (j == 0) {\n"
+    "        h0 = bp[1] - bp[0];\n"
+    "        h1 = bp[2] - bp[1];\n"
+    "        c[0] = -(2.0 * h0 + h1) / (h0 * (h0 + h1));\n"
+    "        c[1] = (h0 + h1) / (h0 * h1);\n"
+    "        c[2] = -h0 / (h1 * (h0 + h1));\n"
+    "        return 0;\n"
+    "    }\n"
+    "    if (j == n - 1) {\n"
+    "        h0 = bp[n - 2] - bp[n - 3];\n"
+    "        h1 = bp[n - 1] - bp[n - 2];\n"
+    "        c[0] = h1 / (h0 * (h0 + h1));\n"
+    "        c[1] = -(h0 + h1) / (h0 * h1);\n"
+    "        c[2] = (2.0 * h1 + h0) / (h1 * (h0 + h1));\n"
+    "        return n - 3;\n"
+    "    }\n"
+    "    h0 = bp[j] - bp[j - 1];\n"
+    "    h1 = bp[j + 1] - bp[j];\n"
+    "    c[0] = -h1 / (h0 * (h0 + h1));\n"
+    "    c[1] = (h1 - h0) / (h0 * h1);\n"
+    "    c[2] = h0 / (h1 * (h0 + h1));\n"
+    "    return j - 1;\n"
+    "}\n"
+    "\n",
+    "/* Weights w[0..*cnt) of the nodes start.. of one dimension at x, and their\n"
+    " * derivatives dw with respect to x; returns start. Clamped, x is limited to\n"
+    " * the breakpoints and dw is 0 outside them. At a breakpoint the cell to its\n"
+    " * right is used (the last cell at the upper end). Cubic: Hermite on the cell\n"
+    " * with three-point slopes at its nodes (C1), extrapolated linearly with the\n"
+    " * end slope. */\n"
+    "static int @_interp_weights(const double *bp, int n, int linear_extrap, int cubic,\n"
+    "    double x, double *w, double *dw, int *cnt)\n"
+    "{\n"
+    "    double scale = 1.0, h, t, c[3];\n"
+    "    int lo = 0, hi = n - 1, i, k, a, start, last;\n"
+    "    if (!linear_extrap) {\n"
+    "        if (x < bp[0]) {\n"
+    "            x = bp[0];\n"
+    "            scale = 0.0;\n"
+    "        } else if (x > bp[n - 1]) {\n"
+    "            x = bp[n - 1];\n"
+    "            scale = 0.0;\n"
+    "        }\n"
+    "    }\n"
+    "    while (hi - lo > 1) {\n"
+    "        int mid = (lo + hi) / 2;\n"
+    "        if (x >= bp[mid])\n"
+    "            lo = mid;\n"
+    "        else\n"
+    "            hi = mid;\n"
+    "    }\n"
+    "    i = lo;\n"
+    "    h = bp[i + 1] - bp[i];\n"
+    "    t = (x - bp[i]) / h;\n"
+    "    for (k = 0; k < 4; k++)\n"
+    "        w[k] = dw[k] = 0.0;\n"
+    "    if (!cubic || n == 2) {\n"
+    "        w[0] = 1.0 - t;\n"
+    "        w[1] = t;\n"
+    "        dw[0] = -scale / h;\n"
+    "        dw[1] = scale / h;\n"
+    "        *cnt = 2;\n"
+    "        return i;\n"
+    "    }\n"
+    "    if (linear_extrap && (x < bp[0] || x > bp[n - 1])) {\n"
+    "        int end = x < bp[0] ? 0 : n - 1;\n"
+    "        double dx = x - bp[end];\n"
+    "        start = @_interp_slope(bp, n, end, c);\n"
+    "        for (k = 0; k < 3; k++) {\n"
+    "            w[k] = dx * c[k];\n"
+    "            dw[k] = c[k];\n"
+    "        }\n"
+    "        w[end - start] += 1.0;\n"
+    "        *cnt = 3;\n"
+    "        return start;\n"
+    "    }\n"
+    "    start = i >= 1 ? i - 1 : 0;\n"
+    "    last = i + 2 <= n - 1 ? i + 2 : n - 1;\n"
+    "    {\n"
+    "        double t2 = t * t, t3 = t2 * t;\n"
+    "        double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2,\n"
+    "               h11 = t3 - t2;\n"
+    "        double d00 = 6 * t2 - 6 * t, d10 = 3 * t2 - 4 * t + 1, d01 = -6 * t2 + 6 * t,\n"
+    "               d11 = 3 * t2 - 2 * t;\n"
+    "        w[i - start] += h00;\n"
+    "        dw[i - start] += d00 / h;\n"
+    "        w[i + 1 - start] += h01;\n"
+    "        dw[i + 1 - start] += d01 / h;\n"
+    "        a = @_interp_slope(bp, n, i, c);\n"
+    "        for (k = 0; k < 3; k++) {\n"
+    "            w[a + k - start] += h * h10 * c[k];\n"
+    "            dw[a + k - start] += d10 * c[k];\n"
+    "        }\n"
+    "        a = @_interp_slope(bp, n, i + 1, c);\n"
+    "        for (k = 0; k < 3; k++) {\n"
+    "            w[a + k - start] += h * h11 * c[k];\n"
+    "            dw[a + k - start] += d11 * c[k];\n"
+    "        }\n"
+    "    }\n"
+    "    for (k = 0; k < 4; k++)\n"
+    "        dw[k] *= scale;\n"
+    "    *cnt = last - start + 1;\n"
+    "    return start;\n"
+    "}\n"
+    "\n",
+    "/* Table t at x[t->ndims]: out[0] the value and, when grad, out[1 + k] the\n"
+    " * partial with respect to x[k]; a sum over the cell's corners (4 per\n"
+    " * dimension when cubic). */\n"
+    "static void @_interp(const aerolin_table_info *t, const double *x, double *out, int grad)\n"
+    "{\n"
+    "    double w[5][4], dw[5][4], g[5] = {0.0, 0.0, 0.0, 0.0, 0.0}, value = 0.0;\n"
+    "    int start[5], cnt[5], idx[5] = {0, 0, 0, 0, 0}, d, e, nd = t->ndims;\n"
+    "    for (d = 0; d < nd; d++)\n"
+    "        start[d] = @_interp_weights(t->breakpoints[d], t->sizes[d],\n"
+    "            t->extrapolation[d] == AEROLIN_EXTRAP_LINEAR,\n"
+    "            t->interpolation == AEROLIN_INTERP_CUBIC, x[d], w[d], dw[d], &cnt[d]);\n"
+    "    for (;;) {\n"
+    "        long off = 0;\n"
+    "        double prod = 1.0, v;\n"
+    "        for (d = 0; d < nd; d++) {\n"
+    "            off = off * t->sizes[d] + start[d] + idx[d];\n"
+    "            prod *= w[d][idx[d]];\n"
+    "        }\n"
+    "        v = t->values[off];\n"
+    "        value += prod * v;\n"
+    "        if (grad)\n"
+    "            for (d = 0; d < nd; d++) {\n"
+    "                double q = dw[d][idx[d]] * v;\n"
+    "                for (e = 0; e < nd; e++)\n"
+    "                    if (e != d)\n"
+    "                        q *= w[e][idx[e]];\n"
+    "                g[d] += q;\n"
+    "            }\n"
+    "        for (d = nd - 1; d >= 0; d--) {\n"
+    "            if (++idx[d] < cnt[d])\n"
+    "                break;\n"
+    "            idx[d] = 0;\n"
+    "        }\n"
+    "        if (d < 0)\n"
+    "            break;\n"
+    "    }\n"
+    "    out[0] = value;\n"
+    "    if (grad)\n"
+    "        for (d = 0; d < nd; d++)\n"
+    "            out[1 + d] = g[d];\n"
+    "}\n",
+    NULL};
+
+static const char breakpoint_code[] =
+    "/* Argument arg of table number table at v: the breakpoints it lies on where\n"
+    " * the derivative jumps (inside a linear table, at a clamped end), within 1e-9\n"
+    " * of the breakpoint range; appended to hits[n..max), the new count returned. */\n"
+    "static int @_on_breakpoint(int table, int arg, double v, aerolin_breakpoint_hit *hits,\n"
+    "    int max, int n)\n"
+    "{\n"
+    "    const aerolin_table_info *t = &@_tables[table];\n"
+    "    const double *bp = t->breakpoints[arg];\n"
+    "    int nb = t->sizes[arg], k;\n"
+    "    double tol = 1e-9 * (bp[nb - 1] - bp[0]);\n"
+    "    for (k = 0; k < nb; k++) {\n"
+    "        int end = k == 0 || k == nb - 1;\n"
+    "        if (end ? t->extrapolation[arg] != AEROLIN_EXTRAP_CLAMP\n"
+    "                : t->interpolation != AEROLIN_INTERP_LINEAR)\n"
+    "            continue;\n"
+    "        if (fabs(v - bp[k]) <= tol) {\n"
+    "            if (n < max) {\n"
+    "                hits[n].table = table;\n"
+    "                hits[n].arg = arg;\n"
+    "                hits[n].index = k;\n"
+    "                hits[n].value = bp[k];\n"
+    "            }\n"
+    "            n++;\n"
+    "        }\n"
+    "    }\n"
+    "    return n;\n"
+    "}\n";
+
+/* text with '@' replaced by the model name. */
+static void put_code(aero_buf *b, const char *text, const char *name)
+{
+    for (const char *p = text; *p; p++) {
+        const char *at = strchr(p, '@');
+        if (!at) {
+            aero_buf_puts(b, p);
+            return;
+        }
+        aero_buf_putn(b, p, (size_t)(at - p));
+        aero_buf_puts(b, name);
+        p = at;
+    }
+}
+
+/* A list of doubles as an initializer, `per_line` to a line. */
+static int put_doubles(emitter *E, aero_buf *b, const double *v, int n, int per_line,
+                       const char *what)
+{
+    char lit[40];
+    for (int k = 0; k < n; k++) {
+        if (aero_format_double(lit, sizeof lit, v[k]) < 0) {
+            aero_error(E->d, E->loc, "%s: a value is not a finite number", what);
+            return -1;
+        }
+        if (k % per_line == 0) aero_buf_puts(b, k ? ",\n    " : "    ");
+        else aero_buf_puts(b, ", ");
+        aero_buf_puts(b, lit);
+    }
+    aero_buf_putn(b, "\n", 1);
+    return 0;
+}
+
+/* A dimension of table k whose derivative can jump at a breakpoint. */
+static int dim_can_jump(const aero_model *m, int k, int d)
+{
+    const aero_table *tb = &m->tables[k];
+    return tb->extrap[d] == AERO_EXTRAP_CLAMP ||
+           (tb->interp == AERO_INTERP_LINEAR && m->bpsets[tb->bp[d]].n > 2);
+}
+
+/* Records which lookup variants function body L calls. */
+static void note_lookups(emitter *E, const aero_lowered *L)
+{
+    for (int v = 0; v < E->g->n; v++) {
+        const aero_node *nd = &E->g->nodes[v];
+        if (nd->kind != AN_LOOKUP || L->temp_of[v] < 0 || nd->leaf < 0 || nd->leaf >= E->m->ntable)
+            continue;
+        if (L->lookup_grad[v])
+            E->tab_grad[nd->leaf] = 1;
+        else
+            E->tab_value[nd->leaf] = 1;
+    }
+}
+
+/* The breakpoint check: every argument of every lookup (those the evaluators
+ * compute, in eval's order) that can lie on a jump. */
+static int breakpoint_body(emitter *E, aero_buf *body, int *nchecks)
+{
+    aero_model *m = E->m;
+    aero_lowered *ev = &E->eval_lowered;
+    int nout = 0;
+    *nchecks = 0;
+    for (int i = 0; i < ev->nstmt; i++) {
+        const aero_stmt *s = &ev->stmt[i];
+        if (s->kind != AERO_STMT_TEMP || E->g->nodes[s->node].kind != AN_LOOKUP) continue;
+        const aero_node *nd = &E->g->nodes[s->node];
+        for (int d = 0; d < nd->nkids; d++) nout += dim_can_jump(m, nd->leaf, d);
+    }
+    if (!nout) return 0;
+    aero_output *outs = malloc((size_t)nout * sizeof *outs);
+    aero_buf checks = {0};
+    if (!outs) return -1;
+    int o = 0;
+    for (int i = 0; i < ev->nstmt; i++) {
+        const aero_stmt *s = &ev->stmt[i];
+        if (s->kind != AERO_STMT_TEMP || E->g->nodes[s->node].kind != AN_LOOKUP) continue;
+        const aero_node *nd = &E->g->nodes[s->node];
+        const int *k = aero_kids(E->g, s->node);
+        for (int d = 0; d < nd->nkids; d++) {
+            if (!dim_can_jump(m, nd->leaf, d)) continue;
+            outs[o].array = "a";
+            outs[o].index = o;
+            outs[o].node = k[d];
+            outs[o].comment = NULL;
+            aero_buf_printf(&checks, "    n = %s_on_breakpoint(%d, %d, a[%d], hits, max, n);\n",
+                            m->name, E->tab_index[nd->leaf], d, o);
+            o++;
+        }
+    }
+    aero_lowered L;
+    if (aero_lower(E->g, outs, nout, &L) < 0) {
+        free(outs);
+        aero_buf_free(&checks);
+        return -1;
+    }
+    note_lookups(E, &L);
+    aero_buf_printf(body, "    double a[%d];\n    int n = 0;\n", nout);
+    for (int i = 0; i < 4; i++)
+        if (!L.uses_leaf[in_kind[i]]) aero_buf_printf(body, "    (void)%s;\n", in_params[i]);
+    char err[256];
+    int rc = aero_print_body(body, E->g, &L, outs, E->dm.label, err, sizeof err);
+    if (rc < 0) aero_error(E->d, E->loc, "cannot print %s_breakpoint_hits: %s", m->name, err);
+    if (checks.s) aero_buf_puts(body, checks.s);
+    if (checks.failed) body->failed = 1;
+    aero_lowered_free(&L);
+    aero_buf_free(&checks);
+    free(outs);
+    *nchecks = nout;
+    return rc < 0 ? -2 : 0;
+}
+
+/* The lookups block, the descriptor's table fields and the header's macro. */
+static int make_lookups(emitter *E, aero_buf *b, aero_buf *desc, aero_buf *hmacros)
+{
+    aero_model *m = E->m;
+    const char *nm = m->name;
+    int used = 0;
+    for (int k = 0; k < m->ntable; k++) {
+        E->tab_index[k] = -1;
+        if (E->tab_value[k] || E->tab_grad[k]) E->tab_index[k] = used++;
+    }
+    if (!used) return 0;
+    aero_buf hits = {0};
+    int nchecks = 0, rc = breakpoint_body(E, &hits, &nchecks);
+    if (rc < 0) {
+        aero_buf_free(&hits);
+        return rc;
+    }
+
+    aero_buf_puts(b, "\n/* ---- gridded tables ----\n"
+                     " * Breakpoints and values as given (values row-major: the last breakpoint\n"
+                     " * set varies fastest), the table list of the descriptor, and the lookups.\n"
+                     " * At a breakpoint a lookup uses the cell to its right (the last cell at the\n"
+                     " * upper end) for its partials; outside a clamped range they are 0. */\n\n");
+    /* Breakpoint sets, each once, in file order. */
+    for (int s = 0; s < m->nbpset; s++) {
+        int needed = 0;
+        for (int k = 0; k < m->ntable && !needed; k++)
+            for (int d = 0; E->tab_index[k] >= 0 && d < m->tables[k].ndims; d++)
+                needed |= m->tables[k].bp[d] == s;
+        if (!needed) continue;
+        const aero_bpset *bs = &m->bpsets[s];
+        aero_buf_printf(b, "static const double %s_bp__%s[%d] = { /* ", nm, bs->name, bs->n);
+        aero_buf_comment_text(b, bs->name);
+        if (bs->unit[0]) {
+            aero_buf_puts(b, " [");
+            aero_buf_comment_text(b, bs->unit);
+            aero_buf_puts(b, "]");
+        }
+        aero_buf_puts(b, " */\n");
+        if (put_doubles(E, b, bs->v, bs->n, 8, bs->name) < 0) rc = -2;
+        aero_buf_puts(b, "};\n\n");
+    }
+    for (int k = 0; k < m->ntable; k++) {
+        if (E->tab_index[k] < 0) continue;
+        const aero_table *tb = &m->tables[k];
+        const char *tn = tb->name;
+        int nd = tb->ndims;
+        aero_buf_printf(b, "static const int %s_sizes__%s[%d] = {", nm, tn, nd);
+        for (int d = 0; d < nd; d++)
+            aero_buf_printf(b, "%s%d", d ? ", " : "", m->bpsets[tb->bp[d]].n);
+        aero_buf_printf(b, "};\nstatic const char *const %s_bpnames__%s[%d] = {", nm, tn, nd);
+        for (int d = 0; d < nd; d++) {
+            if (d) aero_buf_puts(b, ", ");
+            aero_buf_c_string(b, m->bpsets[tb->bp[d]].name);
+        }
+        aero_buf_printf(b, "};\nstatic const double *const %s_bps__%s[%d] = {", nm, tn, nd);
+        for (int d = 0; d < nd; d++)
+            aero_buf_printf(b, "%s%s_bp__%s", d ? ", " : "", nm, m->bpsets[tb->bp[d]].name);
+        aero_buf_printf(b, "};\nstatic const int %s_extrap__%s[%d] = {", nm, tn, nd);
+        for (int d = 0; d < nd; d++)
+            aero_buf_printf(b, "%s%s", d ? ", " : "",
+                            tb->extrap[d] == AERO_EXTRAP_LINEAR ? "AEROLIN_EXTRAP_LINEAR"
+                                                                : "AEROLIN_EXTRAP_CLAMP");
+        aero_buf_printf(b, "};\nstatic const double %s_values__%s[%d] = {\n", nm, tn, tb->nvalues);
+        int row = m->bpsets[tb->bp[nd - 1]].n;
+        if (put_doubles(E, b, tb->values, tb->nvalues, row <= 10 ? row : 8, tn) < 0) rc = -2;
+        aero_buf_puts(b, "};\n\n");
+    }
+    aero_buf_printf(b, "static const aerolin_table_info %s_tables[%d] = {\n", nm, used);
+    for (int k = 0; k < m->ntable; k++) {
+        if (E->tab_index[k] < 0) continue;
+        const aero_table *tb = &m->tables[k];
+        const char *tn = tb->name;
+        aero_buf_puts(b, "    {");
+        aero_buf_c_string(b, tn);
+        aero_buf_printf(b, ", %d, %s_sizes__%s, %s_bpnames__%s, %s_bps__%s, %s_values__%s,\n"
+                           "        %s_extrap__%s, %s},\n",
+                        tb->ndims, nm, tn, nm, tn, nm, tn, nm, tn, nm, tn,
+                        tb->interp == AERO_INTERP_CUBIC ? "AEROLIN_INTERP_CUBIC"
+                                                        : "AEROLIN_INTERP_LINEAR");
+    }
+    aero_buf_puts(b, "};\n\n");
+    for (int k = 0; interp_code[k]; k++) put_code(b, interp_code[k], nm);
+    for (int k = 0; k < m->ntable; k++) {
+        if (E->tab_index[k] < 0) continue;
+        const aero_table *tb = &m->tables[k];
+        int nd = tb->ndims, ti = E->tab_index[k];
+        for (int grad = 0; grad < 2; grad++) {
+            if (!(grad ? E->tab_grad[k] : E->tab_value[k])) continue;
+            aero_buf_puts(b, "\n/* ");
+            aero_buf_comment_text(b, tb->name);
+            aero_buf_puts(b, grad ? ": out[0] the value, out[1 + k] the partial with respect to "
+                                    "argument k */\n"
+                                  : ": the value */\n");
+            aero_buf_printf(b, "static %s %s_lookup__%s%s(", grad ? "void" : "double", nm,
+                            tb->name, grad ? "__grad" : "");
+            for (int d = 0; d < nd; d++) aero_buf_printf(b, "%sdouble x%d", d ? ", " : "", d);
+            aero_buf_printf(b, "%s)\n{\n    const double x[%d] = {", grad ? ", double *out" : "",
+                            nd);
+            for (int d = 0; d < nd; d++) aero_buf_printf(b, "%sx%d", d ? ", " : "", d);
+            aero_buf_puts(b, "};\n");
+            if (grad) {
+                aero_buf_printf(b, "    %s_interp(&%s_tables[%d], x, out, 1);\n}\n", nm, nm, ti);
+            } else {
+                aero_buf_printf(b, "    double out[1];\n    %s_interp(&%s_tables[%d], x, out, 0);\n"
+                                   "    return out[0];\n}\n", nm, nm, ti);
+            }
+        }
+    }
+    if (nchecks) {
+        aero_buf_putn(b, "\n", 1);
+        put_code(b, breakpoint_code, nm);
+        aero_buf_printf(b, "\n/* The lookup arguments at (x, xd, u, p) that lie on a breakpoint "
+                           "where the\n * derivative jumps (the descriptor's breakpoint_hits). */\n"
+                           "static int %s_breakpoint_hits(const double *x, const double *xd, "
+                           "const double *u,\n    const double *p, aerolin_breakpoint_hit *hits, "
+                           "int max)\n{\n", nm);
+        if (hits.s) aero_buf_puts(b, hits.s);
+        aero_buf_puts(b, "    return n;\n}\n");
+    }
+    if (hits.failed) b->failed = 1;
+    aero_buf_free(&hits);
+    aero_buf_printf(desc, "    .ntables = %s_NTABLES,\n    .tables = %s_tables,\n", E->NAME, nm);
+    if (nchecks)
+        aero_buf_printf(desc, "    .breakpoint_hits = %s_breakpoint_hits,\n", nm);
+    else
+        aero_buf_puts(desc, "    .breakpoint_hits = NULL,\n");
+    aero_buf_printf(hmacros, "/* gridded tables in %s_model.tables */\n#define %s_NTABLES %d\n", nm,
+                    E->NAME, used);
+    return rc;
+}
+
+
 /* Lowers and prints one evaluator's body. */
 static int function_body(emitter *E, int fi, const char *fname, const int *blocks, int nblocks,
                          aero_buf *body)
@@ -450,7 +896,13 @@ static int function_body(emitter *E, int fi, const char *fname, const int *block
     E->stats[fi].after = L.ops_after;
     E->stats[fi].temps = L.ntemp;
     E->stats[fi].stmts = L.nstmt;
-    aero_lowered_free(&L);
+    note_lookups(E, &L);
+    if (fi == 4) {
+        aero_lowered_free(&E->eval_lowered);
+        E->eval_lowered = L; /* kept: the breakpoint check follows its lookups */
+    } else {
+        aero_lowered_free(&L);
+    }
     free(outs);
     return rc < 0 ? -2 : 0;
 }
@@ -643,7 +1095,13 @@ static void banner(emitter *E, aero_buf *b, const char *file, const char *sha)
     }
     aero_buf_puts(b, "\n * Model file:  ");
     aero_buf_comment_text(b, model);
-    aero_buf_printf(b, "\n * SHA-256:     %s\n * Regenerate:  ", sha);
+    aero_buf_printf(b, "\n * SHA-256:     %s", sha);
+    for (int k = 0; k < E->m->nsource; k++) {
+        aero_buf_puts(b, k ? "\n *              " : "\n * Data files:  ");
+        aero_buf_comment_text(b, shown_path(E->m->sources[k].path));
+        aero_buf_printf(b, " (SHA-256 %s)", E->m->sources[k].sha256);
+    }
+    aero_buf_puts(b, "\n * Regenerate:  ");
     aero_buf cmd = {0};
     aero_buf_puts(&cmd, "aerolin gen ");
     shell_word(&cmd, model);
@@ -780,6 +1238,7 @@ int aero_emit(aero_model *m, aero_derived *dv, const aero_gen_options *opt, aero
     char *tmpl[3] = {NULL, NULL, NULL}, *tmpl_path[3] = {NULL, NULL, NULL};
     size_t tmpl_len[3] = {0, 0, 0};
     aero_buf hbuf = {0}, cbuf = {0}, tables = {0}, macros = {0}, body[5] = {{0}};
+    aero_buf lookups = {0}, tabdesc = {0}, tabmacros = {0};
     aero_buf hbanner = {0}, cbanner = {0}, desc_c = {0}, desc_lit = {0}, file_lit = {0};
     out_file files[3];
     memset(files, 0, sizeof files);
@@ -826,6 +1285,22 @@ int aero_emit(aero_model *m, aero_derived *dv, const aero_gen_options *opt, aero
     /* 1. The DAG of everything. */
     E.g = aero_dag_new();
     if (!E.g) goto nomem;
+    {
+        size_t nt = (size_t)m->ntable + 1;
+        E.tab_fn = calloc(nt, sizeof *E.tab_fn);
+        E.tab_value = calloc(nt, 1);
+        E.tab_grad = calloc(nt, 1);
+        E.tab_index = calloc(nt, sizeof *E.tab_index);
+        if (!E.tab_fn || !E.tab_value || !E.tab_grad || !E.tab_index) goto nomem;
+        for (int k = 0; k < m->ntable; k++) {
+            aero_buf fnm = {0};
+            aero_buf_printf(&fnm, "%s_lookup__%s", m->name, m->tables[k].name);
+            if (fnm.failed) goto nomem;
+            E.tab_fn[k] = fnm.s;
+        }
+        E.g->ntab = m->ntable;
+        E.g->tab_fn = (const char *const *)E.tab_fn;
+    }
     if (aero_dag_build(E.g, m, dv, &E.dm, d) != 0) {
         failed = 1;
         goto done;
@@ -877,6 +1352,11 @@ int aero_emit(aero_model *m, aero_derived *dv, const aero_gen_options *opt, aero
     int tr = make_tables(&E, &tables, &nderiv);
     if (tr == -1) goto nomem;
     if (tr < 0) failed = 1;
+    if (!failed) {
+        int lr = make_lookups(&E, &lookups, &tabdesc, &tabmacros);
+        if (lr == -1) goto nomem;
+        if (lr < 0) failed = 1;
+    }
     index_macros(&E, &macros);
     if (failed) goto done;
     t_print = now_ms();
@@ -900,6 +1380,7 @@ int aero_emit(aero_model *m, aero_derived *dv, const aero_gen_options *opt, aero
         {"description", desc_c.s, 0},  {"nx", n_s[0], 0},         {"nu", n_s[1], 0},
         {"ny", n_s[2], 0},             {"np", n_s[3], 0},         {"nderiv", n_s[4], 0},
         {"npoints", n_s[5], 0},        {"index_macros", macros.s, 1},
+        {"table_macros", tabmacros.s ? tabmacros.s : "", 1},
     };
     char refs[11][320];
     static const char *const ref_names[11] = {
@@ -937,11 +1418,14 @@ int aero_emit(aero_model *m, aero_derived *dv, const aero_gen_options *opt, aero
         {"out_body", body[2].s ? body[2].s : "", 1},
         {"out_jac_body", body[3].s ? body[3].s : "", 1},
         {"eval_body", body[4].s ? body[4].s : "", 1},
+        {"lookups", lookups.s ? lookups.s : "", 1},
+        {"table_descriptor", tabdesc.s ? tabdesc.s : "", 1},
     };
     for (int i = 0; i < 5; i++)
         if (body[i].failed) goto nomem;
     if (hbanner.failed || cbanner.failed || desc_c.failed || desc_lit.failed ||
-        file_lit.failed || tables.failed || macros.failed)
+        file_lit.failed || tables.failed || macros.failed || lookups.failed || tabdesc.failed ||
+        tabmacros.failed)
         goto nomem;
     if (aero_template_fill(tmpl_path[0], tmpl[0], tmpl_len[0], hs, (int)(sizeof hs / sizeof hs[0]),
                            &hbuf, d) ||
@@ -995,6 +1479,15 @@ done:
     aero_buf_free(&cbuf);
     aero_buf_free(&tables);
     aero_buf_free(&macros);
+    aero_buf_free(&lookups);
+    aero_buf_free(&tabdesc);
+    aero_buf_free(&tabmacros);
+    for (int k = 0; E.tab_fn && k < m->ntable; k++) free(E.tab_fn[k]);
+    free(E.tab_fn);
+    free(E.tab_value);
+    free(E.tab_grad);
+    free(E.tab_index);
+    aero_lowered_free(&E.eval_lowered);
     aero_buf_free(&hbanner);
     aero_buf_free(&cbanner);
     aero_buf_free(&desc_c);

@@ -34,8 +34,9 @@ void fe_src_free(aero_expr_src *src)
     free(src->text);
     free(src->line_starts);
     free(src->line_cols);
+    free(src->line_nums);
     src->text = NULL;
-    src->line_starts = src->line_cols = NULL;
+    src->line_starts = src->line_cols = src->line_nums = NULL;
     src->nlines = 0;
 }
 
@@ -65,10 +66,11 @@ static const function functions[] = {
     {"sqrt", 1}, {"exp", 1},   {"log", 1},  {"sin", 1},  {"cos", 1},
     {"tan", 1},  {"asin", 1},  {"acos", 1}, {"atan", 1}, {"atan2", 2},
     {"abs", 1},  {"sign", 1},  {"min", 2},  {"max", 2},  {"if", 3},
-    {"der", 1},  {NULL, 0}};
+    {"floor", 1}, {"ceil", 1}, {"der", 1},  {NULL, 0}};
 
-static const char *const keywords[] = {"pi",  "model",  "states", "inputs",
-                                       "param", "let", "output", "point", NULL};
+static const char *const keywords[] = {"pi",    "model", "states",      "inputs", "param",
+                                       "let",   "output", "point",      "breakpoints",
+                                       "table", "daveml", NULL};
 
 static int same(const char *word, const char *s, size_t n)
 {
@@ -114,6 +116,9 @@ typedef struct parser {
     int failed; /* after a syntax error nothing more can be understood */
     expr_ident *ids;
     int nids;
+    const expr_tables *tables;
+    expr_ident *calls;
+    int ncalls;
 } parser;
 
 static void vproblem(parser *p, int off, const char *fmt, va_list ap)
@@ -377,7 +382,18 @@ static char *parse_condition(parser *p, int *is_strict)
     return cmp.op == '<' ? binary(b, b_atom, "-", a, a_atom) : binary(a, a_atom, "-", b, b_atom);
 }
 
-static char *parse_call(parser *p, const function *f, const token *name, int *atom)
+/* The index of the table named s (n bytes), or -1. */
+static int find_table(const parser *p, const char *s, size_t n)
+{
+    for (int k = 0; p->tables && k < p->tables->n; k++)
+        if (same(p->tables->names[k], s, n))
+            return k;
+    return -1;
+}
+
+/* table: the index of the table being looked up, or -1 (a function, or an
+ * unknown name already reported or accepted). */
+static char *parse_call(parser *p, const function *f, const token *name, int table, int *atom)
 {
     int open = p->tok.off;
     next(p); /* '(' */
@@ -422,6 +438,19 @@ static char *parse_call(parser *p, const function *f, const token *name, int *at
     if (f && nargs != f->arity)
         problem(p, name->off, "%s() takes %d argument%s, %d given", f->name, f->arity,
                 f->arity == 1 ? "" : "s", nargs);
+    if (table >= 0) {
+        int want = p->tables->ndims[table];
+        if (nargs != want)
+            problem(p, name->off, "table '%.*s' takes %d argument%s, %d given", name->len,
+                    p->s + name->off, want, want == 1 ? "" : "s", nargs);
+        expr_ident call = {name->off, name->len, table};
+        FE_PUSH(p->calls, p->ncalls, call);
+        char *r = format("tab__%d(%d,%s)", want, p->tables->tags ? p->tables->tags[table] : 0,
+                         text ? text : "");
+        free(text);
+        *atom = 1;
+        return r;
+    }
     const char *gx_name = f ? f->name : "unknown";
     if (f && strcmp(f->name, "if") == 0)
         gx_name = is_strict ? "ifpos" : "ifnonneg";
@@ -455,10 +484,11 @@ static char *parse_primary(parser *p, int *atom)
             syntax_error(p, t.off, "'%s' is a function: expected '(' after it", f->name);
             return NULL;
         }
-        if (!f && at_op(p, '('))
+        int table = f ? -1 : find_table(p, s, (size_t)t.len);
+        if (!f && table < 0 && at_op(p, '(') && !(p->tables && p->tables->any_call))
             problem(p, t.off, "unknown function '%.*s'", t.len, s);
         if (at_op(p, '('))
-            return parse_call(p, f, &t, atom);
+            return parse_call(p, f, &t, table, atom);
         add_ident(p, t.off, t.len, 0);
         return fe_strndup(s, (size_t)t.len);
     }
@@ -553,8 +583,15 @@ static char *parse_sum(parser *p, int *atom) { return parse_chain(p, atom, "+-",
 
 int expr_check(const aero_expr_src *src, aero_diag *d, expr_info *info)
 {
+    return expr_check_tables(src, d, info, NULL);
+}
+
+int expr_check_tables(const aero_expr_src *src, aero_diag *d, expr_info *info,
+                      const expr_tables *tables)
+{
     parser p = {0};
     p.src = src;
+    p.tables = tables;
     p.s = src->text ? src->text : "";
     p.n = (int)strlen(p.s);
     p.d = d;
@@ -577,10 +614,13 @@ int expr_check(const aero_expr_src *src, aero_diag *d, expr_info *info)
         info->gx_text = text;
         info->nids = p.nids;
         info->ids = p.ids;
+        info->ncalls = p.ncalls;
+        info->calls = p.calls;
         return 0;
     }
     free(text);
     free(p.ids);
+    free(p.calls);
     return p.errors;
 }
 
@@ -590,7 +630,10 @@ void expr_info_free(expr_info *info)
         return;
     free(info->gx_text);
     free(info->ids);
+    free(info->calls);
     info->gx_text = NULL;
     info->ids = NULL;
+    info->calls = NULL;
     info->nids = 0;
+    info->ncalls = 0;
 }

@@ -18,7 +18,22 @@ typedef struct expr_info {
     char *gx_text;
     int nids;
     expr_ident *ids; /* every name, in order of appearance (pi excluded) */
+    /* Table lookups, in order of appearance: off/len of the table's name,
+     * in_der holds the table's index in the expr_tables list. */
+    int ncalls;
+    expr_ident *calls;
 } expr_info;
+
+/* The tables an expression may look up: a call NAME(a, b) of table k is
+ * checked against ndims[k] and rewritten as tab__N(tags[k],a,b) (see shim.h). */
+typedef struct expr_tables {
+    int n;
+    const char *const *names;
+    const int *ndims;
+    const int *tags;  /* NULL: every tag is 0 (a syntax check only) */
+    int any_call;     /* 1: a call of any other name is accepted too (a first look,
+                       * before every table is known) */
+} expr_tables;
 
 /* Check the syntax of src->text: operands and operators, parentheses, number
  * literals (finite as doubles), known functions and their arities, der() of a
@@ -27,6 +42,9 @@ typedef struct expr_info {
  * of errors; when 0 and info is non-NULL, fills *info (free with
  * expr_info_free). Names are not resolved here (symbols.c does that). */
 int expr_check(const aero_expr_src *src, aero_diag *d, expr_info *info);
+/* The same with table lookups (tables may be NULL: none). */
+int expr_check_tables(const aero_expr_src *src, aero_diag *d, expr_info *info,
+                      const expr_tables *tables);
 void expr_info_free(expr_info *info);
 
 /* 1 if name (len bytes) is a function name, der, if, pi or a statement

@@ -34,6 +34,8 @@ void aero_lowered_free(aero_lowered *L)
     free(L->nitems);
     free(L->items);
     free(L->coef);
+    free(L->lookup_grad);
+    free(L->lookup_value);
     memset(L, 0, sizeof *L);
 }
 
@@ -359,11 +361,13 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
     /* statements: a temporary per node, a pair per factor of a product (each
      * pair removes one factor), the outputs */
     L->stmt = malloc(((size_t)n + g->nkids + (size_t)nout + 1) * sizeof *L->stmt);
+    L->lookup_grad = calloc((size_t)n + 1, 1);
+    L->lookup_value = malloc(((size_t)n + 1) * sizeof *L->lookup_value);
     int norder = 0;
     if (!uses || !hoist || !seen || !order || !pnode || !stack || !tree || !inl ||
-        !L->temp_of || !L->stmt)
+        !L->temp_of || !L->stmt || !L->lookup_grad || !L->lookup_value)
         goto out;
-    for (int i = 0; i < n; i++) L->temp_of[i] = pnode[i] = -1;
+    for (int i = 0; i < n; i++) L->temp_of[i] = pnode[i] = L->lookup_value[i] = -1;
 
     /* 1. Uses of every node reachable from the outputs. */
     int sp = 0;
@@ -381,8 +385,13 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
                 if (nd->kind != AN_NUM) L->uses_leaf[nd->kind] = 1;
                 continue;
             }
-            if (aero_repeats_base(g, w) && !AN_IS_LEAF(g->nodes[k[0]].kind))
+            if (aero_repeats_base(g, w) && !AN_IS_LEAF(g->nodes[k[0]].kind) &&
+                g->nodes[k[0]].kind != AN_TABV)
                 hoist[k[0]] = 1;
+            /* A lookup is a statement filling the results its function uses. */
+            if (nd->kind == AN_LOOKUP) hoist[w] = 1;
+            if (nd->kind == AN_TABV && nd->fn > 0) L->lookup_grad[k[0]] = 1;
+            if (nd->kind == AN_TABV && nd->fn == 0) L->lookup_value[k[0]] = w;
             for (int i = 0; i < nd->nkids; i++) {
                 uses[k[i]]++;
                 if (!seen[k[i]]) {
@@ -408,7 +417,9 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
     }
     /* -leaf costs nothing (a sum subtracts it): never worth a temporary. */
     for (int v = 0; v < n; v++) {
-        if (seen[v] && !AN_IS_LEAF(g->nodes[v].kind) && uses[v] > 1 && !is_negated_leaf(g, v))
+        /* A lookup's result is read from the lookup's statement: never a temporary. */
+        if (seen[v] && !AN_IS_LEAF(g->nodes[v].kind) && uses[v] > 1 && !is_negated_leaf(g, v) &&
+            g->nodes[v].kind != AN_TABV)
             hoist[v] = 1;
         if (hoist[v]) L->temp_of[v] = 0; /* numbered when emitted */
     }

@@ -73,6 +73,9 @@ typedef struct aero_expr_src {
     int nlines;
     int *line_starts;
     int *line_cols;   /* column in the model file where that line's part starts */
+    /* Text that came from another file (a DAVE-ML import): when set, line_nums[k]
+     * is the file line of expression line k and columns are unknown (0). */
+    int *line_nums;
 } aero_expr_src;
 
 typedef struct aero_def {
@@ -104,6 +107,49 @@ typedef struct aero_point {
     aero_point_entry *entries;
 } aero_point;
 
+/* ---- gridded tables (parse.c fills, symbols.c registers them with GiNaC) -- */
+#define AERO_TABLE_MAX_DIMS 5
+
+typedef enum aero_extrap {
+    AERO_EXTRAP_CLAMP = 0,  /* the argument is limited to [first, last] breakpoint */
+    AERO_EXTRAP_LINEAR = 1  /* the end cell continues */
+} aero_extrap;
+
+typedef enum aero_interp {
+    AERO_INTERP_LINEAR = 0, /* multilinear */
+    AERO_INTERP_CUBIC = 1   /* tensor-product cubic Hermite, three-point slopes (C1) */
+} aero_interp;
+
+/* breakpoints NAME = [b0, b1, ...] [unit] */
+typedef struct aero_bpset {
+    char *name;
+    char *unit;       /* "" if none */
+    aero_loc loc;     /* of the name */
+    int n;            /* >= 2 once checked */
+    double *v;        /* strictly increasing, finite */
+} aero_bpset;
+
+/* table NAME(SET [clamp|linear], ...) [linear|cubic] = [values] | csv("file") */
+typedef struct aero_table {
+    char *name;
+    aero_loc loc;     /* of the name */
+    int ndims;        /* 1..AERO_TABLE_MAX_DIMS */
+    int bp[AERO_TABLE_MAX_DIMS];     /* index into aero_model.bpsets */
+    int extrap[AERO_TABLE_MAX_DIMS]; /* aero_extrap per argument */
+    int interp;       /* aero_interp */
+    int nvalues;      /* the product of the sets' sizes once checked */
+    double *values;   /* the last set varies fastest */
+    int tag;          /* its GiNaC tag (symbols.c), -1 before */
+} aero_table;
+
+/* A file the model reads besides its own text (CSV values, DAVE-ML imports):
+ * its path as opened, which diagnostics inside it name, and the SHA-256 of its
+ * content for the banner of the generated files. */
+typedef struct aero_source {
+    char *path;
+    char sha256[65];
+} aero_source;
+
 typedef struct aero_model {
     char *name;             /* identifier, the C prefix */
     char *description;
@@ -131,6 +177,13 @@ typedef struct aero_model {
     /* np: the default-value expression of each parameter (parse.c), which
      * symbols.c evaluates into params[i].value. */
     aero_expr_src *param_src;
+
+    /* Gridded tables and their breakpoint sets, in file order (a DAVE-ML
+     * import's at its statement); files read besides the model text. */
+    int nbpset, ntable, nsource;
+    aero_bpset *bpsets;
+    aero_table *tables;
+    aero_source *sources;
 } aero_model;
 
 /* parse.c: read and parse a model file. Returns NULL only on I/O or memory

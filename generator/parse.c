@@ -1,9 +1,12 @@
-/* parse.c - reads a model file into an aero_model: statements, names, units, expression text and locations. */
+/* parse.c - reads a model file into an aero_model: statements, names, units, expression text, tables and locations. */
 #include <ctype.h>
 #include <errno.h>
+#include <math.h>
+#include <nettle/sha2.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include "daveml.h"
 #include "expr.h"
 
 /* ---- tokens ------------------------------------------------------------------
@@ -27,6 +30,31 @@ typedef struct eqn_name {
     aero_loc loc;
 } eqn_name;
 
+/* A table's breakpoint-set names and where its values were given, until every
+ * set is known (end of file). */
+typedef struct table_refs {
+    char *set[AERO_TABLE_MAX_DIMS];
+    aero_loc set_loc[AERO_TABLE_MAX_DIMS];
+    aero_loc values_loc;
+    int values_ok; /* the values were read (else their count is not checked) */
+} table_refs;
+
+struct lexer;
+
+/* What every lexer of one model (the model's own, and one per DAVE-ML import)
+ * shares while parsing. */
+typedef struct parse_state {
+    table_refs *refs;    /* parallel to m->tables */
+    int *bp_bad;         /* parallel to m->bpsets: its values were refused */
+    /* Every table name of the model with its number of arguments, found before
+     * the statements are parsed, so that lookups may precede the table. */
+    int ntab;
+    char **tab_names;
+    int *tab_ndims;
+    expr_tables tabs;
+    struct lexer **imports; /* per token of a daveml statement's first word: its text, or NULL */
+} parse_state;
+
 typedef struct lexer {
     aero_model *m;
     aero_diag *d;
@@ -36,11 +64,23 @@ typedef struct lexer {
     int ntok;
     eqn_name *eqn_names; /* parallel to m->eqns while parsing */
     aero_loc model_loc;  /* of the model statement, once seen */
+    /* Text translated from another file: diagnostics name that file, the line
+     * from line_map (per text line, 1-based; 0 = a line made here, reported at
+     * map_zero) and no column. */
+    const char *file;
+    const int *line_map;
+    int nline_map;
+    aero_loc map_zero;
+    parse_state *P;
 } lexer;
 
 static aero_loc loc_at(const lexer *L, int line, int col)
 {
-    return (aero_loc){L->m->file, line, col};
+    if (L->line_map) {
+        int k = line - 1, fl = k >= 0 && k < L->nline_map ? L->line_map[k] : 0;
+        return fl > 0 ? (aero_loc){L->file, fl, 0} : L->map_zero;
+    }
+    return (aero_loc){L->file ? L->file : L->m->file, line, col};
 }
 
 static aero_loc tok_loc(const lexer *L, const tok *t) { return loc_at(L, t->line, t->col); }
@@ -55,8 +95,9 @@ static int is_word(const lexer *L, const tok *t, const char *w)
     return t->kind == T_NAME && t->len == (int)strlen(w) && memcmp(L->s + t->off, w, strlen(w)) == 0;
 }
 
-static const char *const statement_words[] = {"model", "states", "inputs", "param",
-                                              "let",   "output", "point",  NULL};
+static const char *const statement_words[] = {"model",  "states",      "inputs", "param",
+                                              "let",    "output",      "point",  "breakpoints",
+                                              "table",  "daveml",      NULL};
 
 static int is_statement_word(const lexer *L, const tok *t)
 {
@@ -187,10 +228,20 @@ static int is_equation_start(const lexer *L, int k)
            t[2].kind == T_NAME && is_punct(L, &t[3], ")") && is_punct(L, &t[4], "=");
 }
 
+/* In a breakpoints or table statement, a '[' right after '=' opens a list of
+ * numbers (anywhere else it opens a unit). */
+static int opens_list(const lexer *L, int stmt_start)
+{
+    const tok *first = &L->toks[stmt_start];
+    return L->ntok > stmt_start && (is_word(L, first, "breakpoints") || is_word(L, first, "table")) &&
+           is_punct(L, &L->toks[L->ntok - 1], "=");
+}
+
 static void tokenize(lexer *L)
 {
     /* line_first: index of the first token of a continued line, else -1. */
     int depth = 0, in_statement = 0, continued_line = 0, line_first = -1;
+    int stmt_start = 0, in_list = 0;
     while (L->pos < L->n) {
         char c = L->s[L->pos];
         if (c == '\n') {
@@ -198,6 +249,7 @@ static void tokenize(lexer *L)
             if (last && depth == 0 && !continues(L, last)) {
                 end_statement(L, L->ntok);
                 in_statement = 0;
+                in_list = 0;
             }
             continued_line = in_statement;
             line_first = -1;
@@ -210,14 +262,24 @@ static void tokenize(lexer *L)
             while (L->pos < L->n && L->s[L->pos] != '\n')
                 L->pos++;
         } else {
-            tok t = scan(L);
+            tok t;
+            if ((c == '[' && in_statement && !in_list && opens_list(L, stmt_start)) ||
+                (c == ']' && in_list)) {
+                t = (tok){T_PUNCT, L->pos, 1, L->line, L->pos - L->line_start + 1, NULL, NULL};
+                L->pos++;
+                in_list = c == '[';
+            } else {
+                t = scan(L);
+            }
             if (continued_line)
                 line_first = L->ntok;
             continued_line = 0;
-            if (t.kind == T_PUNCT && strchr("({", L->s[t.off]))
+            if (t.kind == T_PUNCT && strchr("({[", L->s[t.off]))
                 depth++;
-            else if (t.kind == T_PUNCT && strchr(")}", L->s[t.off]) && depth > 0)
+            else if (t.kind == T_PUNCT && strchr(")}]", L->s[t.off]) && depth > 0)
                 depth--;
+            if (!in_statement)
+                stmt_start = L->ntok;
             push_tok(L, t);
             in_statement = 1;
             /* Statement keywords and "der(x) =" cannot be part of an
@@ -228,6 +290,8 @@ static void tokenize(lexer *L)
                                     is_equation_start(L, line_first))) {
                 end_statement(L, line_first);
                 depth = 0;
+                in_list = 0;
+                stmt_start = line_first + 1;
                 line_first = -1;
             }
         }
@@ -322,6 +386,13 @@ static void build_src(lexer *L, aero_expr_src *src, const tok *first, const tok 
     buf[len] = '\0';
     src->text = buf;
     src->nlines = k + 1;
+    if (L->line_map) {
+        src->line_nums = fe_alloc((size_t)src->nlines * sizeof(int));
+        for (int j = 0; j < src->nlines; j++) {
+            aero_loc at = loc_at(L, first->line + j, 0);
+            src->line_nums[j] = at.line;
+        }
+    }
 }
 
 /* Index of the first token after the expression starting at i: it ends at the
@@ -352,7 +423,7 @@ static int expression(lexer *L, const tok *t, int *i, int in_point, aero_expr_sr
         return 0;
     }
     build_src(L, src, &t[*i], &t[end - 1]);
-    expr_check(src, L->d, NULL);
+    expr_check_tables(src, L->d, NULL, &L->P->tabs);
     *i = end;
     return 1;
 }
@@ -576,6 +647,678 @@ static void parse_point(lexer *L, const tok *t)
     FE_PUSH(m->points, m->npoint, pt);
 }
 
+/* ---- tables ------------------------------------------------------------------
+ * breakpoints NAME = [b0, b1, ...] [unit]
+ * table NAME(SET [clamp|linear], ...) [linear|cubic] = [v0, v1, ...] | csv("file")
+ * Lists hold numbers (with an optional sign) separated by commas. */
+
+/* The number a list item or CSV field spells (n bytes); 0, or -1 with *why set. */
+static int read_number(const char *s, size_t n, double *v, const char **why)
+{
+    char buf[80];
+    *why = NULL;
+    if (n == 0 || n >= sizeof buf) {
+        *why = n ? "is not a number" : "is empty";
+        return -1;
+    }
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+    char *end;
+    errno = 0;
+    *v = strtod(buf, &end);
+    if (end != buf + n || n == 0 || !(isdigit((unsigned char)buf[0]) || buf[0] == '.' ||
+                                      ((buf[0] == '-' || buf[0] == '+') && n > 1))) {
+        *why = "is not a number";
+        return -1;
+    }
+    if (isnan(*v) || isinf(*v) || (errno == ERANGE && fabs(*v) > 1)) {
+        *why = "is not a finite number";
+        return -1;
+    }
+    return 0;
+}
+
+static int is_nonfinite_word(const lexer *L, const tok *t)
+{
+    static const char *const words[] = {"nan", "NaN", "NAN", "inf", "Inf", "INF", "infinity",
+                                        "Infinity", "INFINITY", NULL};
+    for (const char *const *w = words; *w; w++)
+        if (is_word(L, t, *w))
+            return 1;
+    return 0;
+}
+
+/* The list at t[*i] ('[' ... ']'): its numbers and where each was written.
+ * Returns the count, or -1 after a reported error. */
+static int parse_list(lexer *L, const tok *t, int *i, double **values, aero_loc **locs)
+{
+    int k = *i, n = 0;
+    *values = NULL;
+    if (locs)
+        *locs = NULL;
+    if (!is_punct(L, &t[k], "[")) {
+        expected(L, &t[k], "'[' and a list of numbers");
+        return -1;
+    }
+    const tok *open = &t[k++];
+    for (;;) {
+        if (is_punct(L, &t[k], "]") && n > 0) {
+            k++;
+            break;
+        }
+        const tok *at = &t[k];
+        int negative = 0;
+        if (is_punct(L, at, "-") || is_punct(L, at, "+")) {
+            negative = is_punct(L, at, "-");
+            k++;
+        }
+        if (t[k].kind == T_END) {
+            error_at(L, open, "missing ']' for this '['");
+            goto fail;
+        }
+        if (t[k].kind == T_NAME && is_nonfinite_word(L, &t[k])) {
+            error_at(L, at, "'%.*s' is not a finite number: table values and breakpoints must be "
+                     "finite", t[k].len, L->s + t[k].off);
+            goto fail;
+        }
+        if (t[k].kind != T_NUM) {
+            expected(L, &t[k], n == 0 && !negative && is_punct(L, &t[k], "]")
+                                   ? "at least one number"
+                                   : "a number");
+            goto fail;
+        }
+        double v;
+        const char *why;
+        if (read_number(L->s + t[k].off, (size_t)t[k].len, &v, &why) < 0) {
+            error_at(L, &t[k], "value '%.*s' %s", t[k].len, L->s + t[k].off, why);
+            goto fail;
+        }
+        if (negative)
+            v = -v;
+        if (v == 0.0)
+            v = 0.0;
+        if ((n & (n - 1)) == 0) {
+            *values = fe_grow(*values, ((size_t)n * 2 + 1) * sizeof **values);
+            if (locs)
+                *locs = fe_grow(*locs, ((size_t)n * 2 + 1) * sizeof **locs);
+        }
+        (*values)[n] = v;
+        if (locs)
+            (*locs)[n] = tok_loc(L, at);
+        n++;
+        k++;
+        if (is_punct(L, &t[k], ","))
+            k++;
+        else if (!is_punct(L, &t[k], "]")) {
+            if (t[k].kind == T_END)
+                error_at(L, open, "missing ']' for this '['");
+            else
+                expected(L, &t[k], "',' or ']'");
+            goto fail;
+        }
+    }
+    *i = k;
+    return n;
+fail:
+    free(*values);
+    *values = NULL;
+    if (locs) {
+        free(*locs);
+        *locs = NULL;
+    }
+    return -1;
+}
+
+static void sha256_hex(const char *data, size_t len, char out[65])
+{
+    struct sha256_ctx ctx;
+    uint8_t digest[SHA256_DIGEST_SIZE];
+    sha256_init(&ctx);
+    sha256_update(&ctx, len, (const uint8_t *)data);
+    sha256_digest(&ctx, SHA256_DIGEST_SIZE, digest);
+    for (int i = 0; i < SHA256_DIGEST_SIZE; i++)
+        snprintf(out + 2 * i, 3, "%02x", digest[i]);
+}
+
+/* A file read besides the model: recorded (once) with the hash of its content;
+ * returns the stored path, which lives as long as the model. */
+static const char *add_source(aero_model *m, const char *path, const char *data, size_t len)
+{
+    for (int k = 0; k < m->nsource; k++)
+        if (strcmp(m->sources[k].path, path) == 0)
+            return m->sources[k].path;
+    aero_source src;
+    memset(&src, 0, sizeof src);
+    src.path = fe_strndup(path, strlen(path));
+    sha256_hex(data ? data : "", data ? len : 0, src.sha256);
+    FE_PUSH(m->sources, m->nsource, src);
+    return src.path;
+}
+
+/* name relative to the directory of the model file (an absolute name as it is). */
+static char *beside_model(const aero_model *m, const char *name)
+{
+    const char *slash = strrchr(m->file, '/');
+    if (name[0] == '/' || !slash)
+        return fe_strndup(name, strlen(name));
+    size_t dir = (size_t)(slash - m->file) + 1, n = strlen(name);
+    char *r = fe_alloc(dir + n + 1);
+    memcpy(r, m->file, dir);
+    memcpy(r + dir, name, n + 1);
+    return r;
+}
+
+static int read_file(const char *path, char **text, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    *text = NULL;
+    *len = 0;
+    if (!f)
+        return -1;
+    size_t cap = 0, got;
+    do {
+        if (*len == cap)
+            *text = fe_grow(*text, cap = cap ? 2 * cap : 65536);
+        got = fread(*text + *len, 1, cap - *len, f);
+        *len += got;
+    } while (got > 0);
+    int failed = ferror(f);
+    int saved = errno;
+    fclose(f);
+    if (failed) {
+        free(*text);
+        *text = NULL;
+        errno = saved;
+        return -1;
+    }
+    return 0;
+}
+
+/* csv("file"): numbers separated by commas, blanks and line breaks; '#' starts a
+ * comment. Errors name the CSV file, line and column. Returns the count or -1. */
+static int read_csv(lexer *L, const tok *name_tok, const char *name, double **values)
+{
+    aero_model *m = L->m;
+    char *path = beside_model(m, name), *text;
+    size_t len;
+    *values = NULL;
+    if (read_file(path, &text, &len) < 0) {
+        error_at(L, name_tok, "cannot read the CSV file '%s': %s", path, strerror(errno));
+        free(path);
+        return -1;
+    }
+    const char *file = add_source(m, path, text, len);
+    free(path);
+    int n = 0, line = 1, errors = 0, comma_pending = 1; /* a field may come next */
+    size_t line_start = 0;
+    for (size_t i = 0; i < len && errors < 10;) {
+        char c = text[i];
+        if (c == '\n') {
+            line++;
+            line_start = ++i;
+            continue;
+        }
+        if (c == ' ' || c == '\t' || c == '\r') {
+            i++;
+            continue;
+        }
+        if (c == '#') {
+            while (i < len && text[i] != '\n')
+                i++;
+            continue;
+        }
+        aero_loc at = {file, line, (int)(i - line_start) + 1};
+        if (c == ',') {
+            if (comma_pending) {
+                aero_error(L->d, at, "empty value before this ','");
+                errors++;
+            }
+            comma_pending = 1;
+            i++;
+            continue;
+        }
+        size_t j = i;
+        while (j < len && !strchr(", \t\r\n#", text[j]) && text[j] != '\0')
+            j++;
+        if (j == i) { /* a NUL byte */
+            aero_error(L->d, at, "NUL byte in the CSV file");
+            errors++;
+            i++;
+            continue;
+        }
+        double v;
+        const char *why;
+        if (read_number(text + i, j - i, &v, &why) < 0) {
+            aero_error(L->d, at, "value '%.*s' %s", (int)(j - i > 40 ? 40 : j - i), text + i, why);
+            errors++;
+        } else {
+            if ((n & (n - 1)) == 0)
+                *values = fe_grow(*values, ((size_t)n * 2 + 1) * sizeof **values);
+            (*values)[n++] = v == 0.0 ? 0.0 : v;
+        }
+        comma_pending = 0;
+        i = j;
+    }
+    free(text);
+    if (!errors && n == 0) {
+        aero_error(L->d, tok_loc(L, name_tok), "the CSV file '%s' holds no values", file);
+        errors++;
+    }
+    if (errors) {
+        free(*values);
+        *values = NULL;
+        return -1;
+    }
+    return n;
+}
+
+static void parse_breakpoints(lexer *L, const tok *t)
+{
+    aero_model *m = L->m;
+    char *name = declared_name(L, &t[1], "a breakpoint set name");
+    if (!name)
+        return;
+    if (!is_punct(L, &t[2], "=")) {
+        expected(L, &t[2], "'=' and a list of breakpoints");
+        free(name);
+        return;
+    }
+    int i = 3;
+    double *v;
+    aero_loc *locs;
+    int n = parse_list(L, t, &i, &v, &locs);
+    if (n < 0) {
+        free(name);
+        return;
+    }
+    aero_bpset set = {name, optional_unit(t, &i), tok_loc(L, &t[1]), n, v};
+    expect_end(L, &t[i], "the breakpoints");
+    int bad = 0;
+    if (n < 2) {
+        aero_error(L->d, set.loc, "breakpoint set '%s' needs at least 2 breakpoints, has %d", name,
+                   n);
+        bad = 1;
+    }
+    for (int k = 1; k < n; k++)
+        if (!(v[k] > v[k - 1])) {
+            aero_error(L->d, locs[k], "breakpoints of '%s' must be strictly increasing: breakpoint "
+                       "%d (%.17g) does not exceed breakpoint %d (%.17g)", name, k + 1, v[k], k,
+                       v[k - 1]);
+            bad = 1;
+        }
+    free(locs);
+    int count = m->nbpset;
+    FE_PUSH(m->bpsets, m->nbpset, set);
+    FE_PUSH(L->P->bp_bad, count, bad);
+}
+
+static void parse_table(lexer *L, const tok *t)
+{
+    aero_model *m = L->m;
+    char *name = declared_name(L, &t[1], "a table name");
+    if (!name)
+        return;
+    aero_table tb;
+    table_refs refs;
+    memset(&tb, 0, sizeof tb);
+    memset(&refs, 0, sizeof refs);
+    tb.name = name;
+    tb.loc = tok_loc(L, &t[1]);
+    tb.tag = -1;
+    int i = 2, ok = 1;
+    if (!is_punct(L, &t[i], "(")) {
+        expected(L, &t[i], "'(' and the table's breakpoint sets");
+        ok = 0;
+        goto out;
+    }
+    i++;
+    for (;;) {
+        if (t[i].kind != T_NAME) {
+            expected(L, &t[i], "the name of a breakpoint set");
+            ok = 0;
+            goto out;
+        }
+        if (tb.ndims == AERO_TABLE_MAX_DIMS) {
+            error_at(L, &t[i], "a table has at most %d dimensions (breakpoint sets)",
+                     AERO_TABLE_MAX_DIMS);
+            ok = 0;
+            goto out;
+        }
+        int d = tb.ndims++;
+        refs.set[d] = fe_strndup(L->s + t[i].off, (size_t)t[i].len);
+        refs.set_loc[d] = tok_loc(L, &t[i]);
+        tb.extrap[d] = AERO_EXTRAP_CLAMP;
+        i++;
+        if (is_word(L, &t[i], "clamp") || is_word(L, &t[i], "linear")) {
+            tb.extrap[d] = is_word(L, &t[i], "linear") ? AERO_EXTRAP_LINEAR : AERO_EXTRAP_CLAMP;
+            i++;
+        } else if (t[i].kind == T_NAME) {
+            error_at(L, &t[i], "unknown extrapolation '%.*s' (clamp or linear)", t[i].len,
+                     L->s + t[i].off);
+            ok = 0;
+            goto out;
+        }
+        if (is_punct(L, &t[i], ")")) {
+            i++;
+            break;
+        }
+        if (!is_punct(L, &t[i], ",")) {
+            expected(L, &t[i], "',' or ')'");
+            ok = 0;
+            goto out;
+        }
+        i++;
+    }
+    tb.interp = AERO_INTERP_LINEAR;
+    if (is_word(L, &t[i], "linear") || is_word(L, &t[i], "cubic")) {
+        tb.interp = is_word(L, &t[i], "cubic") ? AERO_INTERP_CUBIC : AERO_INTERP_LINEAR;
+        i++;
+    } else if (t[i].kind == T_NAME) {
+        error_at(L, &t[i], "unknown interpolation '%.*s' (linear or cubic)", t[i].len,
+                 L->s + t[i].off);
+        ok = 0;
+        goto out;
+    }
+    if (!is_punct(L, &t[i], "=")) {
+        expected(L, &t[i], "'=' and the table's values");
+        ok = 0;
+        goto out;
+    }
+    i++;
+    refs.values_loc = tok_loc(L, &t[i]);
+    if (is_word(L, &t[i], "csv")) {
+        if (!is_punct(L, &t[i + 1], "(") || t[i + 2].kind != T_STRING ||
+            !is_punct(L, &t[i + 3], ")")) {
+            error_at(L, &t[i], "expected csv(\"file\")");
+            goto out;
+        }
+        tb.nvalues = read_csv(L, &t[i + 2], t[i + 2].text, &tb.values);
+        i += 4;
+    } else {
+        tb.nvalues = parse_list(L, t, &i, &tb.values, NULL);
+        if (tb.nvalues < 0)
+            goto out;
+    }
+    refs.values_ok = tb.nvalues >= 0;
+    if (tb.nvalues < 0)
+        tb.nvalues = 0;
+    if (t[i].kind == T_UNIT)
+        error_at(L, &t[i], "a table takes no unit (the lookup's definition may have one)");
+    else
+        expect_end(L, &t[i], "the values");
+out:
+    if (!ok) {
+        free(tb.name);
+        for (int d = 0; d < tb.ndims; d++)
+            free(refs.set[d]);
+        return;
+    }
+    int count = m->ntable;
+    FE_PUSH(m->tables, m->ntable, tb);
+    FE_PUSH(L->P->refs, count, refs);
+}
+
+/* Breakpoint sets by name (their own namespace); table arguments; value counts. */
+static void resolve_tables(lexer *L)
+{
+    aero_model *m = L->m;
+    for (int k = 0; k < m->nbpset; k++)
+        for (int j = 0; j < k; j++)
+            if (strcmp(m->bpsets[j].name, m->bpsets[k].name) == 0) {
+                aero_error(L->d, m->bpsets[k].loc, "breakpoint set '%s' is already defined",
+                           m->bpsets[k].name);
+                aero_note(L->d, m->bpsets[j].loc, "'%s' was first defined here", m->bpsets[k].name);
+                break;
+            }
+    for (int k = 0; k < m->ntable; k++) {
+        aero_table *tb = &m->tables[k];
+        table_refs *r = &L->P->refs[k];
+        int complete = r->values_ok;
+        char sizes[400] = "";
+        size_t used = 0;
+        double need = 1;
+        for (int d = 0; d < tb->ndims; d++) {
+            tb->bp[d] = -1;
+            for (int j = 0; j < m->nbpset && tb->bp[d] < 0; j++)
+                if (strcmp(m->bpsets[j].name, r->set[d]) == 0)
+                    tb->bp[d] = j;
+            if (tb->bp[d] < 0) {
+                aero_error(L->d, r->set_loc[d], "unknown breakpoint set '%s'", r->set[d]);
+                complete = 0;
+                continue;
+            }
+            if (L->P->bp_bad[tb->bp[d]]) {
+                complete = 0;
+                continue;
+            }
+            const aero_bpset *bs = &m->bpsets[tb->bp[d]];
+            need *= bs->n;
+            int w = snprintf(sizes + used, sizeof sizes - used, "%s%s %d", d ? " x " : "",
+                             bs->name, bs->n);
+            if (w > 0 && (size_t)w < sizeof sizes - used)
+                used += (size_t)w;
+        }
+        if (complete && need != tb->nvalues)
+            aero_error(L->d, r->values_loc, "table '%s' needs %.0f values (%s), got %d", tb->name,
+                       need, sizes, tb->nvalues);
+        for (int d = 0; d < tb->ndims; d++)
+            free(r->set[d]);
+    }
+    free(L->P->refs);
+    free(L->P->bp_bad);
+}
+
+/* ---- the table names, before the statements are parsed ------------------------ */
+
+static void add_table_name(parse_state *P, const char *name, int len, int ndims)
+{
+    int n = P->ntab;
+    FE_PUSH(P->tab_names, n, fe_strndup(name, (size_t)len));
+    FE_PUSH(P->tab_ndims, P->ntab, ndims);
+}
+
+/* table NAME ( a, b, ... ): its name and number of arguments, as far as the
+ * statement can be read (parse_table reports what is wrong with it). */
+static void prescan_tables(lexer *L)
+{
+    for (int i = 0; i < L->ntok; i++) {
+        int start = i;
+        while (L->toks[i].kind != T_END)
+            i++;
+        const tok *t = &L->toks[start];
+        if (!is_word(L, t, "table") || t[1].kind != T_NAME || !is_punct(L, &t[2], "("))
+            continue;
+        int args = 1, depth = 0;
+        for (int k = 3; t[k].kind != T_END; k++) {
+            if (is_punct(L, &t[k], "("))
+                depth++;
+            else if (is_punct(L, &t[k], ")") && depth-- == 0)
+                break;
+            else if (depth == 0 && is_punct(L, &t[k], ","))
+                args++;
+        }
+        add_table_name(L->P, L->s + t[1].off, t[1].len, args);
+    }
+}
+
+static void set_table_list(parse_state *P)
+{
+    P->tabs.n = P->ntab;
+    P->tabs.names = (const char *const *)P->tab_names;
+    P->tabs.ndims = P->tab_ndims;
+    P->tabs.tags = NULL;
+    P->tabs.any_call = 0;
+}
+
+/* ---- DAVE-ML imports ----------------------------------------------------------
+ * daveml PREFIX = "file.dml" { varID = expression, ... }
+ * The file is translated (daveml.c) when the model is first read, so that the
+ * tables it defines are known to every expression; its text is parsed in place
+ * of the statement, with diagnostics naming the .dml file. */
+
+static void free_lexer_tokens(lexer *L)
+{
+    for (int i = 0; i < L->ntok; i++)
+        free(L->toks[i].text);
+    free(L->toks);
+    L->toks = NULL;
+    L->ntok = 0;
+}
+
+static lexer *prepare_import(lexer *L, const tok *t)
+{
+    aero_model *m = L->m;
+    char *prefix = declared_name(L, &t[1], "the prefix of the DAVE-ML names");
+    if (!prefix)
+        return NULL;
+    lexer *sub = NULL;
+    char *path = NULL, *text = NULL;
+    int nbind = 0, *lines = NULL, nlines = 0, broken = 0;
+    char **names = NULL, **exprs = NULL;
+    aero_expr_src *srcs = NULL;
+    if (!is_punct(L, &t[2], "=") || t[3].kind != T_STRING) {
+        expected(L, is_punct(L, &t[2], "=") ? &t[3] : &t[2],
+                 is_punct(L, &t[2], "=") ? "the quoted name of a DAVE-ML file" : "'='");
+        goto out;
+    }
+    int i = 4;
+    aero_loc bind_loc = tok_loc(L, &t[0]);
+    if (is_punct(L, &t[i], "{")) {
+        const tok *open = &t[i++];
+        bind_loc = tok_loc(L, open);
+        expr_tables loose = L->P->tabs;
+        loose.any_call = 1; /* the tables of other imports are not known yet */
+        while (!is_punct(L, &t[i], "}")) {
+            if (t[i].kind == T_END) {
+                error_at(L, open, "missing '}' for this '{'");
+                broken = 1;
+                break;
+            }
+            if (t[i].kind != T_NAME || !is_punct(L, &t[i + 1], "=")) {
+                expected(L, t[i].kind != T_NAME ? &t[i] : &t[i + 1],
+                         t[i].kind != T_NAME ? "the varID of a DAVE-ML variable" : "'='");
+                broken = 1;
+                break;
+            }
+            char *name = fe_strndup(L->s + t[i].off, (size_t)t[i].len);
+            i += 2;
+            aero_expr_src src = {0};
+            int end = expression_end(L, t, i, 1);
+            if (end == i) {
+                expected(L, &t[i], "an expression");
+                free(name);
+                broken = 1;
+                break;
+            }
+            build_src(L, &src, &t[i], &t[end - 1]);
+            if (expr_check_tables(&src, L->d, NULL, &loose) != 0)
+                broken = 1;
+            i = end;
+            int n = nbind;
+            FE_PUSH(names, n, name);
+            n = nbind;
+            FE_PUSH(exprs, n, src.text);
+            src.text = NULL;
+            FE_PUSH(srcs, nbind, src);
+            if (is_punct(L, &t[i], ","))
+                i++;
+            else if (!is_punct(L, &t[i], "}")) {
+                if (t[i].kind == T_END)
+                    error_at(L, open, "missing '}' for this '{'");
+                else
+                    expected(L, &t[i], "',' or '}'");
+                broken = 1;
+                break;
+            }
+        }
+        if (!broken)
+            i++;
+    }
+    if (!broken)
+        expect_end(L, &t[i], "the DAVE-ML statement");
+    if (broken)
+        goto out;
+    path = beside_model(m, t[3].text);
+    if (aero_daveml_translate(path, prefix, nbind, (const char *const *)names,
+                              (const char *const *)exprs, &bind_loc, L->d, &text, &lines, &nlines,
+                              NULL) != 0)
+        goto out;
+    {
+        char *content;
+        size_t len;
+        if (read_file(path, &content, &len) < 0) {
+            error_at(L, &t[3], "cannot read '%s': %s", path, strerror(errno));
+            goto out;
+        }
+        const char *file = add_source(m, path, content, len);
+        free(content);
+        sub = fe_alloc(sizeof *sub);
+        size_t tlen = strlen(text);
+        *sub = (lexer){m, L->d, text, (int)tlen, 0, 1, 0, NULL, 0, NULL, {NULL, 0, 0},
+                       file, lines, nlines, tok_loc(L, &t[0]), L->P};
+        text = NULL;
+        lines = NULL;
+        tokenize(sub);
+        prescan_tables(sub);
+    }
+out:
+    for (int k = 0; k < nbind; k++) {
+        free(names[k]);
+        free(exprs[k]);
+        fe_src_free(&srcs[k]);
+    }
+    free(names);
+    free(exprs);
+    free(srcs);
+    free(prefix);
+    free(path);
+    free(text);
+    free(lines);
+    return sub;
+}
+
+static void free_import(lexer *sub)
+{
+    if (!sub)
+        return;
+    free_lexer_tokens(sub);
+    free((char *)sub->s);
+    free((int *)sub->line_map);
+    free(sub);
+}
+
+static void prepare_imports(lexer *L)
+{
+    L->P->imports = fe_alloc(((size_t)L->ntok + 1) * sizeof *L->P->imports);
+    for (int i = 0; i < L->ntok; i++) {
+        int start = i, broken = 0;
+        for (; L->toks[i].kind != T_END; i++)
+            broken |= L->toks[i].error != NULL;
+        if (!broken && is_word(L, &L->toks[start], "daveml"))
+            L->P->imports[start] = prepare_import(L, &L->toks[start]);
+    }
+}
+
+static void parse_nested_statement(lexer *L, const tok *t);
+
+/* The imported text in place of its statement. */
+static void parse_import(lexer *L, const tok *t)
+{
+    lexer *sub = L->P->imports[t - L->toks];
+    if (!sub)
+        return; /* reported */
+    for (int i = 0; i < sub->ntok; i++) {
+        int start = i, broken = 0;
+        for (; sub->toks[i].kind != T_END; i++)
+            if (sub->toks[i].error) {
+                error_at(sub, &sub->toks[i], "%s", sub->toks[i].error);
+                broken = 1;
+            }
+        if (!broken)
+            parse_nested_statement(sub, &sub->toks[start]);
+    }
+}
+
 static void parse_statement(lexer *L, const tok *t, int first_statement)
 {
     char buf[64];
@@ -595,9 +1338,31 @@ static void parse_statement(lexer *L, const tok *t, int first_statement)
         parse_eqn(L, t);
     else if (is_word(L, t, "point"))
         parse_point(L, t);
+    else if (is_word(L, t, "breakpoints"))
+        parse_breakpoints(L, t);
+    else if (is_word(L, t, "table"))
+        parse_table(L, t);
+    else if (is_word(L, t, "daveml"))
+        parse_import(L, t);
     else
-        error_at(L, t, "expected a statement (model, states, inputs, param, let, output, der or "
-                       "point), found %s", describe(L, t, buf, sizeof buf));
+        error_at(L, t, "expected a statement (model, states, inputs, param, let, output, der, "
+                       "point, breakpoints, table or daveml), found %s",
+                 describe(L, t, buf, sizeof buf));
+}
+
+/* A statement of an imported (translated) file: definitions and tables only. */
+static void parse_nested_statement(lexer *L, const tok *t)
+{
+    char buf[64];
+    if (is_word(L, t, "let"))
+        parse_def(L, t, 0);
+    else if (is_word(L, t, "breakpoints"))
+        parse_breakpoints(L, t);
+    else if (is_word(L, t, "table"))
+        parse_table(L, t);
+    else
+        error_at(L, t, "internal: the DAVE-ML translation holds %s, not a let, breakpoints or "
+                       "table statement", describe(L, t, buf, sizeof buf));
 }
 
 static int find_var(const aero_var *list, int n, const char *name)
@@ -627,6 +1392,9 @@ static void resolve_equations(lexer *L, int errors_before)
         for (int j = 0; j < m->ndef && !kind; j++)
             if (strcmp(m->defs[j].var.name, name) == 0 && m->defs[j].is_output != 2)
                 kind = "a definition";
+        for (int j = 0; j < m->ntable && !kind; j++)
+            if (strcmp(m->tables[j].name, name) == 0)
+                kind = "a table";
         if (state >= 0) {
             m->eqns[k].state = state;
             m->eqns[kept++] = m->eqns[k];
@@ -655,8 +1423,16 @@ aero_model *aero_parse_text(const char *file, const char *text, size_t len, aero
     m->text = fe_strndup(text, len);
     m->text_len = len;
     int errors_before = d->errors;
-    lexer L = {m, d, m->text, (int)len, 0, 1, 0, NULL, 0, NULL, {NULL, 0, 0}};
+    parse_state P;
+    memset(&P, 0, sizeof P);
+    lexer L = {m, d, m->text, (int)len, 0, 1, 0, NULL, 0, NULL, {NULL, 0, 0},
+               m->file, NULL, 0, {NULL, 0, 0}, &P};
     tokenize(&L);
+    /* Every table's name first (imports translated), so lookups may come before the table. */
+    prescan_tables(&L);
+    set_table_list(&P);
+    prepare_imports(&L);
+    set_table_list(&P);
 
     int first = 1;
     for (int i = 0; i < L.ntok; i++) {
@@ -677,9 +1453,15 @@ aero_model *aero_parse_text(const char *file, const char *text, size_t len, aero
         aero_error(d, at, "missing 'model' statement (a model file starts with 'model NAME \"description\"')");
     }
     resolve_equations(&L, errors_before);
+    resolve_tables(&L);
     for (int i = 0; i < L.ntok; i++)
-        free(L.toks[i].text);
-    free(L.toks);
+        free_import(P.imports[i]);
+    free(P.imports);
+    for (int k = 0; k < P.ntab; k++)
+        free(P.tab_names[k]);
+    free(P.tab_names);
+    free(P.tab_ndims);
+    free_lexer_tokens(&L);
     return m;
 }
 
@@ -716,6 +1498,14 @@ aero_loc aero_expr_loc(const aero_expr_src *src, int offset)
     aero_loc loc = src->loc;
     if (offset < 0)
         offset = 0;
+    if (src->line_nums && src->nlines > 0 && src->line_starts) {
+        int k = 0;
+        while (k + 1 < src->nlines && src->line_starts[k + 1] <= offset)
+            k++;
+        loc.line = src->line_nums[k];
+        loc.col = 0;
+        return loc;
+    }
     if (src->nlines <= 0 || !src->line_starts || !src->line_cols) {
         loc.col += offset;
         return loc;
@@ -765,6 +1555,20 @@ void aero_model_free(aero_model *m)
     free(m->defs);
     free(m->eqns);
     free(m->points);
+    for (int k = 0; k < m->nbpset; k++) {
+        free(m->bpsets[k].name);
+        free(m->bpsets[k].unit);
+        free(m->bpsets[k].v);
+    }
+    for (int k = 0; k < m->ntable; k++) {
+        free(m->tables[k].name);
+        free(m->tables[k].values);
+    }
+    for (int k = 0; k < m->nsource; k++)
+        free(m->sources[k].path);
+    free(m->bpsets);
+    free(m->tables);
+    free(m->sources);
     free(m->outputs);
     free(m->roles);
     gx_free(m->gx);

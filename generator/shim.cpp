@@ -12,6 +12,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -19,6 +20,7 @@
 #include <vector>
 
 using GiNaC::ex;
+using GiNaC::exvector;
 using GiNaC::ex_to;
 using GiNaC::is_a;
 using GiNaC::numeric;
@@ -32,6 +34,8 @@ DECLARE_FUNCTION_2P(fmin)
 DECLARE_FUNCTION_2P(fmax)
 DECLARE_FUNCTION_3P(ifpos)
 DECLARE_FUNCTION_3P(ifnonneg)
+DECLARE_FUNCTION_1P(floor)
+DECLARE_FUNCTION_1P(ceil)
 
 static bool real_number(const ex &e) {
     return is_a<numeric>(e) && ex_to<numeric>(e).is_real();
@@ -67,6 +71,24 @@ static ex ifnonneg_eval(const ex &c, const ex &a, const ex &b) {
     return ifnonneg(c, a, b).hold();
 }
 
+// floor of an exact rational stays exact: floor(n/d) = (n - (n mod d)) / d with d > 0 and the
+// modulus in [0, d); a float is rounded as a double.
+static numeric floor_of(const numeric &x) {
+    if (x.is_rational()) {
+        numeric n = x.numer(), d = x.denom();
+        return (n - GiNaC::mod(n, d)) / d;
+    }
+    return numeric(std::floor(x.to_double()));
+}
+static ex floor_eval(const ex &x) {
+    if (real_number(x)) return floor_of(num(x));
+    return floor(x).hold();
+}
+static ex ceil_eval(const ex &x) {
+    if (real_number(x)) return -floor_of(-num(x));
+    return ceil(x).hold();
+}
+
 // Real semantics: d|x| = sign(x); the derivative of a selector follows the selected branch. At a
 // tie min/max credit their first argument only (as their eval returns it), so the partials sum
 // to 1 there: min(x + t, y + t) = min(x, y) + t.
@@ -84,6 +106,9 @@ static ex ifpos_deriv(const ex &c, const ex &, const ex &, unsigned i) {
 static ex ifnonneg_deriv(const ex &c, const ex &, const ex &, unsigned i) {
     return i == 0 ? ex(0) : i == 1 ? ex(ifnonneg(c, 1, 0)) : ex(ifnonneg(c, 0, 1));
 }
+// Step functions: derivative 0 (almost everywhere; the jumps are not seen).
+static ex floor_deriv(const ex &, unsigned) { return 0; }
+static ex ceil_deriv(const ex &, unsigned) { return 0; }
 
 // Text forms in the model language's names, so gx_to_text output parses back with gx_parse.
 static void call_print(const char *name, std::initializer_list<const ex *> args,
@@ -106,6 +131,14 @@ static void ifpos_print(const ex &p, const ex &a, const ex &b, const GiNaC::prin
 }
 static void ifnonneg_print(const ex &p, const ex &a, const ex &b, const GiNaC::print_context &c) {
     call_print("ifnonneg", {&p, &a, &b}, c);
+}
+static void floor_print(const ex &x, const GiNaC::print_context &c) { call_print("floor", {&x}, c); }
+static void ceil_print(const ex &x, const GiNaC::print_context &c) { call_print("ceil", {&x}, c); }
+static void floor_latex(const ex &x, const GiNaC::print_context &c) {
+    c.s << "\\left\\lfloor "; x.print(c); c.s << "\\right\\rfloor ";
+}
+static void ceil_latex(const ex &x, const GiNaC::print_context &c) {
+    c.s << "\\left\\lceil "; x.print(c); c.s << "\\right\\rceil ";
 }
 static void fabs_latex(const ex &x, const GiNaC::print_context &c) {
     c.s << "\\left|"; x.print(c); c.s << "\\right|";
@@ -145,6 +178,277 @@ REGISTER_FUNCTION(fmin, AERO_FN_OPTIONS(fmin))
 REGISTER_FUNCTION(fmax, AERO_FN_OPTIONS(fmax))
 REGISTER_FUNCTION(ifpos, AERO_FN_OPTIONS(ifpos))
 REGISTER_FUNCTION(ifnonneg, AERO_FN_OPTIONS(ifnonneg))
+REGISTER_FUNCTION(floor, AERO_FN_OPTIONS(floor))
+REGISTER_FUNCTION(ceil, AERO_FN_OPTIONS(ceil))
+
+// ---- gridded tables ----------------------------------------------------------------------------
+// GiNaC calls a function's eval, print and derivative callbacks without any context, so the
+// tables live in a process-wide registry: an expression names its table by a tag (the index in
+// the registry); each context keeps the tags it registered, in order, and releases them when it
+// is freed. Lookups of numeric arguments are evaluated here with the algorithm the generated C
+// uses (templates' tables, generator/emit.c), so both can be tested against each other.
+struct table_data {
+    std::string name;
+    std::vector<std::vector<double>> bp; // per dimension
+    std::vector<double> values;          // last dimension fastest
+    std::vector<int> linear;             // per dimension: 1 linear extrapolation, 0 clamp
+    bool cubic = false;
+};
+
+static std::mutex &registry_lock() {
+    static std::mutex m;
+    return m;
+}
+static std::vector<std::shared_ptr<const table_data>> &registry() {
+    static std::vector<std::shared_ptr<const table_data>> r;
+    return r;
+}
+static std::shared_ptr<const table_data> table_by_tag(long tag) {
+    std::lock_guard<std::mutex> hold(registry_lock());
+    const auto &r = registry();
+    if (tag < 0 || static_cast<std::size_t>(tag) >= r.size()) return nullptr;
+    return r[static_cast<std::size_t>(tag)];
+}
+
+// The three-point (parabolic) slope at node j of one dimension as weights c[0..2] of the values
+// at nodes start..start+2 (needs n >= 3); exact for quadratics.
+static int slope_stencil(const double *bp, int n, int j, double c[3]) {
+    double h0, h1;
+    if (j == 0) {
+        h0 = bp[1] - bp[0];
+        h1 = bp[2] - bp[1];
+        c[0] = -(2.0 * h0 + h1) / (h0 * (h0 + h1));
+        c[1] = (h0 + h1) / (h0 * h1);
+        c[2] = -h0 / (h1 * (h0 + h1));
+        return 0;
+    }
+    if (j == n - 1) {
+        h0 = bp[n - 2] - bp[n - 3];
+        h1 = bp[n - 1] - bp[n - 2];
+        c[0] = h1 / (h0 * (h0 + h1));
+        c[1] = -(h0 + h1) / (h0 * h1);
+        c[2] = (2.0 * h1 + h0) / (h1 * (h0 + h1));
+        return n - 3;
+    }
+    h0 = bp[j] - bp[j - 1];
+    h1 = bp[j + 1] - bp[j];
+    c[0] = -h1 / (h0 * (h0 + h1));
+    c[1] = (h1 - h0) / (h0 * h1);
+    c[2] = h0 / (h1 * (h0 + h1));
+    return j - 1;
+}
+
+// Weights w[0..cnt) of the nodes start..start+cnt-1 of one dimension at x, and their derivatives
+// dw with respect to x; returns start. Mirrors NAME_tab_weights in the generated C.
+static int dim_weights(const double *bp, int n, int linear, bool cubic, double x, double w[4],
+                       double dw[4], int *cnt) {
+    double scale = 1.0;
+    if (!linear) {
+        if (x < bp[0]) { x = bp[0]; scale = 0.0; }
+        else if (x > bp[n - 1]) { x = bp[n - 1]; scale = 0.0; }
+    }
+    int lo = 0, hi = n - 1;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (x >= bp[mid]) lo = mid; else hi = mid;
+    }
+    const int i = lo;
+    const double h = bp[i + 1] - bp[i], t = (x - bp[i]) / h;
+    for (int k = 0; k < 4; k++) w[k] = dw[k] = 0.0;
+    if (!cubic || n == 2) {
+        w[0] = 1.0 - t; w[1] = t;
+        dw[0] = -scale / h; dw[1] = scale / h;
+        *cnt = 2;
+        return i;
+    }
+    double c[3];
+    if (linear && (x < bp[0] || x > bp[n - 1])) {
+        // the end value continued with the end slope
+        const int end = x < bp[0] ? 0 : n - 1, start = slope_stencil(bp, n, end, c);
+        const double dx = x - bp[end];
+        for (int k = 0; k < 3; k++) { w[k] = dx * c[k]; dw[k] = c[k]; }
+        w[end - start] += 1.0;
+        *cnt = 3;
+        return start;
+    }
+    const int start = i >= 1 ? i - 1 : 0, last = i + 2 <= n - 1 ? i + 2 : n - 1;
+    const double t2 = t * t, t3 = t2 * t;
+    const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2,
+                 h11 = t3 - t2;
+    const double d00 = 6 * t2 - 6 * t, d10 = 3 * t2 - 4 * t + 1, d01 = -6 * t2 + 6 * t,
+                 d11 = 3 * t2 - 2 * t;
+    w[i - start] += h00; dw[i - start] += d00 / h;
+    w[i + 1 - start] += h01; dw[i + 1 - start] += d01 / h;
+    int a = slope_stencil(bp, n, i, c);
+    for (int k = 0; k < 3; k++) { w[a + k - start] += h * h10 * c[k]; dw[a + k - start] += d10 * c[k]; }
+    a = slope_stencil(bp, n, i + 1, c);
+    for (int k = 0; k < 3; k++) { w[a + k - start] += h * h11 * c[k]; dw[a + k - start] += d11 * c[k]; }
+    for (int k = 0; k < 4; k++) dw[k] *= scale;
+    *cnt = last - start + 1;
+    return start;
+}
+
+static void table_lookup(const table_data &t, const double *x, double *out, bool grad) {
+    const int nd = static_cast<int>(t.bp.size());
+    double w[GX_TABLE_MAX_DIMS][4], dw[GX_TABLE_MAX_DIMS][4], g[GX_TABLE_MAX_DIMS] = {0};
+    int start[GX_TABLE_MAX_DIMS], cnt[GX_TABLE_MAX_DIMS], idx[GX_TABLE_MAX_DIMS] = {0};
+    for (int d = 0; d < nd; d++)
+        start[d] = dim_weights(t.bp[d].data(), static_cast<int>(t.bp[d].size()), t.linear[d],
+                               t.cubic, x[d], w[d], dw[d], &cnt[d]);
+    double value = 0.0;
+    for (;;) {
+        std::size_t off = 0;
+        double prod = 1.0;
+        for (int d = 0; d < nd; d++) {
+            off = off * t.bp[d].size() + static_cast<std::size_t>(start[d] + idx[d]);
+            prod *= w[d][idx[d]];
+        }
+        const double v = t.values[off];
+        value += prod * v;
+        if (grad)
+            for (int d = 0; d < nd; d++) {
+                double p = dw[d][idx[d]] * v;
+                for (int e = 0; e < nd; e++)
+                    if (e != d) p *= w[e][idx[e]];
+                g[d] += p;
+            }
+        int d = nd - 1;
+        for (; d >= 0; d--) {
+            if (++idx[d] < cnt[d]) break;
+            idx[d] = 0;
+        }
+        if (d < 0) break;
+    }
+    out[0] = value;
+    if (grad)
+        for (int d = 0; d < nd; d++) out[1 + d] = g[d];
+}
+
+static unsigned tab_serial[GX_TABLE_MAX_DIMS + 1], tabd_serial[GX_TABLE_MAX_DIMS + 1];
+
+static bool integer_arg(const ex &e, long *v) {
+    if (!is_a<numeric>(e) || !ex_to<numeric>(e).is_integer()) return false;
+    *v = ex_to<numeric>(e).to_long();
+    return true;
+}
+
+// args: tag, [k,] x1..xn. The value (k < 0) or partial k when every x is a real number and the
+// table is known; otherwise the call stays.
+static bool tab_numeric(const exvector &args, bool partial, ex *result) {
+    const std::size_t first = partial ? 2 : 1;
+    long tag, k = -1;
+    if (!integer_arg(args[0], &tag) || (partial && !integer_arg(args[1], &k))) return false;
+    std::vector<double> x;
+    for (std::size_t i = first; i < args.size(); i++) {
+        if (!real_number(args[i])) return false;
+        x.push_back(num(args[i]).to_double());
+    }
+    std::shared_ptr<const table_data> t = table_by_tag(tag);
+    if (!t || t->bp.size() != x.size() || k >= static_cast<long>(x.size())) return false;
+    double out[GX_TABLE_MAX_DIMS + 1];
+    table_lookup(*t, x.data(), out, partial);
+    const double v = out[partial ? 1 + k : 0];
+    if (!std::isfinite(v)) return false;
+    *result = numeric(v);
+    return true;
+}
+
+static ex tab_eval(const exvector &args) {
+    ex r;
+    if (tab_numeric(args, false, &r)) return r;
+    return GiNaC::function(tab_serial[args.size() - 1], args).hold();
+}
+static ex tabd_eval(const exvector &args) {
+    ex r;
+    if (tab_numeric(args, true, &r)) return r;
+    return GiNaC::function(tabd_serial[args.size() - 2], args).hold();
+}
+static ex tab_deriv(const exvector &args, unsigned i) {
+    if (i == 0) return 0; // the tag
+    exvector d;
+    d.reserve(args.size() + 1);
+    d.push_back(args[0]);
+    d.push_back(numeric(static_cast<int>(i) - 1));
+    d.insert(d.end(), args.begin() + 1, args.end());
+    return GiNaC::function(tabd_serial[args.size() - 1], d);
+}
+static ex tabd_deriv(const exvector &, unsigned i) {
+    if (i <= 1) return 0; // the tag and the argument number
+    throw std::domain_error("second derivatives of a table lookup are not available");
+}
+
+static std::string table_name_of(const ex &tag) {
+    long t;
+    std::shared_ptr<const table_data> d = integer_arg(tag, &t) ? table_by_tag(t) : nullptr;
+    return d ? d->name : std::string("table");
+}
+static void print_args(const exvector &args, std::size_t first, const GiNaC::print_context &c,
+                       bool latex) {
+    c.s << (latex ? "\\left(" : "(");
+    for (std::size_t i = first; i < args.size(); i++) {
+        if (i > first) c.s << ", ";
+        args[i].print(c);
+    }
+    c.s << (latex ? "\\right)" : ")");
+}
+static std::string latex_name(const std::string &name) {
+    std::string r = "\\mathrm{";
+    for (char ch : name) {
+        if (ch == '_') r += "\\_"; else r += ch;
+    }
+    return r + "}";
+}
+static void tab_print(const exvector &args, const GiNaC::print_context &c) {
+    c.s << table_name_of(args[0]);
+    print_args(args, 1, c, false);
+}
+static void tabd_print(const exvector &args, const GiNaC::print_context &c) {
+    c.s << "D[";
+    args[1].print(c);
+    c.s << "](" << table_name_of(args[0]) << ")";
+    print_args(args, 2, c, false);
+}
+static void tab_latex(const exvector &args, const GiNaC::print_context &c) {
+    c.s << latex_name(table_name_of(args[0]));
+    print_args(args, 1, c, true);
+}
+static void tabd_latex(const exvector &args, const GiNaC::print_context &c) {
+    c.s << "\\partial_{";
+    long k;
+    if (integer_arg(args[1], &k)) c.s << k + 1; else args[1].print(c);
+    c.s << "}" << latex_name(table_name_of(args[0]));
+    print_args(args, 2, c, true);
+}
+
+static unsigned register_table_function(int n, bool partial) {
+    std::string name = std::string(partial ? "tabd__" : "tab__") + std::to_string(n);
+    GiNaC::function_options o(name, static_cast<unsigned>(n + (partial ? 2 : 1)));
+    o.eval_func(partial ? tabd_eval : tab_eval)
+        .evalf_func(partial ? tabd_eval : tab_eval)
+        .derivative_func(partial ? tabd_deriv : tab_deriv)
+        .print_func<GiNaC::print_dflt>(partial ? tabd_print : tab_print)
+        .print_func<GiNaC::print_latex>(partial ? tabd_latex : tab_latex);
+    return GiNaC::function::register_new(o);
+}
+static bool register_table_functions() {
+    for (int n = 1; n <= GX_TABLE_MAX_DIMS; n++) {
+        tab_serial[n] = register_table_function(n, false);
+        tabd_serial[n] = register_table_function(n, true);
+    }
+    return true;
+}
+static const bool table_functions_registered = register_table_functions();
+
+// For a lookup or partial: the number of lookup arguments (0 if e is neither).
+static int table_call_dims(const ex &e, bool *partial) {
+    if (!is_a<GiNaC::function>(e)) return 0;
+    unsigned s = ex_to<GiNaC::function>(e).get_serial();
+    for (int n = 1; n <= GX_TABLE_MAX_DIMS; n++) {
+        if (s == tab_serial[n]) { *partial = false; return n; }
+        if (s == tabd_serial[n]) { *partial = true; return n; }
+    }
+    return 0;
+}
 
 // The parser's table maps a name/arity to a reader. GiNaC tells its own registered functions from
 // real reader pointers by the low bit ((serial << 1) | 1, see its default_reader.cpp); our readers
@@ -171,13 +475,24 @@ static GiNaC::prototype_table make_prototypes() {
     t[GiNaC::prototype("max", 2)] = serial_reader(fmax_SERIAL::serial);
     t[GiNaC::prototype("ifpos", 3)] = serial_reader(ifpos_SERIAL::serial);
     t[GiNaC::prototype("ifnonneg", 3)] = serial_reader(ifnonneg_SERIAL::serial);
+    t[GiNaC::prototype("floor", 1)] = serial_reader(floor_SERIAL::serial);
+    t[GiNaC::prototype("ceil", 1)] = serial_reader(ceil_SERIAL::serial);
+    if (!table_functions_registered) throw std::logic_error("table functions are not registered");
+    for (int n = 1; n <= GX_TABLE_MAX_DIMS; n++) {
+        t[GiNaC::prototype("tab__" + std::to_string(n), static_cast<std::size_t>(n + 1))] =
+            serial_reader(tab_serial[n]);
+        t[GiNaC::prototype("tabd__" + std::to_string(n), static_cast<std::size_t>(n + 2))] =
+            serial_reader(tabd_serial[n]);
+    }
     return t;
 }
 
 static bool is_parser_function(const std::string &name) {
     static const std::set<std::string> names = {
         "sin", "cos", "tan", "asin", "acos", "atan", "exp", "log", "sqrt", "atan2",
-        "abs", "sign", "min", "max", "ifpos", "ifnonneg"};
+        "abs", "sign", "min", "max", "ifpos", "ifnonneg", "floor", "ceil",
+        "tab__1", "tab__2", "tab__3", "tab__4", "tab__5",
+        "tabd__1", "tabd__2", "tabd__3", "tabd__4", "tabd__5"};
     return names.count(name) != 0;
 }
 } // namespace aero_fn
@@ -270,8 +585,22 @@ struct gx_ctx {
     std::map<ex, int, GiNaC::ex_is_less> sym_id; // symbol -> id (lookup only)
     std::unique_ptr<GiNaC::parser> reader;       // strict, knows exactly our symbols
     std::set<std::string> func_names;            // stable storage for gx_func_name
+    std::vector<long> table_tags;                // table number -> tag in the registry
     mutable std::string err;
     mutable int err_line = 0, err_col = 0;
+
+    gx_ctx() = default;
+    gx_ctx(const gx_ctx &) = delete;
+    gx_ctx &operator=(const gx_ctx &) = delete;
+    ~gx_ctx() {
+        std::lock_guard<std::mutex> hold(aero_fn::registry_lock());
+        for (long tag : table_tags) aero_fn::registry()[static_cast<std::size_t>(tag)].reset();
+    }
+    int table_number(long tag) const {
+        for (std::size_t k = 0; k < table_tags.size(); k++)
+            if (table_tags[k] == tag) return static_cast<int>(k);
+        return -1;
+    }
 
     gx_ex put(const ex &e) {
         exs.push_back(e);
@@ -438,6 +767,18 @@ gx_ex gx_parse(gx_ctx *ctx, const char *text) {
     }
     if (!is_real_valued(e))
         throw std::invalid_argument("expression is not a real double (complex, out of range, or a constant)");
+    // A lookup must name a table of this context by its tag, with its number of arguments.
+    for (auto it = e.preorder_begin(); it != e.preorder_end(); ++it) {
+        bool partial = false;
+        int n = aero_fn::table_call_dims(*it, &partial);
+        if (!n) continue;
+        long tag, k = 0;
+        std::shared_ptr<const aero_fn::table_data> t;
+        if (!aero_fn::integer_arg(it->op(0), &tag) || ctx->table_number(tag) < 0 ||
+            !(t = aero_fn::table_by_tag(tag)) || static_cast<int>(t->bp.size()) != n ||
+            (partial && (!aero_fn::integer_arg(it->op(1), &k) || k < 0 || k >= n)))
+            throw std::invalid_argument("a table lookup names no table of this context");
+    }
     return ctx->put(e);
     GX_CATCH(ctx, -1)
 }
@@ -628,6 +969,74 @@ int gx_numeric(const gx_ctx *ctx, gx_ex h, double *v, int *is_int, long *ival, l
     if (ival) *ival = whole ? n.to_long() : 0;
     if (num) *num = ratio ? n.numer().to_long() : 0;
     if (den) *den = ratio ? n.denom().to_long() : 0;
+    return 0;
+    GX_CATCH(ctx, -1)
+}
+
+int gx_table(gx_ctx *ctx, const char *name, int ndims, const int *sizes,
+             const double *const *breakpoints, const double *values, const int *linear_extrap,
+             int cubic) {
+    GX_TRY(ctx, -1)
+    if (!name || ndims < 1 || ndims > GX_TABLE_MAX_DIMS || !sizes || !breakpoints || !values ||
+        !linear_extrap)
+        throw std::invalid_argument("bad table arguments");
+    auto t = std::make_shared<aero_fn::table_data>();
+    t->name = name;
+    t->cubic = cubic != 0;
+    std::size_t count = 1;
+    for (int d = 0; d < ndims; d++) {
+        if (sizes[d] < 2 || !breakpoints[d])
+            throw std::invalid_argument("a table dimension needs at least two breakpoints");
+        std::vector<double> bp(breakpoints[d], breakpoints[d] + sizes[d]);
+        for (int k = 0; k < sizes[d]; k++)
+            if (!std::isfinite(bp[k]) || (k > 0 && !(bp[k] > bp[k - 1])))
+                throw std::invalid_argument("breakpoints must be finite and strictly increasing");
+        t->bp.push_back(std::move(bp));
+        t->linear.push_back(linear_extrap[d] ? 1 : 0);
+        if (count > (std::size_t(1) << 40) / static_cast<std::size_t>(sizes[d]))
+            throw std::invalid_argument("table too large");
+        count *= static_cast<std::size_t>(sizes[d]);
+    }
+    t->values.assign(values, values + count);
+    for (double v : t->values)
+        if (!std::isfinite(v)) throw std::invalid_argument("table values must be finite");
+    ctx->table_tags.reserve(ctx->table_tags.size() + 1);
+    std::lock_guard<std::mutex> hold(aero_fn::registry_lock());
+    auto &r = aero_fn::registry();
+    r.push_back(t);
+    long tag = static_cast<long>(r.size() - 1);
+    ctx->table_tags.push_back(tag);
+    if (tag > INT_MAX) throw std::length_error("too many tables");
+    return static_cast<int>(tag);
+    GX_CATCH(ctx, -1)
+}
+
+int gx_table_ref(gx_ctx *ctx, gx_ex h, int *table, int *partial, int *nargs, int *first_arg) {
+    GX_TRY(ctx, -1)
+    const ex &e = ctx->get(h);
+    bool is_partial = false;
+    int n = aero_fn::table_call_dims(e, &is_partial);
+    long tag, k = -1;
+    if (!n || !aero_fn::integer_arg(e.op(0), &tag)) return -1;
+    int number = ctx->table_number(tag);
+    if (number < 0 || (is_partial && (!aero_fn::integer_arg(e.op(1), &k) || k < 0 || k >= n)))
+        return -1;
+    if (table) *table = number;
+    if (partial) *partial = static_cast<int>(k);
+    if (nargs) *nargs = n;
+    if (first_arg) *first_arg = is_partial ? 2 : 1;
+    return 0;
+    GX_CATCH(ctx, -1)
+}
+
+int gx_table_eval(const gx_ctx *ctx, int table, const double *x, double *out, int grad) {
+    GX_TRY(ctx, -1)
+    if (table < 0 || static_cast<std::size_t>(table) >= ctx->table_tags.size() || !x || !out)
+        throw std::invalid_argument("bad table lookup");
+    std::shared_ptr<const aero_fn::table_data> t =
+        aero_fn::table_by_tag(ctx->table_tags[static_cast<std::size_t>(table)]);
+    if (!t) throw std::invalid_argument("table is gone");
+    aero_fn::table_lookup(*t, x, out, grad != 0);
     return 0;
     GX_CATCH(ctx, -1)
 }

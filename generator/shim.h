@@ -15,8 +15,14 @@
  * and ifnonneg(c, a, b) = (c >= 0 ? a : b). Inside GiNaC they are the
  * built-ins, or shim-registered functions named
  *   "fabs" "sign" "fmin" "fmax" "ifpos" "ifnonneg"
- * which gx_func_name() reports so the C printer can map them.
+ * which gx_func_name() reports so the C printer can map them; floor and ceil
+ * (1, derivative 0) are shim-registered under their own names.
  * The constant pi is a numeric, not a symbol.
+ *
+ * Gridded tables (see gx_table below): a lookup of an N-dimensional table is
+ * tab__N(tag, x1, ..., xN) and its partial derivative with respect to argument
+ * k+1 is tabd__N(tag, k, x1, ..., xN); the chain rule through them is GiNaC's.
+ * The names contain "__", which model identifiers cannot.
  */
 #ifndef AEROLIN_SHIM_H
 #define AEROLIN_SHIM_H
@@ -97,7 +103,34 @@ const char *gx_symbol_name(const gx_ctx *ctx, gx_ex e); /* GX_SYMBOL only */
 int gx_numeric(const gx_ctx *ctx, gx_ex e, double *v, int *is_int, long *ival,
                long *num, long *den);
 
-/* Text forms for reports (caller frees with free()). NULL on error. */
+/* ---- gridded tables ------------------------------------------------------
+ * A table of 1..GX_TABLE_MAX_DIMS dimensions: sizes[d] >= 2 strictly
+ * increasing finite breakpoints per dimension, values in row-major order (the
+ * last dimension varies fastest), per dimension clamp (linear_extrap[d] == 0:
+ * the argument is limited to [first, last] breakpoint, the partial is 0
+ * outside) or linear extrapolation (the end cell continues), and multilinear
+ * (cubic == 0) or tensor-product cubic Hermite interpolation with three-point
+ * (parabolic) slopes (cubic == 1, C1). At a breakpoint the cell to its right is
+ * used (the last cell at the upper end), which fixes the partials of a linear
+ * table there. The data are copied.
+ * Returns the tag (>= 0) by which expressions name the table, or -1. Tables are
+ * numbered 0, 1, ... in each context in the order of these calls. */
+#define GX_TABLE_MAX_DIMS 5
+int gx_table(gx_ctx *ctx, const char *name, int ndims, const int *sizes,
+             const double *const *breakpoints, const double *values,
+             const int *linear_extrap, int cubic);
+/* For a lookup (tab__N) or partial (tabd__N) of a table of this context: sets
+ * *table (its number), *partial (-1 for the value, else the 0-based argument
+ * it is the partial derivative for), *nargs (N, the lookup's arguments are
+ * operands first_arg .. first_arg+N-1) and returns 0; -1 if e is anything else. */
+int gx_table_ref(gx_ctx *ctx, gx_ex e, int *table, int *partial, int *nargs,
+                 int *first_arg);
+/* Numeric lookup of table number `table` at x[ndims]: out[0] the value and,
+ * when grad, out[1 + k] the partial with respect to x[k]. Returns 0 or -1. */
+int gx_table_eval(const gx_ctx *ctx, int table, const double *x, double *out, int grad);
+
+/* Text forms for reports (caller frees with free()). NULL on error. A lookup
+ * prints as NAME(args), a partial as D[k](NAME)(args); neither parses back. */
 char *gx_to_text(gx_ctx *ctx, gx_ex e);
 char *gx_to_latex(gx_ctx *ctx, gx_ex e);
 

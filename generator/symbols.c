@@ -11,6 +11,7 @@ typedef struct decl {
     aero_symref ref;
     int ok;        /* a valid name, not a duplicate: it gets a symbol */
     int is_export; /* an exported state/input (not in the name table) */
+    int table;     /* a table (its index; it gets no symbol), else -1 */
 } decl;
 
 /* How an expression may use names. */
@@ -25,6 +26,9 @@ typedef struct pass {
     int *ndeps;
     gx_ex *param_ex; /* exact default of each parameter, -1 if it failed */
     int silent_failures; /* expressions that failed without a message (parse errors) */
+    expr_tables tabs;    /* the model's tables, for lookups */
+    const char **tab_names;
+    int *tab_ndims;
 } pass;
 
 static char *copy(const char *s) { return fe_strndup(s, strlen(s)); }
@@ -48,7 +52,15 @@ static int loc_cmp(const void *a, const void *b)
 
 static void add_decl(pass *P, const char *name, aero_loc loc, aero_role role, int index, int is_export)
 {
-    decl dc = {name, loc, {role, index}, 1, is_export};
+    decl dc = {name, loc, {role, index}, 1, is_export, -1};
+    FE_PUSH(P->decls, P->ndecl, dc);
+}
+
+/* A table shares the names' namespace (it is called in expressions) but gets
+ * no symbol; its role is one no declaration has, so nothing renumbers it. */
+static void add_table_decl(pass *P, int k)
+{
+    decl dc = {P->m->tables[k].name, P->m->tables[k].loc, {AERO_ROLE_DTEMP, -1}, 1, 0, k};
     FE_PUSH(P->decls, P->ndecl, dc);
 }
 
@@ -130,6 +142,11 @@ static void resolve_outputs(pass *P, int *outs, int *ny, aero_symref *export_of)
             }
             if (!dc->ok)
                 continue;
+            if (dc->table >= 0) {
+                aero_error(P->d, def->var.loc, "output '%s' names a table; outputs are "
+                           "definitions, states or inputs", def->var.name);
+                continue;
+            }
             if (dc->ref.role == AERO_ROLE_PARAM) {
                 aero_error(P->d, def->var.loc, "output '%s' names a parameter; outputs are "
                            "definitions, states or inputs", def->var.name);
@@ -212,7 +229,7 @@ static int create_symbols(pass *P)
     }
     for (int k = 0; k < P->ndecl; k++) {
         const decl *dc = &P->decls[k];
-        if (!dc->ok)
+        if (!dc->ok || dc->table >= 0)
             continue;
         int i = dc->ref.index;
         aero_var *v = dc->ref.role == AERO_ROLE_STATE ? &m->states[i]
@@ -255,11 +272,24 @@ static gx_ex parse_expr(pass *P, const aero_expr_src *src, use how, int self)
 {
     aero_model *m = P->m;
     expr_info info;
-    if (expr_check(src, NULL, &info) != 0) {
+    if (expr_check_tables(src, NULL, &info, &P->tabs) != 0) {
         P->silent_failures++; /* parse.c reported it */
         return -1;
     }
     int ok = 1;
+    if (how != USE_MODEL && info.ncalls > 0) {
+        const expr_ident *c = &info.calls[0];
+        aero_error(P->d, aero_expr_loc(src, c->off), "a %s may only use numbers, pi and "
+                   "parameters, not the table '%.*s'",
+                   how == USE_DEFAULT ? "parameter default" : "point value", c->len,
+                   src->text + c->off);
+        ok = 0;
+    }
+    for (int k = 0; k < info.ncalls; k++)
+        if (P->m->tables[info.calls[k].in_der].tag < 0) {
+            ok = 0; /* its data were refused (reported) */
+            P->silent_failures++;
+        }
     for (int k = 0; k < info.nids; k++) {
         const expr_ident *id = &info.ids[k];
         const char *name = src->text + id->off;
@@ -272,6 +302,12 @@ static gx_ex parse_expr(pass *P, const aero_expr_src *src, use how, int self)
         }
         const decl *dc = &P->decls[j];
         aero_role role = dc->ref.role;
+        if (dc->table >= 0) {
+            aero_error(P->d, at, "'%.*s' is a table: a lookup takes its arguments, %.*s(...)",
+                       id->len, name, id->len, name);
+            ok = 0;
+            continue;
+        }
         if (id->in_der && role != AERO_ROLE_STATE) {
             aero_error(P->d, at, "der() of '%.*s', which is %s, not a state", id->len, name,
                        role_name(role));
@@ -372,6 +408,11 @@ static void check_point(pass *P, aero_point *pt, const aero_point *others, int n
             continue;
         }
         en->target = P->decls[j].ref;
+        if (P->decls[j].table >= 0) {
+            aero_error(P->d, en->loc, "'%s' is a table; a point sets states, inputs and "
+                       "parameters", en->name);
+            continue;
+        }
         if (en->target.role == AERO_ROLE_DEF) {
             aero_error(P->d, en->loc, "'%s' is a definition; a point sets states, inputs and "
                        "parameters", en->name);
@@ -546,6 +587,50 @@ static void parse_model_exprs(pass *P, const aero_symref *export_of)
     }
 }
 
+/* The tables whose data are complete go to GiNaC; the lookups name them by tag. */
+static void register_tables(pass *P)
+{
+    aero_model *m = P->m;
+    P->tab_names = fe_alloc(((size_t)m->ntable + 1) * sizeof *P->tab_names);
+    P->tab_ndims = fe_alloc(((size_t)m->ntable + 1) * sizeof *P->tab_ndims);
+    int *tags = fe_alloc(((size_t)m->ntable + 1) * sizeof *tags);
+    for (int k = 0; k < m->ntable; k++) {
+        aero_table *tb = &m->tables[k];
+        P->tab_names[k] = tb->name;
+        P->tab_ndims[k] = tb->ndims;
+        tb->tag = -1;
+        int sizes[AERO_TABLE_MAX_DIMS], lin[AERO_TABLE_MAX_DIMS], complete = tb->values != NULL;
+        const double *bps[AERO_TABLE_MAX_DIMS];
+        double need = 1;
+        for (int d = 0; d < tb->ndims && complete; d++) {
+            const aero_bpset *bs = tb->bp[d] >= 0 && tb->bp[d] < m->nbpset ? &m->bpsets[tb->bp[d]]
+                                                                          : NULL;
+            complete = bs && bs->n >= 2;
+            if (!complete)
+                break;
+            sizes[d] = bs->n;
+            bps[d] = bs->v;
+            lin[d] = tb->extrap[d] == AERO_EXTRAP_LINEAR;
+            need *= bs->n;
+        }
+        if (complete && need == tb->nvalues) {
+            tb->tag = gx_table(m->gx, tb->name, tb->ndims, sizes, bps, tb->values, lin,
+                               tb->interp == AERO_INTERP_CUBIC);
+            if (tb->tag < 0)
+                aero_error(P->d, tb->loc, "table '%s': %s", tb->name,
+                           gx_last_error(m->gx, NULL, NULL));
+        } else {
+            P->silent_failures++; /* parse.c reported it */
+        }
+        tags[k] = tb->tag;
+    }
+    P->tabs.n = m->ntable;
+    P->tabs.names = P->tab_names;
+    P->tabs.ndims = P->tab_ndims;
+    P->tabs.tags = tags;
+    P->tabs.any_call = 0;
+}
+
 int aero_symbols(aero_model *m, aero_diag *d)
 {
     int errors_before = d->errors;
@@ -553,7 +638,13 @@ int aero_symbols(aero_model *m, aero_diag *d)
         aero_error(d, (aero_loc){m->file, 0, 0}, "cannot create the GiNaC context");
         return 1;
     }
-    pass P = {m, d, NULL, 0, NULL, NULL, NULL, 0};
+    pass P;
+    memset(&P, 0, sizeof P);
+    P.m = m;
+    P.d = d;
+    register_tables(&P);
+    for (int k = 0; k < m->ntable; k++)
+        add_table_decl(&P, k);
     for (int i = 0; i < m->nx; i++)
         add_decl(&P, m->states[i].name, m->states[i].loc, AERO_ROLE_STATE, i, 0);
     for (int i = 0; i < m->nu; i++)
@@ -597,6 +688,9 @@ int aero_symbols(aero_model *m, aero_diag *d)
     free(P.ndeps);
     free(P.param_ex);
     free(P.decls);
+    free(P.tab_names);
+    free(P.tab_ndims);
+    free((int *)P.tabs.tags);
     free(export_of);
     return d->errors > errors_before || P.silent_failures > 0;
 }

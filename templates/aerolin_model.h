@@ -21,7 +21,8 @@
 #ifndef AEROLIN_MODEL_H
 #define AEROLIN_MODEL_H
 
-#define AEROLIN_ABI_VERSION 1
+/* 2: the table list and breakpoint_hits at the end of aerolin_model. */
+#define AEROLIN_ABI_VERSION 2
 
 #ifdef __cplusplus
 extern "C" {
@@ -72,6 +73,44 @@ typedef int (*aerolin_eval_fn)(const double *x, const double *xd, const double *
                                double *fu, double *y, double *yx, double *yxd,
                                double *yu);
 
+/* How a table argument outside its breakpoints is treated. */
+typedef enum aerolin_extrapolation {
+    AEROLIN_EXTRAP_CLAMP = 0,  /* limited to [first, last] breakpoint; partial 0 outside */
+    AEROLIN_EXTRAP_LINEAR = 1  /* the end cell continues */
+} aerolin_extrapolation;
+
+typedef enum aerolin_interpolation {
+    AEROLIN_INTERP_LINEAR = 0, /* multilinear: the partials jump at breakpoints */
+    AEROLIN_INTERP_CUBIC = 1   /* tensor-product cubic Hermite, three-point slopes (C1) */
+} aerolin_interpolation;
+
+/* A gridded table the generated code looks up (model language `table`). At a
+ * breakpoint the cell to its right is used (the last cell at the upper end). */
+typedef struct aerolin_table_info {
+    const char *name;
+    int ndims;                          /* 1..5 */
+    const int *sizes;                   /* breakpoints per dimension (>= 2) */
+    const char *const *bp_names;        /* breakpoint set of each dimension */
+    const double *const *breakpoints;   /* per dimension, strictly increasing */
+    const double *values;               /* row-major: the last dimension varies fastest */
+    const int *extrapolation;           /* per dimension, an aerolin_extrapolation */
+    int interpolation;                  /* an aerolin_interpolation */
+} aerolin_table_info;
+
+/* A lookup argument that lies on a breakpoint where the table's derivative
+ * jumps: inside a linear table, or at a clamped end. */
+typedef struct aerolin_breakpoint_hit {
+    int table;     /* index in aerolin_model.tables */
+    int arg;       /* 0-based argument (dimension) */
+    int index;     /* 0-based breakpoint */
+    double value;  /* the breakpoint */
+} aerolin_breakpoint_hit;
+
+/* Evaluates every lookup argument at (x, xd, u, p) and writes at most max
+ * hits (within 1e-9 of the breakpoint range); returns how many there are. */
+typedef int (*aerolin_breakpoint_hits_fn)(const double *x, const double *xd, const double *u,
+                                          const double *p, aerolin_breakpoint_hit *hits, int max);
+
 typedef struct aerolin_model {
     int abi_version;              /* AEROLIN_ABI_VERSION */
     const char *name;             /* model name, also the C prefix */
@@ -96,6 +135,11 @@ typedef struct aerolin_model {
     aerolin_out_fn out;
     aerolin_out_jac_fn out_jac;
     aerolin_eval_fn eval;
+    /* ABI 2: the tables the generated code looks up, and the breakpoint check
+     * (NULL when no lookup has a breakpoint where its derivative jumps). */
+    int ntables;
+    const aerolin_table_info *tables;
+    aerolin_breakpoint_hits_fn breakpoint_hits;
 } aerolin_model;
 
 #ifdef __cplusplus

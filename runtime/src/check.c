@@ -255,6 +255,32 @@ static const char *centre_name(const aerolin_model *m, int c)
     return c >= 0 ? m->points[c].name : "(default)";
 }
 
+/* Lookup arguments of a named point on a breakpoint where the table's derivative jumps: the
+ * symbolic Jacobian there is one of the one-sided derivatives, and the numeric one straddles the
+ * jump. No allocation: at most a fixed number are listed. */
+static void warn_breakpoints(FILE *log, const aerolin_model *m, const char *point, const double *x,
+                             const double *xd, const double *u, const double *p)
+{
+    enum { MAX_HITS = 32 };
+    if (!log || m->abi_version < 2 || !m->breakpoint_hits)
+        return;
+    aerolin_breakpoint_hit hits[MAX_HITS];
+    int n = m->breakpoint_hits(x, xd, u, p, hits, MAX_HITS);
+    for (int k = 0; k < n && k < MAX_HITS; k++) {
+        const aerolin_breakpoint_hit *h = &hits[k];
+        if (h->table < 0 || h->table >= m->ntables)
+            continue;
+        const aerolin_table_info *t = &m->tables[h->table];
+        fprintf(log, "warning: point '%s': argument %d of table %s lies on breakpoint %.17g "
+                     "(%s: derivative jumps here)\n",
+                point, h->arg + 1, t->name, h->value,
+                t->interpolation == AEROLIN_INTERP_LINEAR ? "linear table" : "clamped end");
+    }
+    if (n > MAX_HITS)
+        fprintf(log, "warning: point '%s': %d more table arguments lie on breakpoints\n", point,
+                n - MAX_HITS);
+}
+
 static void print_values(FILE *log, const aerolin_model *m, const double *x, const double *u)
 {
     fprintf(log, "      at");
@@ -331,6 +357,9 @@ int aerolin_check_model(aerolin_ws *ws, const aerolin_check_options *opts, FILE 
                 }
                 continue;
             }
+            if (must)
+                warn_breakpoints(log, m, centre_name(m, c), ws->ck_x, ws->ck_xd, ws->ck_u,
+                                 ws->ck_p);
             out->points_checked++;
             out->entries_checked += rep.nentries;
             out->entries_failed += rep.nfail;

@@ -125,8 +125,9 @@ static int validate(const aerolin_model *m, char *err, size_t errlen)
 #define BAD(...) (snprintf(err, errlen, __VA_ARGS__), AEROLIN_ERR_ABI)
     if (!m)
         return snprintf(err, errlen, "no model"), AEROLIN_ERR_ARGUMENT;
-    if (m->abi_version != AEROLIN_ABI_VERSION)
-        return BAD("model ABI version %d, runtime expects %d", m->abi_version,
+    /* ABI 2 only appended the table fields, which are read only for version >= 2. */
+    if (m->abi_version < 1 || m->abi_version > AEROLIN_ABI_VERSION)
+        return BAD("model ABI version %d, runtime expects 1 to %d", m->abi_version,
                    AEROLIN_ABI_VERSION);
     if (!m->name || !m->name[0])
         return BAD("model has no name");

@@ -432,6 +432,12 @@ static void test_errors(void)
     /* bad tables */
     EXPECT_ERROR("<breakpointDef bpID=\"BP\">\n<bpVals>0 1 1 2</bpVals></breakpointDef>\n", HEADER_LINES + 2,
                  "breakpoints must be strictly increasing: value 3 (1) follows 1");
+    EXPECT_ERROR("<breakpointDef bpID=\"BP\">\n<bpVals>5</bpVals></breakpointDef>\n", HEADER_LINES + 2,
+                 "<bpVals> holds 1 breakpoint; aerolin's tables need at least 2 per dimension");
+    EXPECT_ERROR(BP_MACH "<griddedTableDef gtID=\"T6\"><breakpointRefs><bpRef bpID=\"MACH\"/><bpRef bpID=\"MACH\"/>"
+                 "<bpRef bpID=\"MACH\"/><bpRef bpID=\"MACH\"/><bpRef bpID=\"MACH\"/>\n<bpRef bpID=\"MACH\"/>"
+                 "</breakpointRefs><dataTable>1</dataTable></griddedTableDef>\n",
+                 HEADER_LINES + 3, "table 'T6' has more than 5 dimensions, the most aerolin's tables have");
     EXPECT_ERROR("<breakpointDef bpID=\"BP\"><bpVals>0 1 x</bpVals></breakpointDef>\n", HEADER_LINES + 1,
                  "<bpVals>: 'x' is not a finite number");
     EXPECT_ERROR(BP_ALPHA BP_MACH "<griddedTableDef gtID=\"T\"><breakpointRefs><bpRef bpID=\"MACH\"/>"

@@ -1,6 +1,6 @@
 # tests/modes - modal analysis, mode naming, axes and named derivatives (runtime/src/modes.c, axes.c).
 add_executable(modes_unit test_modes_unit.c)
-target_link_libraries(modes_unit PRIVATE aerolin_rt m)
+target_link_libraries(modes_unit PRIVATE aerolin_rt aerolin_testkit m)
 # The TSV paths let the test check the published numbers it carries against the tree's copies.
 add_test(NAME modes_unit
          COMMAND modes_unit ${PROJECT_SOURCE_DIR}/tests/data/cr96008_navion.tsv
@@ -18,7 +18,7 @@ endif()
 # The generated Navion (target made by aerolin_add_model in the top-level CMakeLists.txt).
 if(TARGET navion_model)
   add_executable(modes_navion test_modes_navion.c)
-  target_link_libraries(modes_navion PRIVATE navion_model aerolin_rt m)
+  target_link_libraries(modes_navion PRIVATE navion_model aerolin_rt aerolin_testkit m)
   add_test(NAME modes_navion
            COMMAND modes_navion ${PROJECT_SOURCE_DIR}/tests/data/cr96008_navion.tsv)
 endif()

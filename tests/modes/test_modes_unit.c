@@ -10,58 +10,39 @@
  * them), never this program's own output.
  */
 #include "aerolin.h"
+#include "refcheck.h"
 
 #include <lapacke.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #define PI 3.14159265358979323846
 
-static int npassed, nfailed;
-
-static void check(int ok, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    printf("%s ", ok ? "ok  " : "FAIL");
-    vprintf(fmt, ap);
-    printf("\n");
-    va_end(ap);
-    if (ok)
-        npassed++;
-    else
-        nfailed++;
-}
-
-static double rel_err(double got, double want)
-{
-    return fabs(got - want) / fabs(want);
-}
-
 /* ---- published data ---------------------------------------------------------- */
 
-typedef struct carried {
-    const char *row;  /* row name in the TSV */
-    double value;     /* as printed */
-    double im;        /* imaginary part for "re +/- im i" rows (else 0) */
-} carried;
+/* Row groups of the reference files. */
+#define DLON "dimensional_longitudinal"
+#define DLAT "dimensional_lateral"
+#define NDLON "nondim_longitudinal"
+#define NDLAT "nondim_lateral"
+#define COND "flight_condition"
+#define EIG "eigenvalues_computed"
 
 /* NASA CR-96008 (Teper 1969), Section X, Navion nominal: Table X-D (longitudinal) and X-E
  * (lateral) dimensional derivatives, stability axes, Ixz = 0; Section X condition. */
-static const carried navion_rows[] = {
-    {"X_u", -0.0451, 0},    {"X_w", 0.03607, 0},   {"Z_u", -0.3697, 0},  {"Z_w", -2.0244, 0},
-    {"M_u", 0.0, 0},        {"M_w", -0.04997, 0},  {"M_wdot", -0.005165, 0},
-    {"M_q", -2.0767, 0},    {"Y_v", -0.2543, 0},   {"L_beta", -15.982, 0}, {"L_p", -8.402, 0},
-    {"L_r", 2.193, 0},      {"N_beta", 4.495, 0},  {"N_p", -0.3498, 0},  {"N_r", -0.7605, 0},
-    {"VT", 176.0, 0},
+static const rc_row navion_rows[] = {
+    {DLON, "X_u", -0.0451, 0}, {DLON, "X_w", 0.03607, 0}, {DLON, "Z_u", -0.3697, 0},
+    {DLON, "Z_w", -2.0244, 0}, {DLON, "M_u", 0.0, 0}, {DLON, "M_w", -0.04997, 0},
+    {DLON, "M_wdot", -0.005165, 0}, {DLON, "M_q", -2.0767, 0}, {DLAT, "Y_v", -0.2543, 0},
+    {DLAT, "L_beta", -15.982, 0}, {DLAT, "L_p", -8.402, 0}, {DLAT, "L_r", 2.193, 0},
+    {DLAT, "N_beta", 4.495, 0}, {DLAT, "N_p", -0.3498, 0}, {DLAT, "N_r", -0.7605, 0},
+    {COND, "VT", 176.0, 0},
     /* eigenvalues recomputed from X-D/X-E in the reference file (the Navion roots usually
      * quoted from Nelson); its "modes" rows are the report's omega_n, zeta, 1/T */
-    {"eig_short_period", -2.5105, 2.5919}, {"eig_phugoid", -0.0171, 0.2130},
-    {"eig_roll", -8.4345, 0},              {"eig_spiral", -0.0088, 0},
-    {"eig_dutch_roll", -0.4868, 2.3348},
+    {EIG, "eig_short_period", -2.5105, 2.5919}, {EIG, "eig_phugoid", -0.0171, 0.2130},
+    {EIG, "eig_roll", -8.4345, 0}, {EIG, "eig_spiral", -0.0088, 0},
+    {EIG, "eig_dutch_roll", -0.4868, 2.3348},
 };
 enum { NX_U, NX_W, NZ_U, NZ_W, NM_U, NM_W, NM_WDOT, NM_Q, NY_V, NL_BETA, NL_P, NL_R, NN_BETA,
        NN_P, NN_R, N_VT, N_EIG_SP, N_EIG_PH, N_EIG_ROLL, N_EIG_SPIRAL, N_EIG_DR };
@@ -71,32 +52,37 @@ enum { NX_U, NX_W, NZ_U, NZ_W, NM_U, NM_W, NM_WDOT, NM_Q, NY_V, NL_BETA, NL_P, N
 /* NASA CR-2144 (Heffley & Jewell 1972), Section IX, Boeing 747-100 flight condition 2
  * (power approach): Table IX-3 (mass, condition), IX-2 (nondimensional, stability axes),
  * IX-4/IX-8 (dimensional, BODY axes, lateral primed), IX-5/IX-9 (modes). */
-static const carried b747_rows[] = {
+static const rc_row b747_rows[] = {
     /* Table IX-3 */
-    {"W", 564032.0, 0}, {"Ix", 14200000.0, 0}, {"Iy", 32300000.0, 0}, {"Iz", 45400000.0, 0},
-    {"Ixz", 870050.0, 0}, {"VT", 278.0, 0}, {"qbar", 92.2, 0}, {"alpha_trim", 5.7, 0},
-    {"S", 5500.0, 0}, {"b", 195.68, 0}, {"cbar", 27.31, 0}, {"Mach", 0.249, 0},
+    {"mass", "W", 564032.0, 0}, {"mass", "Ix", 14200000.0, 0}, {"mass", "Iy", 32300000.0, 0},
+    {"mass", "Iz", 45400000.0, 0}, {"mass", "Ixz", 870050.0, 0}, {COND, "VT", 278.0, 0},
+    {COND, "qbar", 92.2, 0}, {COND, "alpha_trim", 5.7, 0}, {"geometry", "S", 5500.0, 0},
+    {"geometry", "b", 195.68, 0}, {"geometry", "cbar", 27.31, 0}, {COND, "Mach", 0.249, 0},
     /* Table IX-4, body axes */
-    {"X_u", -0.0108, 0}, {"Z_u", -0.15, 0}, {"M_u", 0.000181, 0}, {"X_w", 0.106, 0},
-    {"Z_w", -0.613, 0}, {"M_w", -0.00193, 0}, {"Z_wdot", 0.0338, 0}, {"Z_q", -7.58, 0},
-    {"M_wdot", -0.00024, 0}, {"M_q", -0.437, 0}, {"X_de", 0.971, 0}, {"Z_de", -9.73, 0},
-    {"M_de", -0.574, 0},
+    {DLON, "X_u", -0.0108, 0}, {DLON, "Z_u", -0.15, 0}, {DLON, "M_u", 0.000181, 0},
+    {DLON, "X_w", 0.106, 0}, {DLON, "Z_w", -0.613, 0}, {DLON, "M_w", -0.00193, 0},
+    {DLON, "Z_wdot", 0.0338, 0}, {DLON, "Z_q", -7.58, 0}, {DLON, "M_wdot", -0.00024, 0},
+    {DLON, "M_q", -0.437, 0}, {DLON, "X_de", 0.971, 0}, {DLON, "Z_de", -9.73, 0},
+    {DLON, "M_de", -0.574, 0},
     /* Table IX-8, body axes, primed */
-    {"Y_v", -0.0997, 0}, {"L'_beta", -1.63, 0}, {"N'_beta", 0.247, 0}, {"L'_p", -1.1, 0},
-    {"N'_p", -0.125, 0}, {"L'_r", 0.198, 0}, {"N'_r", -0.229, 0}, {"L'_da", 0.318, 0},
-    {"N'_da", 0.03, 0}, {"Y*_dr", 0.0182, 0}, {"L'_dr", 0.11, 0}, {"N'_dr", -0.233, 0},
+    {DLAT, "Y_v", -0.0997, 0}, {DLAT, "L'_beta", -1.63, 0}, {DLAT, "N'_beta", 0.247, 0},
+    {DLAT, "L'_p", -1.1, 0}, {DLAT, "N'_p", -0.125, 0}, {DLAT, "L'_r", 0.198, 0},
+    {DLAT, "N'_r", -0.229, 0}, {DLAT, "L'_da", 0.318, 0}, {DLAT, "N'_da", 0.03, 0},
+    {DLAT, "Y*_dr", 0.0182, 0}, {DLAT, "L'_dr", 0.11, 0}, {DLAT, "N'_dr", -0.233, 0},
     /* Tables IX-5, IX-9 */
-    {"short_period_omega_n", 0.91, 0}, {"short_period_zeta", 0.629, 0},
-    {"phugoid_omega_n", 0.127, 0}, {"phugoid_zeta", 0.0228, 0},
-    {"dutch_roll_omega_n", 0.746, 0}, {"dutch_roll_zeta", 0.107, 0},
-    {"roll_subsidence_inv_T", 1.23, 0}, {"spiral_inv_T", 0.0465, 0},
+    {"modes", "short_period_omega_n", 0.91, 0}, {"modes", "short_period_zeta", 0.629, 0},
+    {"modes", "phugoid_omega_n", 0.127, 0}, {"modes", "phugoid_zeta", 0.0228, 0},
+    {"modes", "dutch_roll_omega_n", 0.746, 0}, {"modes", "dutch_roll_zeta", 0.107, 0},
+    {"modes", "roll_subsidence_inv_T", 1.23, 0}, {"modes", "spiral_inv_T", 0.0465, 0},
     /* Table IX-2, stability axes */
-    {"CL", 1.11, 0}, {"CD", 0.102, 0}, {"CL_alpha", 5.7, 0}, {"CD_alpha", 0.66, 0},
-    {"Cm_alpha", -1.26, 0}, {"Cm_alphadot", -3.2, 0}, {"Cm_q", -20.8, 0}, {"CL_M", -0.81, 0},
-    {"Cm_M", 0.27, 0}, {"CL_de", 0.338, 0}, {"Cm_de", -1.34, 0}, {"Cy_beta", -0.96, 0},
-    {"Cl_beta", -0.221, 0}, {"Cn_beta", 0.15, 0}, {"Cl_p", -0.45, 0}, {"Cn_p", -0.121, 0},
-    {"Cl_r", 0.101, 0}, {"Cn_r", -0.3, 0}, {"Cl_da", 0.0461, 0}, {"Cn_da", 0.0064, 0},
-    {"Cy_dr", 0.175, 0}, {"Cl_dr", 0.007, 0}, {"Cn_dr", -0.109, 0},
+    {NDLON, "CL", 1.11, 0}, {NDLON, "CD", 0.102, 0}, {NDLON, "CL_alpha", 5.7, 0},
+    {NDLON, "CD_alpha", 0.66, 0}, {NDLON, "Cm_alpha", -1.26, 0}, {NDLON, "Cm_alphadot", -3.2, 0},
+    {NDLON, "Cm_q", -20.8, 0}, {NDLON, "CL_M", -0.81, 0}, {NDLON, "Cm_M", 0.27, 0},
+    {NDLON, "CL_de", 0.338, 0}, {NDLON, "Cm_de", -1.34, 0}, {NDLAT, "Cy_beta", -0.96, 0},
+    {NDLAT, "Cl_beta", -0.221, 0}, {NDLAT, "Cn_beta", 0.15, 0}, {NDLAT, "Cl_p", -0.45, 0},
+    {NDLAT, "Cn_p", -0.121, 0}, {NDLAT, "Cl_r", 0.101, 0}, {NDLAT, "Cn_r", -0.3, 0},
+    {NDLAT, "Cl_da", 0.0461, 0}, {NDLAT, "Cn_da", 0.0064, 0}, {NDLAT, "Cy_dr", 0.175, 0},
+    {NDLAT, "Cl_dr", 0.007, 0}, {NDLAT, "Cn_dr", -0.109, 0},
 };
 enum { B_W, B_IX, B_IY, B_IZ, B_IXZ, B_VT, B_QBAR, B_ALPHA, B_S, B_B, B_CBAR, B_MACH,
        B_XU, B_ZU, B_MU, B_XW, B_ZW, B_MW, B_ZWDOT, B_ZQ, B_MWDOT, B_MQ, B_XDE, B_ZDE, B_MDE,
@@ -105,55 +91,6 @@ enum { B_W, B_IX, B_IY, B_IZ, B_IXZ, B_VT, B_QBAR, B_ALPHA, B_S, B_B, B_CBAR, B_
        B_CL, B_CD, B_CLA, B_CDA, B_CMA, B_CMAD, B_CMQ, B_CLM, B_CMM, B_CLDE, B_CMDE, B_CYB,
        B_CLB, B_CNB, B_CLP, B_CNP, B_CLR, B_CNR, B_CLDA, B_CNDA, B_CYDR, B_CLDR, B_CNDR };
 #define B7(k) (b747_rows[k].value)
-
-/* Compares every carried row with the TSV (name in column 2, value in column 3). */
-static void check_tsv(const char *path, const carried *rows, size_t n)
-{
-    FILE *fp = fopen(path, "r");
-    if (!fp) {
-        check(0, "cannot open %s", path);
-        return;
-    }
-    int found[128] = {0};
-    if (n > 128) {
-        fclose(fp);
-        check(0, "too many rows to compare");
-        return;
-    }
-    char line[4096];
-    while (fgets(line, sizeof line, fp)) {
-        if (line[0] == '#')
-            continue;
-        char *group = strtok(line, "\t\n");
-        char *name = strtok(NULL, "\t\n");
-        char *value = strtok(NULL, "\t\n");
-        if (!group || !name || !value)
-            continue;
-        for (size_t i = 0; i < n; i++) {
-            if (strcmp(rows[i].row, name) != 0 || found[i] == 1)
-                continue;
-            double re = 0, im = 0;
-            int ok;
-            if (rows[i].im != 0.0)
-                ok = sscanf(value, "%lf +/- %lfi", &re, &im) == 2 && re == rows[i].value &&
-                     im == rows[i].im;
-            else
-                ok = sscanf(value, "%lf", &re) == 1 && re == rows[i].value;
-            if (!ok)
-                printf("     TSV mismatch %s: carried %.10g, file has '%s'\n", name,
-                       rows[i].value, value);
-            found[i] = ok ? 1 : -1;
-        }
-    }
-    fclose(fp);
-    int bad = 0;
-    for (size_t i = 0; i < n; i++) {
-        if (found[i] != 1)
-            printf("     TSV row %s %s\n", rows[i].row, found[i] ? "differs" : "missing");
-        bad += found[i] != 1;
-    }
-    check(bad == 0, "%zu carried values agree with %s", n, path);
-}
 
 /* ---- helpers -------------------------------------------------------------------- */
 
@@ -257,38 +194,38 @@ static void check_navion_modes(const aerolin_mode_set *s, const double *A, const
         {AEROLIN_MODE_ROLL, navion_rows[N_EIG_ROLL].value, 0, PHI},
         {AEROLIN_MODE_SPIRAL, navion_rows[N_EIG_SPIRAL].value, 0, PHI},
         {AEROLIN_MODE_DUTCH_ROLL, navion_rows[N_EIG_DR].value, navion_rows[N_EIG_DR].im, PHI}};
-    check(s->nmodes == 5, "%s: 5 modes (got %d)", label, s->nmodes);
+    rc_check(s->nmodes == 5, "%s: 5 modes (got %d)", label, s->nmodes);
     for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
         const expected_mode *e = &want[k];
         int count;
         const aerolin_mode *m = find_kind(s, e->kind, &count);
         const char *name = aerolin_mode_kind_name(e->kind);
-        check(count == 1 && m && m->named, "%s: %s found once (%d)", label, name, count);
+        rc_check(count == 1 && m && m->named, "%s: %s found once (%d)", label, name, count);
         if (!m)
             continue;
         if (e->im != 0.0) {
             double wn = hypot(e->re, e->im), zeta = -e->re / wn;
-            check(rel_err(m->wn, wn) <= 0.02 && rel_err(m->zeta, zeta) <= 0.02,
-                  "%s: %s wn %.5g (published %.5g), zeta %.4g (%.4g)", label, name, m->wn, wn,
-                  m->zeta, zeta);
+            rc_check(rc_rel_err(m->wn, wn) <= 0.02 && rc_rel_err(m->zeta, zeta) <= 0.02,
+                     "%s: %s wn %.5g (published %.5g), zeta %.4g (%.4g)", label, name, m->wn, wn,
+                     m->zeta, zeta);
             /* period and time to half amplitude from the published root */
-            check(rel_err(m->period, 2 * PI / e->im) <= 0.02 &&
-                      rel_err(m->t_half, log(2) / -e->re) <= 0.02 && m->t_double == 0,
-                  "%s: %s period %.4g s (2pi/%.4g), t_half %.4g s", label, name, m->period,
-                  e->im, m->t_half);
+            rc_check(rc_rel_err(m->period, 2 * PI / e->im) <= 0.02 &&
+                         rc_rel_err(m->t_half, log(2) / -e->re) <= 0.02 && m->t_double == 0,
+                     "%s: %s period %.4g s (2pi/%.4g), t_half %.4g s", label, name, m->period,
+                     e->im, m->t_half);
         } else {
-            check(m->im == 0 && rel_err(-m->re, -e->re) <= 0.02 &&
-                      rel_err(m->tau, 1 / -e->re) <= 0.02 && m->period == 0,
-                  "%s: %s 1/T %.5g (published %.5g), tau %.4g s", label, name, -m->re, -e->re,
-                  m->tau);
+            rc_check(m->im == 0 && rc_rel_err(-m->re, -e->re) <= 0.02 &&
+                         rc_rel_err(m->tau, 1 / -e->re) <= 0.02 && m->period == 0,
+                     "%s: %s 1/T %.5g (published %.5g), tau %.4g s", label, name, -m->re, -e->re,
+                     m->tau);
         }
-        check(strcmp(s->state_names[m->ref], std_names[e->ref]) == 0 &&
-                  fabs(m->magnitude[m->ref] - 1) < 1e-12 && fabs(m->phase_deg[m->ref]) < 1e-9,
-              "%s: %s eigenvector relative to %s", label, name, std_names[e->ref]);
+        rc_check(strcmp(s->state_names[m->ref], std_names[e->ref]) == 0 &&
+                     fabs(m->magnitude[m->ref] - 1) < 1e-12 && fabs(m->phase_deg[m->ref]) < 1e-9,
+                 "%s: %s eigenvector relative to %s", label, name, std_names[e->ref]);
         if (A) {
             double res = eigen_residual(A, s->n, m);
-            check(res < 1e-10, "%s: %s |A z - lambda z| / (|lambda| |z|) = %.2g", label, name,
-                  res);
+            rc_check(res < 1e-10, "%s: %s |A z - lambda z| / (|lambda| |z|) = %.2g", label, name,
+                     res);
         }
     }
 }
@@ -304,7 +241,7 @@ static void test_navion(aerolin_modal *mw, const char *json_path)
                              .A = A, .V0 = NAV(N_VT)};
     aerolin_mode_set s;
     int rc = aerolin_modal_compute(mw, &ss, &s);
-    check(rc == AEROLIN_OK, "navion 8x8: modal_compute rc %d %s", rc, aerolin_modal_message(mw));
+    rc_check(rc == AEROLIN_OK, "navion 8x8: modal_compute rc %d %s", rc, aerolin_modal_message(mw));
     if (rc != AEROLIN_OK)
         return;
     check_navion_modes(&s, A, "navion 8x8");
@@ -312,12 +249,12 @@ static void test_navion(aerolin_modal *mw, const char *json_path)
     int pure = 1;
     for (int k = 0; k < s.nmodes; k++)
         pure &= fmax(s.modes[k].share_longitudinal, s.modes[k].share_lateral) > 1 - 1e-12;
-    check(pure, "navion 8x8: every mode purely longitudinal or lateral");
+    rc_check(pure, "navion 8x8: every mode purely longitudinal or lateral");
     /* sorted by |lambda|: spiral, phugoid, Dutch roll, short period, roll */
     int sorted = 1;
     for (int k = 1; k < s.nmodes; k++)
         sorted &= s.modes[k].wn >= s.modes[k - 1].wn;
-    check(sorted, "navion 8x8: modes sorted by |lambda|");
+    rc_check(sorted, "navion 8x8: modes sorted by |lambda|");
 
     FILE *tmp = tmpfile();
     if (tmp) {
@@ -328,9 +265,9 @@ static void test_navion(aerolin_modal *mw, const char *json_path)
         size_t got = fread(buf, 1, sizeof buf - 1, tmp);
         (void)got;
         fclose(tmp);
-        check(rc == 0 && size > 0 && strstr(buf, "short period") && strstr(buf, "Dutch roll") &&
-                  strstr(buf, "eigenvector relative to theta"),
-              "navion 8x8: damp-style text table printed (%ld bytes)", size);
+        rc_check(rc == 0 && size > 0 && strstr(buf, "short period") && strstr(buf, "Dutch roll") &&
+                     strstr(buf, "eigenvector relative to theta"),
+                 "navion 8x8: damp-style text table printed (%ld bytes)", size);
     }
     tmp = tmpfile();
     if (tmp) {
@@ -344,18 +281,18 @@ static void test_navion(aerolin_modal *mw, const char *json_path)
             depth += (buf[i] == '{' || buf[i] == '[') - (buf[i] == '}' || buf[i] == ']');
             balanced &= depth >= 0;
         }
-        check(rc == 0 && buf[0] == '[' && got > 0 && buf[got - 1] == ']' && depth == 0 &&
-                  balanced && strstr(buf, "\"name\": \"phugoid\"") &&
-                  strstr(buf, "\"period\": null") && strstr(buf, "\"t_double\": null") &&
-                  strstr(buf, "\"theta\": {\"magnitude\": 1, \"phase_deg\": 0}"),
-              "navion 8x8: JSON array printed (%zu bytes)", got);
+        rc_check(rc == 0 && buf[0] == '[' && got > 0 && buf[got - 1] == ']' && depth == 0 &&
+                     balanced && strstr(buf, "\"name\": \"phugoid\"") &&
+                     strstr(buf, "\"period\": null") && strstr(buf, "\"t_double\": null") &&
+                     strstr(buf, "\"theta\": {\"magnitude\": 1, \"phase_deg\": 0}"),
+                 "navion 8x8: JSON array printed (%zu bytes)", got);
     }
     if (json_path) {
         FILE *fp = fopen(json_path, "w");
         rc = fp ? aerolin_print_modes_json(&s, fp) : AEROLIN_ERR_IO;
         if (fp && fclose(fp) != 0)
             rc = AEROLIN_ERR_IO;
-        check(rc == 0, "navion 8x8: JSON written to %s", json_path);
+        rc_check(rc == 0, "navion 8x8: JSON written to %s", json_path);
     }
 
     /* The same aircraft with the states in another order: names follow the states. */
@@ -370,18 +307,19 @@ static void test_navion(aerolin_modal *mw, const char *json_path)
     aerolin_statespace sh = {.which = AEROLIN_SUB_FULL, .n = 8, .state_names = shuffled_names,
                              .A = As, .V0 = NAV(N_VT)};
     rc = aerolin_modal_compute(mw, &sh, &s);
-    check(rc == AEROLIN_OK, "navion shuffled: rc %d", rc);
+    rc_check(rc == AEROLIN_OK, "navion shuffled: rc %d", rc);
     if (rc == AEROLIN_OK) {
         int good = s.nmodes == 5;
         for (int k = 0; k < s.nmodes && good; k++)
             good &= s.modes[k].named;
-        check(good, "navion shuffled states: five named modes");
+        rc_check(good, "navion shuffled states: five named modes");
         const aerolin_mode *sp = nearest(&s, navion_rows[N_EIG_SP].value, navion_rows[N_EIG_SP].im);
         const aerolin_mode *sr = nearest(&s, navion_rows[N_EIG_SPIRAL].value, 0);
-        check(sp && sp->kind == AEROLIN_MODE_SHORT_PERIOD && sr && sr->kind == AEROLIN_MODE_SPIRAL &&
-                  strcmp(s.state_names[sp->ref], "theta") == 0 &&
-                  strcmp(s.state_names[sr->ref], "phi") == 0,
-              "navion shuffled states: short period and spiral at their roots, refs theta/phi");
+        rc_check(sp && sp->kind == AEROLIN_MODE_SHORT_PERIOD && sr &&
+                     sr->kind == AEROLIN_MODE_SPIRAL &&
+                     strcmp(s.state_names[sp->ref], "theta") == 0 &&
+                     strcmp(s.state_names[sr->ref], "phi") == 0,
+                 "navion shuffled states: short period and spiral at their roots, refs theta/phi");
     }
 
     /* The 4x4 subsystems on their own. */
@@ -400,7 +338,7 @@ static void test_navion(aerolin_modal *mw, const char *json_path)
                              .A = Alat, .V0 = NAV(N_VT)};
     aerolin_mode_set slon, slat;
     int rc1 = aerolin_modal_compute(mw, &sl, &slon), rc2 = aerolin_modal_compute(mw, &sd, &slat);
-    check(rc1 == 0 && rc2 == 0, "navion 4x4 subsystems computed");
+    rc_check(rc1 == 0 && rc2 == 0, "navion 4x4 subsystems computed");
     if (rc1 == 0 && rc2 == 0) {
         int c1, c2, c3, c4, c5;
         find_kind(&slon, AEROLIN_MODE_SHORT_PERIOD, &c1);
@@ -408,16 +346,17 @@ static void test_navion(aerolin_modal *mw, const char *json_path)
         find_kind(&slat, AEROLIN_MODE_ROLL, &c3);
         find_kind(&slat, AEROLIN_MODE_SPIRAL, &c4);
         find_kind(&slat, AEROLIN_MODE_DUTCH_ROLL, &c5);
-        check(slon.nmodes == 2 && c1 == 1 && c2 == 1,
-              "navion longitudinal 4x4: short period and phugoid");
-        check(slat.nmodes == 3 && c3 == 1 && c4 == 1 && c5 == 1,
-              "navion lateral 4x4: roll, spiral, Dutch roll");
+        rc_check(slon.nmodes == 2 && c1 == 1 && c2 == 1,
+                 "navion longitudinal 4x4: short period and phugoid");
+        rc_check(slat.nmodes == 3 && c3 == 1 && c4 == 1 && c5 == 1,
+                 "navion lateral 4x4: roll, spiral, Dutch roll");
         /* both slots stay valid side by side */
-        check(slon.which == AEROLIN_SUB_LONGITUDINAL && slat.which == AEROLIN_SUB_LATERAL &&
-                  strcmp(slon.state_names[0], "u") == 0 && strcmp(slat.state_names[0], "v") == 0,
-              "longitudinal and lateral results kept in separate slots");
+        rc_check(slon.which == AEROLIN_SUB_LONGITUDINAL && slat.which == AEROLIN_SUB_LATERAL &&
+                     strcmp(slon.state_names[0], "u") == 0 && strcmp(slat.state_names[0], "v") == 0,
+                 "longitudinal and lateral results kept in separate slots");
         const aerolin_mode *dr = find_kind(&slat, AEROLIN_MODE_DUTCH_ROLL, &c5);
-        check(dr && eigen_residual(Alat, 4, dr) < 1e-10, "navion lateral 4x4: Dutch roll eigenvector");
+        rc_check(dr && eigen_residual(Alat, 4, dr) < 1e-10,
+                 "navion lateral 4x4: Dutch roll eigenvector");
     }
 }
 
@@ -457,7 +396,7 @@ static void test_coupled(aerolin_modal *mw)
                              .A = M, .V0 = NAV(N_VT)};
     aerolin_mode_set set;
     int rc = aerolin_modal_compute(mw, &ss, &set);
-    check(rc == 0 && set.nmodes == 5, "coupled: modes computed");
+    rc_check(rc == 0 && set.nmodes == 5, "coupled: modes computed");
     if (rc != 0)
         return;
     struct {
@@ -473,10 +412,10 @@ static void test_coupled(aerolin_modal *mw)
         const aerolin_mode *m = nearest(&set, navion_rows[want[k].row].value,
                                         navion_rows[want[k].row].im);
         double wn = hypot(navion_rows[want[k].row].value, navion_rows[want[k].row].im);
-        check(m && m->kind == want[k].kind && rel_err(m->wn, wn) < 0.02,
-              "coupled: %s -> '%s' (want '%s'), lon share %.2f lat share %.2f", want[k].what,
-              m ? m->name : "?", aerolin_mode_kind_name(want[k].kind),
-              m ? m->share_longitudinal : 0, m ? m->share_lateral : 0);
+        rc_check(m && m->kind == want[k].kind && rc_rel_err(m->wn, wn) < 0.02,
+                 "coupled: %s -> '%s' (want '%s'), lon share %.2f lat share %.2f", want[k].what,
+                 m ? m->name : "?", aerolin_mode_kind_name(want[k].kind),
+                 m ? m->share_longitudinal : 0, m ? m->share_lateral : 0);
     }
 }
 
@@ -497,13 +436,13 @@ static void test_split_short_period(aerolin_modal *mw)
      * real roots here (hand check of the premise) */
     double Mq1 = NAV(NM_Q) + NAV(NM_WDOT) * NAV(N_VT), Mw1 = Mw + NAV(NM_WDOT) * NAV(NZ_W);
     double tr = NAV(NZ_W) + Mq1, det = NAV(NZ_W) * Mq1 - NAV(N_VT) * Mw1;
-    check(tr * tr - 4 * det > 0, "split short period: premise, discriminant %.3g > 0",
-          tr * tr - 4 * det);
+    rc_check(tr * tr - 4 * det > 0, "split short period: premise, discriminant %.3g > 0",
+             tr * tr - 4 * det);
     aerolin_statespace ss = {.which = AEROLIN_SUB_LONGITUDINAL, .n = 4, .state_names = lon_names,
                              .A = A, .V0 = NAV(N_VT)};
     aerolin_mode_set s;
     int rc = aerolin_modal_compute(mw, &ss, &s);
-    check(rc == 0, "split short period: computed");
+    rc_check(rc == 0, "split short period: computed");
     if (rc != 0)
         return;
     int nsp, nreal, nfast_real = 0;
@@ -512,9 +451,9 @@ static void test_split_short_period(aerolin_modal *mw)
     for (int k = 0; k < s.nmodes; k++)
         nfast_real += s.modes[k].im == 0 && s.modes[k].wn > 1.0 &&
                       s.modes[k].kind == AEROLIN_MODE_LONGITUDINAL_REAL;
-    check(nsp == 0 && nfast_real == 2,
-          "split short period: no 'short period', two fast 'longitudinal real' roots (%d, %d)",
-          nsp, nfast_real);
+    rc_check(nsp == 0 && nfast_real == 2,
+             "split short period: no 'short period', two fast 'longitudinal real' roots (%d, %d)",
+             nsp, nfast_real);
     for (int k = 0; k < s.nmodes; k++)
         printf("     %-26s %10.4g %+10.4gi\n", s.modes[k].name, s.modes[k].re, s.modes[k].im);
 }
@@ -536,23 +475,23 @@ static void test_extra_states(aerolin_modal *mw)
     A[9 + 10 * 9] = -0.4;
     A[Q + 10 * 8] = 0.05; /* x1 -> pitch moment */
     aerolin_modal *big = aerolin_modal_create(10);
-    check(big != NULL, "extra states: 10-state modal workspace");
+    rc_check(big != NULL, "extra states: 10-state modal workspace");
     if (!big)
         return;
     aerolin_statespace ss = {.which = AEROLIN_SUB_FULL, .n = 10, .state_names = names, .A = A,
                              .V0 = NAV(N_VT)};
     aerolin_mode_set s;
     int rc = aerolin_modal_compute(big, &ss, &s);
-    check(rc == 0 && s.nmodes == 6, "extra states: 6 modes (%d)", s.nmodes);
+    rc_check(rc == 0 && s.nmodes == 6, "extra states: 6 modes (%d)", s.nmodes);
     if (rc == 0) {
         const aerolin_mode *m = nearest(&s, -0.2, sqrt(4 - 0.04));
-        check(m && m->kind == AEROLIN_MODE_OTHER_OSCILLATORY && !m->named,
-              "extra states: the x1-x2 oscillation is '%s' (share of other states %.2f)",
-              m ? m->name : "?", m ? m->share_other : 0);
+        rc_check(m && m->kind == AEROLIN_MODE_OTHER_OSCILLATORY && !m->named,
+                 "extra states: the x1-x2 oscillation is '%s' (share of other states %.2f)",
+                 m ? m->name : "?", m ? m->share_other : 0);
         int named = 0;
         for (int k = 0; k < s.nmodes; k++)
             named += s.modes[k].named;
-        check(named == 5, "extra states: the five aircraft modes still named (%d)", named);
+        rc_check(named == 5, "extra states: the five aircraft modes still named (%d)", named);
     }
     aerolin_modal_free(big);
     (void)mw;
@@ -588,7 +527,7 @@ static void test_uniqueness(aerolin_modal *mw)
                              .A = A, .V0 = 100};
     aerolin_mode_set s;
     int rc = info == 0 ? aerolin_modal_compute(mw, &ss, &s) : -100;
-    check(rc == 0 && s.nmodes == 4, "uniqueness: 4 real lateral modes (rc %d)", rc);
+    rc_check(rc == 0 && s.nmodes == 4, "uniqueness: 4 real lateral modes (rc %d)", rc);
     if (rc != 0)
         return;
     int nspiral, nroll, nreal;
@@ -596,9 +535,9 @@ static void test_uniqueness(aerolin_modal *mw)
     find_kind(&s, AEROLIN_MODE_ROLL, &nroll);
     find_kind(&s, AEROLIN_MODE_LATERAL_REAL, &nreal);
     const aerolin_mode *a = nearest(&s, -0.01, 0), *b = nearest(&s, -0.05, 0);
-    check(nspiral == 0 && nroll == 1 && nreal == 3 && a->kind == AEROLIN_MODE_LATERAL_REAL &&
-              b->kind == AEROLIN_MODE_LATERAL_REAL,
-          "uniqueness: two spiral-like roots -> both 'lateral real', roll still named");
+    rc_check(nspiral == 0 && nroll == 1 && nreal == 3 && a->kind == AEROLIN_MODE_LATERAL_REAL &&
+                 b->kind == AEROLIN_MODE_LATERAL_REAL,
+             "uniqueness: two spiral-like roots -> both 'lateral real', roll still named");
 }
 
 static void test_errors(aerolin_modal *mw)
@@ -611,22 +550,23 @@ static void test_errors(aerolin_modal *mw)
     aerolin_mode_set s;
     A[Q + 8 * W] = NAN;
     int rc = aerolin_modal_compute(mw, &ss, &s);
-    check(rc == AEROLIN_NONFINITE && strstr(aerolin_modal_message(mw), "A[q][w] is NaN"),
-          "errors: NaN in A -> AEROLIN_NONFINITE '%s'", aerolin_modal_message(mw));
+    rc_check(rc == AEROLIN_NONFINITE && strstr(aerolin_modal_message(mw), "A[q][w] is NaN"),
+             "errors: NaN in A -> AEROLIN_NONFINITE '%s'", aerolin_modal_message(mw));
     navion_matrix(A, 8, order, NAV(NM_W));
     ss.V0 = 0;
     rc = aerolin_modal_compute(mw, &ss, &s);
-    check(rc == AEROLIN_ERR_VALUE, "errors: V0 = 0 -> AEROLIN_ERR_VALUE '%s'",
-          aerolin_modal_message(mw));
+    rc_check(rc == AEROLIN_ERR_VALUE, "errors: V0 = 0 -> AEROLIN_ERR_VALUE '%s'",
+             aerolin_modal_message(mw));
     ss.V0 = NAV(N_VT);
     ss.n = 9;
     rc = aerolin_modal_compute(mw, &ss, &s);
-    check(rc == AEROLIN_ERR_ARGUMENT, "errors: order above the workspace size -> argument error");
+    rc_check(rc == AEROLIN_ERR_ARGUMENT,
+             "errors: order above the workspace size -> argument error");
     ss.n = 8;
     ss.which = 7;
     rc = aerolin_modal_compute(mw, &ss, &s);
-    check(rc == AEROLIN_ERR_ARGUMENT, "errors: unknown subsystem -> argument error");
-    check(aerolin_modal_create(0) == NULL, "errors: modal workspace of order 0 refused");
+    rc_check(rc == AEROLIN_ERR_ARGUMENT, "errors: unknown subsystem -> argument error");
+    rc_check(aerolin_modal_create(0) == NULL, "errors: modal workspace of order 0 refused");
 }
 
 /* ---- Boeing 747: a hand-built body-axis linearisation ------------------------------ */
@@ -791,7 +731,7 @@ static void test_747(void)
     b747 *b = &bb;
     build_747(b);
     aerolin_flight *fl = aerolin_flight_create(&b->model);
-    check(fl != NULL, "747: flight workspace");
+    rc_check(fl != NULL, "747: flight workspace");
     if (!fl)
         return;
     int rc;
@@ -799,7 +739,7 @@ static void test_747(void)
     /* the published modes from the published body-axis derivatives */
     aerolin_mode_set body, stab;
     rc = aerolin_flight_modes(fl, &b->lin, AEROLIN_SUB_FULL, &body);
-    check(rc == 0, "747 body: modes rc %d %s", rc, aerolin_flight_message(fl));
+    rc_check(rc == 0, "747 body: modes rc %d %s", rc, aerolin_flight_message(fl));
     if (rc != 0) {
         aerolin_flight_free(fl);
         return;
@@ -819,27 +759,27 @@ static void test_747(void)
         const aerolin_mode *m = find_kind(&body, want[k].kind, &count);
         const char *nm = aerolin_mode_kind_name(want[k].kind);
         if (!m || count != 1) {
-            check(0, "747 body: %s found once (%d)", nm, count);
+            rc_check(0, "747 body: %s found once (%d)", nm, count);
             continue;
         }
         if (want[k].zeta > 0)
-            check(rel_err(m->wn, want[k].wn_or_invT) <= want[k].tol_wn &&
-                      rel_err(m->zeta, want[k].zeta) <= want[k].tol_zeta,
-                  "747 body: %s wn %.4g (CR-2144 %.4g), zeta %.4g (%.4g)", nm, m->wn,
-                  want[k].wn_or_invT, m->zeta, want[k].zeta);
+            rc_check(rc_rel_err(m->wn, want[k].wn_or_invT) <= want[k].tol_wn &&
+                         rc_rel_err(m->zeta, want[k].zeta) <= want[k].tol_zeta,
+                     "747 body: %s wn %.4g (CR-2144 %.4g), zeta %.4g (%.4g)", nm, m->wn,
+                     want[k].wn_or_invT, m->zeta, want[k].zeta);
         else
-            check(m->im == 0 && rel_err(-m->re, want[k].wn_or_invT) <= want[k].tol_wn,
-                  "747 body: %s 1/T %.4g (CR-2144 %.4g)", nm, -m->re, want[k].wn_or_invT);
+            rc_check(m->im == 0 && rc_rel_err(-m->re, want[k].wn_or_invT) <= want[k].tol_wn,
+                     "747 body: %s 1/T %.4g (CR-2144 %.4g)", nm, -m->re, want[k].wn_or_invT);
     }
 
     /* rotation: alpha0, a hand-rotated entry, the round trip, invariant eigenvalues */
     double alpha0;
     rc = aerolin_axes_alpha0(fl, &b->lin, &alpha0);
-    check(rc == 0 && fabs(alpha0 - b->alpha0) < 1e-14, "747: alpha0 = %.6f deg (5.7)",
-          alpha0 * 180 / PI);
+    rc_check(rc == 0 && fabs(alpha0 - b->alpha0) < 1e-14, "747: alpha0 = %.6f deg (5.7)",
+             alpha0 * 180 / PI);
     aerolin_linear sl;
     rc = aerolin_axes_transform(fl, &b->lin, AEROLIN_AXES_STABILITY, &sl, &alpha0);
-    check(rc == 0, "747: body -> stability rc %d %s", rc, aerolin_flight_message(fl));
+    rc_check(rc == 0, "747: body -> stability rc %d %s", rc, aerolin_flight_message(fl));
     if (rc != 0) {
         aerolin_flight_free(fl);
         return;
@@ -847,30 +787,31 @@ static void test_747(void)
     double c = b->c0, s = b->s0;
     /* X_u_s = c^2 X_u + c s (X_w + Z_u) + s^2 Z_w (T fx T^T, by hand) */
     double xus = c * c * B7(B_XU) + c * s * (B7(B_XW) + B7(B_ZU)) + s * s * B7(B_ZW);
-    check(fabs(sl.fx[U + U * NS] - xus) < 1e-14 && fabs(sl.x[U] - b->V) < 1e-10 &&
-              fabs(sl.x[W]) < 1e-10,
-          "747: stability fx[u][u] = %.6g (hand %.6g), u_s = V, w_s = 0", sl.fx[U + U * NS], xus);
+    rc_check(fabs(sl.fx[U + U * NS] - xus) < 1e-14 && fabs(sl.x[U] - b->V) < 1e-10 &&
+                 fabs(sl.x[W]) < 1e-10,
+             "747: stability fx[u][u] = %.6g (hand %.6g), u_s = V, w_s = 0", sl.fx[U + U * NS],
+             xus);
     /* the kinematic q terms rotate into (-w_s0, u_s0) = (0, V) */
-    check(fabs(sl.fx[U + Q * NS] - (c * (-b->W0) + s * (B7(B_ZQ) + b->U0)) ) < 1e-12 &&
-              fabs(sl.fx[TH + TH * NS]) == 0 && fabs(sl.fx[U + TH * NS] + G_STD) < 1e-12 &&
-              fabs(sl.fx[W + TH * NS]) < 1e-12,
-          "747: stability gravity terms -g (u row) and 0 (w row) at theta0 = alpha0");
+    rc_check(fabs(sl.fx[U + Q * NS] - (c * (-b->W0) + s * (B7(B_ZQ) + b->U0)) ) < 1e-12 &&
+                 fabs(sl.fx[TH + TH * NS]) == 0 && fabs(sl.fx[U + TH * NS] + G_STD) < 1e-12 &&
+                 fabs(sl.fx[W + TH * NS]) < 1e-12,
+             "747: stability gravity terms -g (u row) and 0 (w row) at theta0 = alpha0");
     static double A_s[NS * NS], fx_s[NS * NS];
     memcpy(A_s, sl.A, sizeof A_s);
     memcpy(fx_s, sl.fx, sizeof fx_s);
     rc = aerolin_flight_modes(fl, &sl, AEROLIN_SUB_FULL, &stab);
-    check(rc == 0 && stab.nmodes == body.nmodes, "747 stability: modes");
+    rc_check(rc == 0 && stab.nmodes == body.nmodes, "747 stability: modes");
     if (rc == 0) {
         int same = stab.nmodes == body.nmodes;
         for (int k = 0; k < stab.nmodes && same; k++)
             same &= fabs(stab.modes[k].re - body.modes[k].re) <= 1e-9 * body.modes[k].wn &&
                     fabs(stab.modes[k].im - body.modes[k].im) <= 1e-9 * body.modes[k].wn &&
                     stab.modes[k].kind == body.modes[k].kind;
-        check(same, "747: eigenvalues and names identical in body and stability axes");
+        rc_check(same, "747: eigenvalues and names identical in body and stability axes");
     }
     aerolin_linear back;
     rc = aerolin_axes_rotate(fl, &sl, -alpha0, &back); /* in = the previous result */
-    check(rc == 0, "747: stability -> body rc %d", rc);
+    rc_check(rc == 0, "747: stability -> body rc %d", rc);
     if (rc == 0) {
         double sc, d;
         int ok = 1;
@@ -884,9 +825,9 @@ static void test_747(void)
         ok &= d <= 1e-13 * sc;
         d = max_abs_diff(b->x, back.x, NS, &sc);
         ok &= d <= 1e-13 * sc;
-        check(ok, "747: body -> stability -> body returns A, B, fxd, C, x");
+        rc_check(ok, "747: body -> stability -> body returns A, B, fxd, C, x");
         d = max_abs_diff(A_s, b->A, NS * NS, &sc);
-        check(d > 1e-3 * sc, "747: the stability-axis A differs from the body-axis A (%.3g)", d);
+        rc_check(d > 1e-3 * sc, "747: the stability-axis A differs from the body-axis A (%.3g)", d);
     }
 
     /* Stability-axis derivatives (rotated from the printed body-axis ones, within 2 %) against
@@ -902,8 +843,8 @@ static void test_747(void)
      * L' = (L + (Ixz/Ix) N)/(1 - Ixz^2/(Ix Iz)), N' = (N + (Ixz/Iz) L)/(same). */
     aerolin_flight_derivs d;
     rc = aerolin_flight_derivatives(fl, &b->lin, AEROLIN_AXES_STABILITY, &d);
-    check(rc == 0 && fabs(d.alpha0 - b->alpha0) < 1e-14, "747: stability derivatives rc %d %s",
-          rc, aerolin_flight_message(fl));
+    rc_check(rc == 0 && fabs(d.alpha0 - b->alpha0) < 1e-14, "747: stability derivatives rc %d %s",
+             rc, aerolin_flight_message(fl));
     if (rc == 0) {
         double qS = B7(B_QBAR) * B7(B_S), m = b->mass, V = b->V, Vb = b->V, cb = B7(B_CBAR);
         double bs = B7(B_B), a = b->alpha0, Ix = B7(B_IX), Iz = B7(B_IZ), Ixz = B7(B_IXZ);
@@ -943,16 +884,16 @@ static void test_747(void)
         for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
             double v = NAN;
             int r = aerolin_flight_derivative_get(&d, rows[k].name, &v);
-            check(r == 0 && rel_err(v, rows[k].expect) <= rows[k].tol,
-                  "747 stability %-8s %11.5g  from Table IX-2 %11.5g  (%+.2f %%, tol %.0f %%)",
-                  rows[k].name, v, rows[k].expect, 100 * (v - rows[k].expect) / rows[k].expect,
-                  100 * rows[k].tol);
+            rc_check(r == 0 && rc_rel_err(v, rows[k].expect) <= rows[k].tol,
+                     "747 stability %-8s %11.5g  from Table IX-2 %11.5g  (%+.2f %%, tol %.0f %%)",
+                     rows[k].name, v, rows[k].expect, 100 * (v - rows[k].expect) / rows[k].expect,
+                     100 * rows[k].tol);
         }
         /* X_de: CD_de is not tabulated (0), so the rotated body values must nearly cancel */
         double xde = NAN;
         aerolin_flight_derivative_get(&d, "X_de", &xde);
-        check(fabs(xde) <= 0.02 * fabs(B7(B_XDE)), "747 stability X_de %.3g ~ 0 (CD_de = 0)",
-              xde);
+        rc_check(fabs(xde) <= 0.02 * fabs(B7(B_XDE)), "747 stability X_de %.3g ~ 0 (CD_de = 0)",
+                 xde);
         /* nondimensional: the outputs carry Table IX-2 exactly */
         struct {
             const char *name;
@@ -965,8 +906,8 @@ static void test_747(void)
         for (size_t k = 0; k < sizeof nd / sizeof nd[0]; k++) {
             double v = NAN;
             int r = aerolin_flight_derivative_get(&d, nd[k].name, &v);
-            check(r == 0 && fabs(v - nd[k].expect) <= 1e-12 * fabs(nd[k].expect),
-                  "747 stability %-11s %.10g (Table IX-2 %.10g)", nd[k].name, v, nd[k].expect);
+            rc_check(r == 0 && fabs(v - nd[k].expect) <= 1e-12 * fabs(nd[k].expect),
+                     "747 stability %-11s %.10g (Table IX-2 %.10g)", nd[k].name, v, nd[k].expect);
         }
         /* Unprimed from primed, against the README's priming formula in the other direction */
         double L = NAN, N = NAN, Lq = NAN, Nq = NAN;
@@ -974,13 +915,13 @@ static void test_747(void)
         aerolin_flight_derivative_get(&d, "N_p", &N);
         aerolin_flight_derivative_get(&d, "L'_p", &Lq);
         aerolin_flight_derivative_get(&d, "N'_p", &Nq);
-        check(fabs(PRIME_L(L, N) - Lq) <= 1e-12 * fabs(Lq) && fabs(PRIME_N(L, N) - Nq) <= 1e-12 * fabs(Nq),
-              "747: unprimed L_p, N_p re-primed by the README formula give L'_p, N'_p");
+        rc_check(fabs(PRIME_L(L, N) - Lq) <= 1e-12 * fabs(Lq) && fabs(PRIME_N(L, N) - Nq) <= 1e-12 * fabs(Nq),
+                 "747: unprimed L_p, N_p re-primed by the README formula give L'_p, N'_p");
 #undef PRIME_L
 #undef PRIME_N
     }
     rc = aerolin_flight_derivatives(fl, &b->lin, AEROLIN_AXES_BODY, &d);
-    check(rc == 0, "747: body derivatives");
+    rc_check(rc == 0, "747: body derivatives");
     if (rc == 0) {
         double zq = NAN, lb = NAN, ybeta = NAN, cla = NAN, clp = NAN, zwd = NAN;
         aerolin_flight_derivative_get(&d, "Z_q", &zq);
@@ -989,19 +930,20 @@ static void test_747(void)
         aerolin_flight_derivative_get(&d, "CL_alpha", &cla);
         aerolin_flight_derivative_get(&d, "Cl_p", &clp);
         aerolin_flight_derivative_get(&d, "Z_wdot", &zwd);
-        check(fabs(zq - (B7(B_ZQ) + b->U0)) < 1e-12 && fabs(lb - B7(B_LB)) < 1e-12 &&
-                  fabs(zwd - B7(B_ZWDOT)) < 1e-15,
-              "747 body: Z_q = Z_q(aero) + U0, L'_beta and Z_wdot as printed (raw entries)");
-        check(fabs(ybeta - B7(B_YV) * b->V) < 1e-12, "747 body: Y_beta = V Y_v = %.4g", ybeta);
+        rc_check(fabs(zq - (B7(B_ZQ) + b->U0)) < 1e-12 && fabs(lb - B7(B_LB)) < 1e-12 &&
+                     fabs(zwd - B7(B_ZWDOT)) < 1e-15,
+                 "747 body: Z_q = Z_q(aero) + U0, L'_beta and Z_wdot as printed (raw entries)");
+        rc_check(fabs(ybeta - B7(B_YV) * b->V) < 1e-12, "747 body: Y_beta = V Y_v = %.4g", ybeta);
         /* alpha derivative is axis-independent; roll rate in body axes is p_b = c p_s - s r_s */
-        check(fabs(cla - B7(B_CLA)) < 1e-12 &&
-                  fabs(clp - (c * B7(B_CLP) - s * B7(B_CLR))) < 1e-12,
-              "747 body: CL_alpha %.6g invariant, Cl_p(body) = c Cl_p - s Cl_r = %.6g", cla, clp);
+        rc_check(fabs(cla - B7(B_CLA)) < 1e-12 &&
+                     fabs(clp - (c * B7(B_CLP) - s * B7(B_CLR))) < 1e-12,
+                 "747 body: CL_alpha %.6g invariant, Cl_p(body) = c Cl_p - s Cl_r = %.6g", cla,
+                 clp);
         FILE *tmp = tmpfile();
         if (tmp) {
             int r1 = aerolin_print_flight_derivatives_text(&d, tmp);
             int r2 = aerolin_print_flight_derivatives_json(&d, tmp);
-            check(r1 == 0 && r2 == 0 && ftell(tmp) > 200, "747: derivative printers");
+            rc_check(r1 == 0 && r2 == 0 && ftell(tmp) > 200, "747: derivative printers");
             fclose(tmp);
         }
     }
@@ -1009,10 +951,10 @@ static void test_747(void)
     /* subsystems of the body-axis linearisation */
     aerolin_statespace lon;
     rc = aerolin_flight_subsystem(fl, &b->lin, AEROLIN_SUB_LONGITUDINAL, &lon);
-    check(rc == 0 && lon.n == 4 && strcmp(lon.state_names[3], "theta") == 0 &&
-              lon.A[1 + 2 * 4] == b->A[W + Q * NS] && lon.B[2 + IN_DE * 4] == b->B[Q + IN_DE * NS] &&
-              fabs(lon.V0 - b->V) < 1e-10,
-          "747: longitudinal subsystem [u w q theta] picks A and B entries");
+    rc_check(rc == 0 && lon.n == 4 && strcmp(lon.state_names[3], "theta") == 0 &&
+                 lon.A[1 + 2 * 4] == b->A[W + Q * NS] && lon.B[2 + IN_DE * 4] == b->B[Q + IN_DE * NS] &&
+                 fabs(lon.V0 - b->V) < 1e-10,
+             "747: longitudinal subsystem [u w q theta] picks A and B entries");
     aerolin_mode_set lat;
     rc = aerolin_flight_modes(fl, &b->lin, AEROLIN_SUB_LATERAL, &lat);
     int nr, ns, nd;
@@ -1021,23 +963,23 @@ static void test_747(void)
         find_kind(&lat, AEROLIN_MODE_SPIRAL, &ns);
         find_kind(&lat, AEROLIN_MODE_DUTCH_ROLL, &nd);
     }
-    check(rc == 0 && lat.nmodes == 3 && nr == 1 && ns == 1 && nd == 1,
-          "747: lateral subsystem modes roll, spiral, Dutch roll");
+    rc_check(rc == 0 && lat.nmodes == 3 && nr == 1 && ns == 1 && nd == 1,
+             "747: lateral subsystem modes roll, spiral, Dutch roll");
 
     /* errors */
     double saved = b->fx[Q + W * NS];
     b->fx[Q + W * NS] = INFINITY;
     rc = aerolin_axes_rotate(fl, &b->lin, 0.1, &back);
-    check(rc == AEROLIN_NONFINITE && strstr(aerolin_flight_message(fl), "fx[q][w]"),
-          "747: Inf in fx -> AEROLIN_NONFINITE '%s'",
-          aerolin_flight_message(fl));
+    rc_check(rc == AEROLIN_NONFINITE && strstr(aerolin_flight_message(fl), "fx[q][w]"),
+             "747: Inf in fx -> AEROLIN_NONFINITE '%s'",
+             aerolin_flight_message(fl));
     b->fx[Q + W * NS] = saved;
-    check(aerolin_axes_transform(fl, &b->lin, 5, &back, NULL) == AEROLIN_ERR_ARGUMENT,
-          "747: unknown axes refused");
+    rc_check(aerolin_axes_transform(fl, &b->lin, 5, &back, NULL) == AEROLIN_ERR_ARGUMENT,
+             "747: unknown axes refused");
     int axes = -1;
-    check(aerolin_axes_parse("stability", &axes) == 0 && axes == AEROLIN_AXES_STABILITY &&
-              aerolin_axes_parse("wind", &axes) == AEROLIN_ERR_VALUE,
-          "axes names parse");
+    rc_check(aerolin_axes_parse("stability", &axes) == 0 && axes == AEROLIN_AXES_STABILITY &&
+                 aerolin_axes_parse("wind", &axes) == AEROLIN_ERR_VALUE,
+             "axes names parse");
     aerolin_flight_free(fl);
 }
 
@@ -1049,21 +991,21 @@ static void test_missing_states(void)
     aerolin_model m = {.abi_version = AEROLIN_ABI_VERSION, .name = "partial", .nx = 3,
                        .state_names = names, .param_defaults = pdef};
     aerolin_flight *fl = aerolin_flight_create(&m);
-    check(fl != NULL, "partial model: flight workspace");
+    rc_check(fl != NULL, "partial model: flight workspace");
     if (!fl)
         return;
     double x[3] = {100, 0, 0}, A[9] = {-1, 0, 0, 0, -2, 0, 0, 0, -3}, z[9] = {0};
     aerolin_linear lin = {.model = &m, .nx = 3, .x = x, .A = A, .fx = A, .fxd = z};
     aerolin_statespace ss;
     int rc = aerolin_flight_subsystem(fl, &lin, AEROLIN_SUB_LONGITUDINAL, &ss);
-    check(rc == AEROLIN_ERR_UNKNOWN && strstr(aerolin_flight_message(fl), "theta"),
-          "partial model: longitudinal subsystem -> '%s'", aerolin_flight_message(fl));
+    rc_check(rc == AEROLIN_ERR_UNKNOWN && strstr(aerolin_flight_message(fl), "theta"),
+             "partial model: longitudinal subsystem -> '%s'", aerolin_flight_message(fl));
     aerolin_mode_set s;
     rc = aerolin_flight_modes(fl, &lin, AEROLIN_SUB_FULL, &s);
     int all_lon_real = rc == 0 && s.nmodes == 3;
     for (int k = 0; all_lon_real && k < 3; k++)
         all_lon_real &= s.modes[k].kind == AEROLIN_MODE_LONGITUDINAL_REAL;
-    check(all_lon_real, "partial model: diagonal A gives three 'longitudinal real' modes");
+    rc_check(all_lon_real, "partial model: diagonal A gives three 'longitudinal real' modes");
     aerolin_flight_free(fl);
 }
 
@@ -1083,14 +1025,14 @@ int main(int argc, char **argv)
         }
     }
     if (tsv[0])
-        check_tsv(tsv[0], navion_rows, sizeof navion_rows / sizeof navion_rows[0]);
+        RC_CHECK_TSV_ROWS(tsv[0], navion_rows, "Navion values");
     if (tsv[1])
-        check_tsv(tsv[1], b747_rows, sizeof b747_rows / sizeof b747_rows[0]);
+        RC_CHECK_TSV_ROWS(tsv[1], b747_rows, "Boeing 747 values");
 
     aerolin_modal *mw = aerolin_modal_create(8);
-    check(mw != NULL, "modal workspace for 8 states");
+    rc_check(mw != NULL, "modal workspace for 8 states");
     if (!mw) {
-        printf("%d passed, %d failed\n", npassed, nfailed);
+        rc_summary();
         return 1;
     }
     test_navion(mw, json_path);
@@ -1102,6 +1044,5 @@ int main(int argc, char **argv)
     aerolin_modal_free(mw);
     test_747();
     test_missing_states();
-    printf("%d passed, %d failed\n", npassed, nfailed);
-    return nfailed == 0 ? 0 : 1;
+    return rc_summary();
 }
