@@ -34,9 +34,8 @@ void fe_src_free(aero_expr_src *src)
     free(src->text);
     free(src->line_starts);
     free(src->line_cols);
-    free(src->line_nums);
     src->text = NULL;
-    src->line_starts = src->line_cols = src->line_nums = NULL;
+    src->line_starts = src->line_cols = NULL;
     src->nlines = 0;
 }
 

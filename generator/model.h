@@ -72,10 +72,9 @@ typedef struct aero_expr_src {
      * continues; the column of an offset on the first line is loc.col + off. */
     int nlines;
     int *line_starts;
-    int *line_cols;   /* column in the model file where that line's part starts */
-    /* Text that came from another file (a DAVE-ML import): when set, line_nums[k]
-     * is the file line of expression line k and columns are unknown (0). */
-    int *line_nums;
+    int *line_cols;   /* column in the model file where that line's part starts;
+                       * -L: the line came from another file (a DAVE-ML import)
+                       * where it is line L, and columns are unknown (0) */
 } aero_expr_src;
 
 typedef struct aero_def {

@@ -386,13 +386,11 @@ static void build_src(lexer *L, aero_expr_src *src, const tok *first, const tok 
     buf[len] = '\0';
     src->text = buf;
     src->nlines = k + 1;
-    if (L->line_map) {
-        src->line_nums = fe_alloc((size_t)src->nlines * sizeof(int));
+    if (L->line_map)
         for (int j = 0; j < src->nlines; j++) {
             aero_loc at = loc_at(L, first->line + j, 0);
-            src->line_nums[j] = at.line;
+            src->line_cols[j] = -at.line;
         }
-    }
 }
 
 /* Index of the first token after the expression starting at i: it ends at the
@@ -1498,14 +1496,6 @@ aero_loc aero_expr_loc(const aero_expr_src *src, int offset)
     aero_loc loc = src->loc;
     if (offset < 0)
         offset = 0;
-    if (src->line_nums && src->nlines > 0 && src->line_starts) {
-        int k = 0;
-        while (k + 1 < src->nlines && src->line_starts[k + 1] <= offset)
-            k++;
-        loc.line = src->line_nums[k];
-        loc.col = 0;
-        return loc;
-    }
     if (src->nlines <= 0 || !src->line_starts || !src->line_cols) {
         loc.col += offset;
         return loc;
@@ -1513,6 +1503,11 @@ aero_loc aero_expr_loc(const aero_expr_src *src, int offset)
     int k = 0;
     while (k + 1 < src->nlines && src->line_starts[k + 1] <= offset)
         k++;
+    if (src->line_cols[k] < 0) { /* a line of an imported file */
+        loc.line = -src->line_cols[k];
+        loc.col = 0;
+        return loc;
+    }
     loc.line += k;
     loc.col = src->line_cols[k] + (offset - src->line_starts[k]);
     return loc;

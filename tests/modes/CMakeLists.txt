@@ -4,7 +4,7 @@ target_link_libraries(modes_unit PRIVATE aerolin_rt aerolin_testkit m)
 # The TSV paths let the test check the published numbers it carries against the tree's copies.
 add_test(NAME modes_unit
          COMMAND modes_unit ${PROJECT_SOURCE_DIR}/tests/data/cr96008_navion.tsv
-                 ${CMAKE_CURRENT_SOURCE_DIR}/data/cr2144_b747_fc2_power_approach.tsv
+                 ${PROJECT_SOURCE_DIR}/tests/data/cr2144_b747_fc2_power_approach.tsv
                  --json ${CMAKE_CURRENT_BINARY_DIR}/navion_modes.json)
 
 find_package(Python3 COMPONENTS Interpreter)
