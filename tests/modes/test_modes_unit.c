@@ -2,7 +2,7 @@
 /*
  * Usage: modes_unit [NAVION_TSV B747_TSV] [--json FILE]
  * With the two TSV paths (the tree's copies: tests/data/cr96008_navion.tsv and
- * tests/modes/data/cr2144_b747_fc2_power_approach.tsv) every published number
+ * tests/data/cr2144_b747_fc2_power_approach.tsv) every published number
  * carried below is also checked against its row there. --json writes the JSON
  * of the Navion's modes to FILE for an external validity check.
  *
