@@ -1659,6 +1659,46 @@ static void emit_variable(translator *t, int k, const aero_loc *bind_loc)
                                v->units, v->units[0] ? "]" : ""));
 }
 
+/* The variables an expression refers to, by <ci>. */
+static void collect_refs(translator *t, xmlNode *n, int **refs, int *nrefs)
+{
+    for (xmlNode *c = first_el(n); c; c = next_el(c)) {
+        if (is_el(c, "ci")) {
+            int v = find_var(t, text_of(t, c));
+            if (v >= 0) {
+                *refs = xgrow(*refs, (size_t)(*nrefs + 1) * sizeof **refs);
+                (*refs)[(*nrefs)++] = v;
+            }
+        } else {
+            collect_refs(t, c->children, refs, nrefs);
+        }
+    }
+}
+
+/* Emits variable k after the variables it uses (state: 0 new, 1 in progress, 2 written). A cycle is
+ * left for the front end to report, with the names of the variables on it. */
+static void emit_in_order(translator *t, int k, int *state, const aero_loc *bind_loc)
+{
+    if (state[k])
+        return;
+    state[k] = 1;
+    int *refs = NULL, nrefs = 0;
+    if (t->vx[k].math) {
+        collect_refs(t, t->vx[k].math, &refs, &nrefs);
+    } else if (t->vx[k].fn >= 0) {
+        const dml_fn *f = &t->fns[t->vx[k].fn];
+        for (int a = 0; a < f->nargs; a++) {
+            refs = xgrow(refs, (size_t)(nrefs + 1) * sizeof *refs);
+            refs[nrefs++] = f->args[a].var;
+        }
+    }
+    for (int r = 0; r < nrefs; r++)
+        emit_in_order(t, refs[r], state, bind_loc);
+    free(refs);
+    emit_variable(t, k, bind_loc);
+    state[k] = 2;
+}
+
 /* ---- check cases ------------------------------------------------------------------------------------- */
 /* The variable a check-case signal means: by varID, or by name (several variables may share a name:
  * an input signal then means the input, an output signal the output). */
@@ -2054,8 +2094,13 @@ static int run(const char *path, const char *prefix, int nbind, const char *cons
         for (int v = 0; v < tb->nvariant; v++)
             emit_table(t, tb, &tb->variants[v]);
     }
-    for (int k = 0; k < t->nvar && !info_only; k++)
-        emit_variable(t, k, bind_loc);
+    if (!info_only) {
+        /* dependencies first, otherwise in file order: the text reads top-down */
+        int *state = xalloc((size_t)(t->nvar ? t->nvar : 1) * sizeof *state);
+        for (int k = 0; k < t->nvar; k++)
+            emit_in_order(t, k, state, bind_loc);
+        free(state);
+    }
 
     if (info) {
         fill_info(t, root, info);

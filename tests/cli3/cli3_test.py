@@ -375,8 +375,40 @@ def test_explain():
     run("explain", NAVION, "--only", "X_nosuch", expect="nonzero")
 
 
+
+def test_trim_b747():
+    """Every bundled model trims from its default guess and from a perturbed one: the 747 at 278 ft/s."""
+    b747 = "models/b747_fc2.aero"
+    base = run_json("trim", b747, "--kind", "level", "--set", "V=278", "--format", "json")
+    far = run_json("trim", b747, "--kind", "level", "--set", "V=278", "--set", "u=240",
+                   "--set", "w=0", "--set", "theta=0", "--set", "thrust=0", "--set", "de=0.2",
+                   "--format", "json")
+    if not base or not far:
+        return
+    for label, doc in (("default guess", base), ("perturbed guess", far)):
+        t, pt = doc["trim"], doc["point"]
+        check(t["status"] == 0, "747 %s: trim converges (%s)" % (label, t["message"]))
+        worst = max(abs(r) for r in t["residuals"].values())
+        check(worst < 1e-8, "747 %s: residuals below 1e-8 (worst %.3g)" % (label, worst))
+        V = math.sqrt(pt["u"] ** 2 + pt["v"] ** 2 + pt["w"] ** 2)
+        alpha = math.atan2(pt["w"], pt["u"])
+        check(abs(V - 278) < 1e-9 and abs(alpha - pt["theta"]) < 1e-9,
+              "747 %s: V = 278 ft/s and alpha = theta (%.6g deg)" % (label, alpha / DEG))
+    diff = max(abs(far["point"][k] - base["point"][k]) / max(abs(base["point"][k]), 1.0)
+               for k in base["trim"]["free"])
+    check(diff < 1e-9, "747: both guesses reach the same trim (largest difference %.3g)" % diff)
+    # Near the report's condition (alpha0 = 5.7 deg at 278 ft/s) the trimmed alpha is close to it.
+    alpha = math.atan2(base["point"]["w"], base["point"]["u"]) / DEG
+    check(abs(alpha - 5.7) < 0.5, "747 trimmed alpha %.3f deg is near the report's 5.7 deg" % alpha)
+    modes = run_json("modes", b747, "--trim", "level", "--set", "V=278", "--format", "json")
+    if modes:
+        names = sorted(m["name"] for m in modes["modes"])
+        want = ["Dutch roll", "phugoid", "roll subsidence", "short period", "spiral"]
+        check(all(n in names for n in want), "747 trimmed: the five modes are named (%s)" % names)
+
 TESTS = {
     "trim_level": test_trim_level,
+    "trim_b747": test_trim_b747,
     "trim_turn_pullup": test_trim_turn_pullup,
     "trim_general": test_trim_general,
     "modes": test_modes,
