@@ -186,6 +186,8 @@ typedef struct translator {
     int npool, pool_cap;
     void **pool;
     int info_only;            /* read declarations and check cases only */
+    int nungridded;
+    xmlNode **ungridded;      /* the ungriddedTableDefs, refused, for better messages about references */
 } translator;
 
 static void *keep(translator *t, void *p)
@@ -327,7 +329,7 @@ static char *text_of(translator *t, xmlNode *n)
     return trim_inplace(b.s);
 }
 
-/* A text made only of text nodes and comments (no elements inside). */
+/* Whether an element has elements inside (a number or a name must be plain text). */
 static int has_element_child(xmlNode *n) { return first_el(n->children) != NULL; }
 
 /* ---- numbers ---------------------------------------------------------------------------------------- */
@@ -670,7 +672,7 @@ static ex translate_cn(translator *t, xmlNode *n)
 {
     const char *type = attr(t, n, "type");
     const char *base = attr(t, n, "base");
-    if (base && strcmp(trim_inplace((char *)base), "10")) {
+    if (base && strcmp(base, "10")) {
         err(t, n, "<cn base=\"%s\"> is not supported (only base 10)", base);
         return EX_FAIL;
     }
@@ -1289,6 +1291,10 @@ static int collect_table(translator *t, xmlNode *n, const char *id, const char *
 
 static void reject_ungridded(translator *t, xmlNode *n)
 {
+    if (is_el(n, "ungriddedTableDef")) {
+        t->ungridded = xgrow(t->ungridded, (size_t)(t->nungridded + 1) * sizeof *t->ungridded);
+        t->ungridded[t->nungridded++] = n;
+    }
     err(t, n, "<%s>: ungridded tables are not supported by aerolin (only gridded tables: "
               "breakpointDef + griddedTableDef)",
         el_name(n));
@@ -1335,6 +1341,8 @@ static int read_arg(translator *t, xmlNode *c, dml_arg *a, int allow_minmax)
         a->cubic = 0;
     } else if (!strcmp(ip, "cubicSpline")) {
         a->cubic = 1;
+        warn(t, c, "interpolate=\"cubicSpline\": aerolin's cubic tables are C1 Hermite with three-point "
+                   "slopes, whose values between breakpoints differ from a cubic spline's");
     } else if (!strcmp(ip, "discrete") || !strcmp(ip, "floor") || !strcmp(ip, "ceiling") ||
                !strcmp(ip, "quadraticSpline")) {
         err(t, c, "interpolate=\"%s\" is not supported (linear or cubicSpline)", ip);
@@ -1480,6 +1488,15 @@ static void collect_function(translator *t, xmlNode *n)
         const char *id = attr(t, body, "gtID");
         int k = id ? find_table(t, id) : -1;
         if (k < 0) {
+            for (int u = 0; id && u < t->nungridded; u++) {
+                const char *utid = attr(t, t->ungridded[u], "utID");
+                if (utid && !strcmp(utid, id)) {
+                    err(t, body, "<griddedTableRef gtID=\"%s\"> refers to the ungriddedTableDef at line %d; "
+                                 "ungridded tables are not supported",
+                        id, node_line(t->ungridded[u]));
+                    return;
+                }
+            }
             err(t, body, "<griddedTableRef gtID=\"%s\">: no griddedTableDef has that gtID", id ? id : "");
             return;
         }
@@ -2120,6 +2137,7 @@ done:
     free(t->fns);
     free(t->names);
     free(t->name_lines);
+    free(t->ungridded);
     for (int k = 0; k < t->npool; k++)
         free(t->pool[k]);
     free(t->pool);

@@ -53,11 +53,22 @@ typedef struct aero_daveml_info {
 
 /* Translates the DAVE-ML file at path into model-language text.
  *
- * Every name from the file becomes PREFIX_ID: variables PREFIX_varID (defined with `let`), breakpoint
- * sets PREFIX_bpID, tables PREFIX_gtID (tables defined inline in a function: PREFIX_varID_table where
- * varID is the function's dependent variable). prefix must be an identifier. The text contains only
- * `let`, `breakpoints` and `table` statements (no `output`s, no `inputs`): the including model decides
- * what to export.
+ * Every name from the file becomes PREFIX_ID (characters other than letters, digits and '_' become
+ * '_'; two IDs that end up the same are an error): variables PREFIX_varID (defined with `let`, after
+ * the variables they use), breakpoint sets PREFIX_bpID, tables PREFIX_gtID (a table written inside a
+ * function: PREFIX_varID_table, its independentVarPts breakpoints PREFIX_varID_bpK, where varID is the
+ * function's dependent variable; a table used with another extrapolation pattern too: a second table
+ * statement PREFIX_gtID_v2, ...). A piecewise condition that needs a long branch twice gets a helper
+ * `let PREFIX_varID_partN`. prefix must be an identifier. The text contains only `let`, `breakpoints`
+ * and `table` statements (no `output`s, no `inputs`): the including model decides what to export.
+ *
+ * Semantics: minValue/maxValue saturate (min(max(x, lo), hi)); an independentVarRef's min/max limit
+ * the lookup argument; extrapolate="neither" clamps, "both" extrapolates linearly, "min"/"max" extrapolate
+ * linearly on that side and hold the end breakpoint's value on the other; relations and logic used as
+ * numbers are 1 or 0; <quotient/> is MathML's integer part of a/b; <log/> without <logbase> is base 10.
+ * Refused with an error naming the element and its line: ungridded tables, interpolate other than
+ * linear/cubicSpline (cubicSpline maps to the model's cubic tables, with a warning), piecewise without
+ * otherwise, and any element aerolin does not know.
  *
  * bindings: bind_names[k] is the varID of a DAVE-ML variable without a calculation (role
  * AERO_DML_INPUT), bind_exprs[k] a model-language expression (text) it is set to; binding an unknown or

@@ -526,6 +526,12 @@ static int order_defs(pass *P, int *outs, int ny)
         m->defs = sorted;
         for (int o = 0; o < ny; o++)
             outs[o] = new_index[outs[o]];
+        /* The symbols' roles name their definition by index: follow the new order. */
+        for (int k = 0; k < n; k++) {
+            int id = m->defs[k].var.sym >= 0 ? gx_symbol_id(m->gx, m->defs[k].var.sym) : -1;
+            if (id >= 0 && id < m->nsyms && m->roles[id].role == AERO_ROLE_DEF)
+                m->roles[id].index = k;
+        }
     }
     free(order);
     free(done);

@@ -10,6 +10,11 @@ target_link_libraries(daveml_test PRIVATE aerolin_gen ${CMAKE_DL_LIBS})
 # `aerolin verify` on a file of ours whose check cases are wrong on purpose.
 add_test(NAME daveml_translate COMMAND daveml_test --cases ${CMAKE_CURRENT_SOURCE_DIR}/cases)
 
+# Check cases of our own (values worked by hand, see the file): table extrapolation per DAVE-ML
+# extrapolate attribute, independentVarRef limits, a 2-D table's data order.
+add_test(NAME daveml_verify_extrapolation
+         COMMAND daveml_test --verify ${CMAKE_CURRENT_SOURCE_DIR}/cases/extrapolation.dml 5)
+
 # Every check case (staticShot) of the bundled DAVE-ML files through the generated C. The counts
 # are the numbers of staticShot elements in each file.
 set(daveml_data ${PROJECT_SOURCE_DIR}/tests/data/daveml)
@@ -25,7 +30,13 @@ set(daveml_verify
     examples/fiveD_table.dml:9
     examples/atmos_76.dml:42
     nesc-f16/F16_aero.dml:16
-    nesc-f16/F16_prop.dml:9)
+    nesc-f16/F16_prop.dml:9
+    # no check cases: the files must still translate, generate and compile
+    nesc-f16/F16_inertia.dml:0
+    examples/twoD_table.dml:0
+    examples/aero_cm.dml:0
+    examples/simple_aero.dml:0
+    examples/simplest_aero.dml:0)
 foreach(entry ${daveml_verify})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 file)
@@ -41,3 +52,13 @@ add_test(NAME daveml_verify_basic_functions
          COMMAND daveml_test --verify ${daveml_data}/examples/basic_functions.dml 2 1
                  "FAIL 3 greater than zero"
                  "worst output quotient: |error| 0.2, tol 1e-08 (1 of 11 values outside tolerance)")
+
+# Ungridded tables are not supported: refused with the element and its line.
+add_test(NAME daveml_refuse_twoD_ungridded
+         COMMAND daveml_test --refuse ${daveml_data}/examples/twoD_ungridded.dml
+                 "twoD_ungridded.dml:102: error: <ungriddedTableDef>: ungridded tables are not supported"
+                 "twoD_ungridded.dml:163: error: <griddedTableRef gtID=\"CLBAlfaFlap_Table\"> refers to the ungriddedTableDef at line 102")
+add_test(NAME daveml_refuse_threeD_ungridded
+         COMMAND daveml_test --refuse ${daveml_data}/examples/threeD_ungridded.dml
+                 "threeD_ungridded.dml:71: error: <ungriddedTableDef>: ungridded tables are not supported"
+                 "threeD_ungridded.dml:136: error: <ungriddedTableRef>: ungridded tables are not supported")

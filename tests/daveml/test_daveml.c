@@ -360,6 +360,8 @@ static void test_tables(void)
     CHECK(strstr(r.text, "table t_CL_T_v2(t_MACH linear, t_ALPHA linear) = [1, 2, 3, 4,\n    5, 6, 7, 8]\n") != NULL,
           "%s", r.text);
     CHECK(strstr(r.text, "table t_cn_table(t_ALPHA linear) cubic = [0, 1, 4, 9]\n") != NULL, "%s", r.text);
+    CHECK(strstr(r.diag, "warning: interpolate=\"cubicSpline\": aerolin's cubic tables are C1 Hermite") != NULL,
+          "cubicSpline warning: %s", r.diag);
     /* min 0.3 limits the clamped Mach argument (0.9 is beyond its last breakpoint); alpha extrapolates */
     CHECK(!strcmp(line_with(r.text, "let t_cl ="), "let t_cl = t_CL_T(max(t_b, 0.3), t_a) [nd]"), "%s", r.text);
     /* Mach extrapolates both ways; alpha extrapolate="min": linear below, held at the limit 15 above */
@@ -587,8 +589,36 @@ static int verify_file(int argc, char **argv)
     return ok ? 0 : 1;
 }
 
+/* --refuse FILE TEXT...: verify must fail before running any shot, saying every TEXT. */
+static int refuse_file(int argc, char **argv)
+{
+    FILE *out = tmpfile(), *err = tmpfile();
+    aero_verify_options opt = {0};
+    opt.out = out;
+    opt.err = err;
+    int p = -1, f = -1;
+    int rc = aero_verify_file(argv[0], &opt, &p, &f);
+    char *diag = slurp(err), *report = slurp(out);
+    fclose(out);
+    fclose(err);
+    fputs(diag, stdout);
+    int ok = rc == 1 && p == 0 && f == 0 && report[0] == '\0';
+    for (int k = 1; k < argc; k++) {
+        if (!strstr(diag, argv[k])) {
+            printf("missing from the messages: %s\n", argv[k]);
+            ok = 0;
+        }
+    }
+    printf("%s: refused: %s\n", argv[0], ok ? "ok" : "MISMATCH");
+    free(diag);
+    free(report);
+    return ok ? 0 : 1;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc >= 4 && !strcmp(argv[1], "--refuse"))
+        return refuse_file(argc - 2, argv + 2);
     if (argc >= 4 && !strcmp(argv[1], "--verify"))
         return verify_file(argc - 2, argv + 2);
     const char *cases = argc == 3 && !strcmp(argv[1], "--cases") ? argv[2] : NULL;
