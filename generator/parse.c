@@ -664,8 +664,7 @@ static int read_number(const char *s, size_t n, double *v, const char **why)
     char *end;
     errno = 0;
     *v = strtod(buf, &end);
-    if (end != buf + n || n == 0 || !(isdigit((unsigned char)buf[0]) || buf[0] == '.' ||
-                                      ((buf[0] == '-' || buf[0] == '+') && n > 1))) {
+    if (end != buf + n || isspace((unsigned char)buf[0])) {
         *why = "is not a number";
         return -1;
     }
@@ -926,7 +925,11 @@ static void parse_breakpoints(lexer *L, const tok *t)
     aero_loc *locs;
     int n = parse_list(L, t, &i, &v, &locs);
     if (n < 0) {
-        free(name);
+        /* Kept, marked bad: the tables that use it are not reported again. */
+        aero_bpset lost = {name, fe_strndup("", 0), tok_loc(L, &t[1]), 0, NULL};
+        int count = m->nbpset, bad = 1;
+        FE_PUSH(m->bpsets, m->nbpset, lost);
+        FE_PUSH(L->P->bp_bad, count, bad);
         return;
     }
     aero_bpset set = {name, optional_unit(t, &i), tok_loc(L, &t[1]), n, v};
@@ -1239,8 +1242,10 @@ static lexer *prepare_import(lexer *L, const tok *t)
     path = beside_model(m, t[3].text);
     if (aero_daveml_translate(path, prefix, nbind, (const char *const *)names,
                               (const char *const *)exprs, &bind_loc, L->d, &text, &lines, &nlines,
-                              NULL) != 0)
+                              NULL) != 0) {
+        aero_note(L->d, tok_loc(L, &t[3]), "in the DAVE-ML file imported here");
         goto out;
+    }
     {
         char *content;
         size_t len;
