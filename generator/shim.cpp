@@ -1058,3 +1058,14 @@ char *gx_to_latex(gx_ctx *ctx, gx_ex e) {
 }
 
 } // extern "C"
+
+#if defined(__SANITIZE_ADDRESS__)
+/* CLN allocates a few bytes once per process that it never frees, and GiNaC leaks the half-built
+ * object when an evaluation throws; neither is ours, so sanitizer builds of anything that links the
+ * shim (the generator, its tests, the build-time generation) suppress exactly those two libraries. */
+extern "C" const char *__lsan_default_suppressions(void);
+extern "C" const char *__lsan_default_suppressions(void)
+{
+    return "leak:libcln.so\nleak:libginac.so\n";
+}
+#endif

@@ -124,14 +124,19 @@ static int toy_f_nan_fast(const double *x, const double *xd, const double *u, co
     return 0;
 }
 
+/* Designated initialisers: fields a later ABI appends (tables, ...) start out zero. */
 #define TOY_DESCRIPTOR(NAME, F, JAC, EVAL)                                                      \
     {                                                                                            \
-        AEROLIN_ABI_VERSION, NAME, "hand-written implicit 3-state toy", "hand-written",          \
-            "tests/runtime/toy_model.c", "", 3, 2, 1, TOY_NP,                                    \
-            (int)(sizeof derivatives / sizeof derivatives[0]),                                   \
-            (int)(sizeof points / sizeof points[0]), state_names, state_units, input_names,     \
-            input_units, output_names, output_units, param_names, param_units, param_defaults,  \
-            derivatives, points, F, JAC, toy_out, toy_out_jac, EVAL                              \
+        .abi_version = AEROLIN_ABI_VERSION, .name = NAME,                                        \
+        .description = "hand-written implicit 3-state toy", .generator = "hand-written",         \
+        .model_file = "tests/runtime/toy_model.c", .model_sha256 = "", .nx = 3, .nu = 2,         \
+        .ny = 1, .np = TOY_NP, .nderiv = (int)(sizeof derivatives / sizeof derivatives[0]),     \
+        .npoints = (int)(sizeof points / sizeof points[0]), .state_names = state_names,         \
+        .state_units = state_units, .input_names = input_names, .input_units = input_units,     \
+        .output_names = output_names, .output_units = output_units, .param_names = param_names, \
+        .param_units = param_units, .param_defaults = param_defaults,                            \
+        .derivatives = derivatives, .points = points, .f = F, .jac = JAC, .out = toy_out,        \
+        .out_jac = toy_out_jac, .eval = EVAL                                                     \
     }
 
 const aerolin_model toy_model = TOY_DESCRIPTOR("toy", toy_f, toy_jac, toy_eval);
