@@ -931,6 +931,144 @@ static int literal(emitter *E, char *out, size_t outsz, double v, const char *wh
     return 0;
 }
 
+/* "count, NAME_trimK_what", or "0, NULL" for an empty list. */
+static void trim_ref(char *out, size_t size, int count, const char *nm, int k, const char *what)
+{
+    if (count)
+        snprintf(out, size, "%d, %s_trim%d_%s", count, nm, k, what);
+    else
+        snprintf(out, size, "0, NULL");
+}
+
+/* The named trim problems (ABI 3): per problem its conditions, values, free
+ * variables and equations, then the list the descriptor points to. */
+static int make_trims(emitter *E, aero_buf *b)
+{
+    aero_model *m = E->m;
+    const char *nm = m->name;
+    char lit[40];
+    int errors = 0;
+    static const char *const kind_enum[] = {"0 /* general */", "1 /* level */", "2 /* turn */",
+                                            "3 /* pullup */"};
+    for (int k = 0; k < m->ntrim; k++) {
+        const aero_trim *tr = &m->trims[k];
+        int ncond = 0, nval = 0, neq = 0;
+        for (int j = 0; j < tr->nentry; j++) {
+            ncond += tr->entries[j].what == AERO_TRIM_CONDITION;
+            nval += tr->entries[j].what == AERO_TRIM_VALUE;
+            neq += tr->entries[j].what == AERO_TRIM_TARGET;
+        }
+        char what[300];
+        if (ncond) {
+            aero_buf_printf(b, "static const aerolin_trim_setting %s_trim%d_conditions[%d] = {\n",
+                            nm, k, ncond);
+            for (int j = 0; j < tr->nentry; j++) {
+                const aero_trim_entry *e = &tr->entries[j];
+                if (e->what != AERO_TRIM_CONDITION) continue;
+                snprintf(what, sizeof what, "condition '%s' of trim '%s'", e->name, tr->name);
+                if (literal(E, lit, sizeof lit, e->value, what) < 0) {
+                    errors++;
+                    continue;
+                }
+                aero_buf_puts(b, "    {");
+                aero_buf_c_string(b, e->name);
+                aero_buf_printf(b, ", %s},\n", lit);
+            }
+            aero_buf_puts(b, "};\n\n");
+        }
+        if (nval) {
+            aero_buf_printf(b, "static const aerolin_point_value %s_trim%d_values[%d] = {\n", nm,
+                            k, nval);
+            for (int j = 0; j < tr->nentry; j++) {
+                const aero_trim_entry *e = &tr->entries[j];
+                if (e->what != AERO_TRIM_VALUE) continue;
+                int kind = e->target.role == AERO_ROLE_STATE ? 0
+                           : e->target.role == AERO_ROLE_INPUT ? 1
+                                                               : 2;
+                const aero_var *tv = kind == 0   ? &m->states[e->target.index]
+                                     : kind == 1 ? &m->inputs[e->target.index]
+                                                 : &m->params[e->target.index];
+                snprintf(what, sizeof what, "the value of '%s' in trim '%s'", e->name, tr->name);
+                if (literal(E, lit, sizeof lit, e->value, what) < 0) {
+                    errors++;
+                    continue;
+                }
+                aero_buf_printf(b, "    {%d, %s_%s_%s, %s},\n", kind, E->NAME,
+                                kind == 0 ? "X" : kind == 1 ? "U" : "P", tv->name, lit);
+            }
+            aero_buf_puts(b, "};\n\n");
+        }
+        if (tr->nfree) {
+            aero_buf_printf(b, "static const aerolin_trim_free_var %s_trim%d_free[%d] = {\n", nm,
+                            k, tr->nfree);
+            for (int j = 0; j < tr->nfree; j++) {
+                const aero_trim_free *fv = &tr->free[j];
+                int kind = fv->target.role == AERO_ROLE_STATE ? 0
+                           : fv->target.role == AERO_ROLE_INPUT ? 1
+                                                                : 2;
+                const aero_var *tv = kind == 0   ? &m->states[fv->target.index]
+                                     : kind == 1 ? &m->inputs[fv->target.index]
+                                                 : &m->params[fv->target.index];
+                char lo[40] = "-HUGE_VAL", hi[40] = "HUGE_VAL";
+                snprintf(what, sizeof what, "a bound of '%s' in trim '%s'", fv->name, tr->name);
+                if ((fv->has_bound[0] && literal(E, lo, sizeof lo, fv->bound[0], what) < 0) ||
+                    (fv->has_bound[1] && literal(E, hi, sizeof hi, fv->bound[1], what) < 0)) {
+                    errors++;
+                    continue;
+                }
+                aero_buf_printf(b, "    {%d, %s_%s_%s, %s, %s},\n", kind, E->NAME,
+                                kind == 0 ? "X" : kind == 1 ? "U" : "P", tv->name, lo, hi);
+            }
+            aero_buf_puts(b, "};\n\n");
+        }
+        if (neq) {
+            aero_buf_printf(b, "static const aerolin_trim_equation %s_trim%d_equations[%d] = {\n",
+                            nm, k, neq);
+            for (int j = 0; j < tr->nentry; j++) {
+                const aero_trim_entry *e = &tr->entries[j];
+                if (e->what != AERO_TRIM_TARGET) continue;
+                snprintf(what, sizeof what, "the target of '%s' in trim '%s'", e->name, tr->name);
+                if (literal(E, lit, sizeof lit, e->value, what) < 0) {
+                    errors++;
+                    continue;
+                }
+                char label[300], state[300] = "-1";
+                snprintf(label, sizeof label, e->is_der ? "der(%s)" : "%s", e->name);
+                if (e->is_der)
+                    snprintf(state, sizeof state, "%s_X_%s", E->NAME,
+                             m->states[e->target.index].name);
+                aero_buf_puts(b, "    {");
+                aero_buf_c_string(b, label);
+                aero_buf_printf(b, ", %s, %s},\n", state, lit);
+            }
+            aero_buf_puts(b, "};\n\n");
+        }
+    }
+    if (m->ntrim) {
+        aero_buf_printf(b, "static const aerolin_trim_problem %s_trims[%d] = {\n", nm, m->ntrim);
+        for (int k = 0; k < m->ntrim; k++) {
+            const aero_trim *tr = &m->trims[k];
+            int ncond = 0, nval = 0, neq = 0;
+            for (int j = 0; j < tr->nentry; j++) {
+                ncond += tr->entries[j].what == AERO_TRIM_CONDITION;
+                nval += tr->entries[j].what == AERO_TRIM_VALUE;
+                neq += tr->entries[j].what == AERO_TRIM_TARGET;
+            }
+            char part[4][160];
+            trim_ref(part[0], sizeof part[0], ncond, nm, k, "conditions");
+            trim_ref(part[1], sizeof part[1], nval, nm, k, "values");
+            trim_ref(part[2], sizeof part[2], tr->nfree, nm, k, "free");
+            trim_ref(part[3], sizeof part[3], neq, nm, k, "equations");
+            aero_buf_puts(b, "    {");
+            aero_buf_c_string(b, tr->name);
+            aero_buf_printf(b, ", %s,\n        %s, %s,\n        %s, %s},\n", kind_enum[tr->kind],
+                            part[0], part[1], part[2], part[3]);
+        }
+        aero_buf_puts(b, "};\n\n");
+    }
+    return errors ? -1 : 0;
+}
+
 static int make_tables(emitter *E, aero_buf *b, int *nderiv)
 {
     aero_model *m = E->m;
@@ -1042,6 +1180,7 @@ static int make_tables(emitter *E, aero_buf *b, int *nderiv)
         }
         aero_buf_puts(b, "};\n\n");
     }
+    if (make_trims(E, b) < 0) errors++;
     /* The block ends without the blank line the template supplies. */
     while (b->len && b->s[b->len - 1] == '\n' && b->len >= 2 && b->s[b->len - 2] == '\n')
         b->s[--b->len] = '\0';
@@ -1393,6 +1532,12 @@ int aero_emit(aero_model *m, aero_derived *dv, const aero_gen_options *opt, aero
         else
             snprintf(refs[i], sizeof refs[i], "NULL");
     }
+    char ntrims_s[24], trims_ref[320];
+    snprintf(ntrims_s, sizeof ntrims_s, "%d", m->ntrim);
+    if (m->ntrim)
+        snprintf(trims_ref, sizeof trims_ref, "%s_trims", m->name);
+    else
+        snprintf(trims_ref, sizeof trims_ref, "NULL");
     aero_slot cs[] = {
         {"banner", cbanner.s, 1},
         {"name", m->name, 0},
@@ -1420,6 +1565,8 @@ int aero_emit(aero_model *m, aero_derived *dv, const aero_gen_options *opt, aero
         {"eval_body", body[4].s ? body[4].s : "", 1},
         {"lookups", lookups.s ? lookups.s : "", 1},
         {"table_descriptor", tabdesc.s ? tabdesc.s : "", 1},
+        {"ntrims", ntrims_s, 0},
+        {"trims", trims_ref, 0},
     };
     for (int i = 0; i < 5; i++)
         if (body[i].failed) goto nomem;

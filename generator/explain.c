@@ -844,6 +844,65 @@ static int render_power(xctx *X, gx_ex e, int free_sign, int *flipped, rendered 
     return out->text && out->tex ? 0 : -1;
 }
 
+/* A table lookup or partial (the shim's tab__N / tabd__N) by the table's model name:
+ * CX0(alpha_deg, de_deg), and its partial with respect to argument k as
+ * dCX0/dargk(alpha_deg, de_deg) (TeX: \partial CX0 / \partial x_k). */
+static int render_lookup(xctx *X, gx_ex e, int table, int partial, int nargs, int first_arg,
+                         rendered *out)
+{
+    const aero_model *m = X->m;
+    const char *name = NULL;
+    for (int k = 0; k < m->ntable && !name; k++)
+        if (m->tables[k].tag == table)
+            name = m->tables[k].name;
+    if (!name || nargs < 1)
+        return -1;
+    rendered *args = calloc((size_t)nargs, sizeof *args);
+    if (!args)
+        return -1;
+    int rc = 0, k = 0;
+    for (; k < nargs && rc == 0; k++) {
+        gx_ex a = gx_op(X->g, e, first_arg + k);
+        rc = a < 0 ? -1 : render(X, a, &args[k]);
+    }
+    sbuf t = {0}, x = {0};
+    if (rc == 0) {
+        if (partial >= 0) {
+            sb_printf(&t, "d%s/darg%d(", name, partial + 1);
+            sb_add(&x, "\\frac{\\partial ");
+            name_tex(name, &x);
+            sb_printf(&x, "}{\\partial x_{%d}}\\left(", partial + 1);
+        } else {
+            sb_printf(&t, "%s(", name);
+            name_tex(name, &x);
+            sb_add(&x, "\\left(");
+        }
+        for (int j = 0; j < nargs; j++) {
+            if (j) {
+                sb_add(&t, ", ");
+                sb_add(&x, ", ");
+            }
+            put_text(&t, &args[j], P_SUM);
+            put_tex(&x, &args[j], P_SUM);
+        }
+        sb_add(&t, ")");
+        sb_add(&x, "\\right)");
+    }
+    for (int j = 0; j < k; j++)
+        rendered_free(&args[j]);
+    free(args);
+    if (rc) {
+        free(sb_take(&t));
+        free(sb_take(&x));
+        return -1;
+    }
+    out->neg = 0;
+    out->prec = P_ATOM;
+    out->text = sb_take(&t);
+    out->tex = sb_take(&x);
+    return out->text && out->tex ? 0 : -1;
+}
+
 static int render_function(xctx *X, gx_ex e, rendered *out)
 {
     static const char *const table[][3] = {
@@ -855,6 +914,9 @@ static int render_function(xctx *X, gx_ex e, rendered *out)
         {"sign", "sign", "\\operatorname{sign}"},
         {"fmin", "min", "\\min"},     {"fmax", "max", "\\max"},
     };
+    int tab, partial, nargs, first_arg;
+    if (gx_table_ref(X->g, e, &tab, &partial, &nargs, &first_arg) == 0)
+        return render_lookup(X, e, tab, partial, nargs, first_arg, out);
     const char *gname = gx_func_name(X->g, e);
     int n = gx_nops(X->g, e);
     if (!gname || n < 0)

@@ -106,6 +106,55 @@ typedef struct aero_point {
     aero_point_entry *entries;
 } aero_point;
 
+/* ---- named trim problems (parse.c fills, symbols.c resolves) -------------
+ * trim NAME { kind = K, free = [a, b(lo, hi)], zero = [der(s), y], NAME = expr, ... } */
+typedef enum aero_trim_kind {
+    AERO_TRIM_GENERAL = 0, /* the runtime's aerolin_trim_kind values */
+    AERO_TRIM_LEVEL = 1,
+    AERO_TRIM_TURN = 2,
+    AERO_TRIM_PULLUP = 3
+} aero_trim_kind;
+
+typedef enum aero_trim_what {
+    AERO_TRIM_VALUE = 0,     /* a state, input or parameter set before trimming */
+    AERO_TRIM_CONDITION = 1, /* a condition of a built-in kind (V, gamma, bank, ...) */
+    AERO_TRIM_TARGET = 2,    /* an equation: der(state), an output or a built-in quantity */
+    AERO_TRIM_UNRESOLVED = -1
+} aero_trim_what;
+
+typedef struct aero_trim_entry {
+    char *name;          /* as written; a condition: its canonical name (symbols.c) */
+    aero_loc loc;
+    int is_der;          /* zero = [der(name)] */
+    int in_zero;         /* from the zero list: the target is 0, src is empty */
+    aero_expr_src src;   /* NAME = src: a constant expression (parameters, pi) */
+    int what;            /* aero_trim_what (symbols.c) */
+    aero_symref target;  /* VALUE: the variable; is_der: the state (symbols.c) */
+    double value;        /* evaluated (symbols.c); 0 for the zero list */
+} aero_trim_entry;
+
+typedef struct aero_trim_free {
+    char *name;
+    aero_loc loc;
+    int has_bound[2];         /* lower, upper given */
+    aero_expr_src bound_src[2];
+    aero_symref target;       /* (symbols.c) */
+    double bound[2];          /* -HUGE_VAL / HUGE_VAL when not given (symbols.c) */
+} aero_trim_free;
+
+typedef struct aero_trim {
+    char *name;
+    aero_loc loc;
+    int kind;                 /* aero_trim_kind */
+    aero_loc kind_loc;        /* file == NULL: no kind given */
+    int has_free;             /* a free list was given */
+    aero_loc free_loc;
+    int nfree;
+    aero_trim_free *free;
+    int nentry;
+    aero_trim_entry *entries; /* values, conditions and equations in file order */
+} aero_trim;
+
 /* ---- gridded tables (parse.c fills, symbols.c registers them with GiNaC) -- */
 #define AERO_TABLE_MAX_DIMS 5
 
@@ -183,6 +232,10 @@ typedef struct aero_model {
     aero_bpset *bpsets;
     aero_table *tables;
     aero_source *sources;
+
+    /* Named trim problems, in file order. */
+    int ntrim;
+    aero_trim *trims;
 } aero_model;
 
 /* parse.c: read and parse a model file. Returns NULL only on I/O or memory

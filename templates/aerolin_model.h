@@ -21,8 +21,9 @@
 #ifndef AEROLIN_MODEL_H
 #define AEROLIN_MODEL_H
 
-/* 2: the table list and breakpoint_hits at the end of aerolin_model. */
-#define AEROLIN_ABI_VERSION 2
+/* 2: the table list and breakpoint_hits at the end of aerolin_model.
+ * 3: the named trim problems (ntrims, trims) after them. */
+#define AEROLIN_ABI_VERSION 3
 
 #ifdef __cplusplus
 extern "C" {
@@ -111,6 +112,49 @@ typedef struct aerolin_breakpoint_hit {
 typedef int (*aerolin_breakpoint_hits_fn)(const double *x, const double *xd, const double *u,
                                           const double *p, aerolin_breakpoint_hit *hits, int max);
 
+/* ---- named trim problems (model language `trim NAME { ... }`, ABI 3) ----
+ * A free variable of a trim problem: kind 0 = state, 1 = input, 2 = parameter,
+ * with bounds (-HUGE_VAL / HUGE_VAL when there are none). */
+typedef struct aerolin_trim_free_var {
+    int kind;
+    int index;
+    double lower, upper;
+} aerolin_trim_free_var;
+
+/* An equation of a trim problem, value - target = 0: der(state) when state >= 0,
+ * else the model's output `name`, or the runtime's built-in quantity of that
+ * name (V, alpha, beta, gamma, turn_rate) when the model has no such output. */
+typedef struct aerolin_trim_equation {
+    const char *name;  /* "der(u)", "V", "Cm", ... */
+    int state;         /* der(): index of the state, else -1 */
+    double target;
+} aerolin_trim_equation;
+
+/* A flight condition of a built-in trim kind: name is one of V, gamma, bank,
+ * turn_rate, load_factor, pitch_rate, rho, h (model units, angles in rad). */
+typedef struct aerolin_trim_setting {
+    const char *name;
+    double value;
+} aerolin_trim_setting;
+
+/* A trim problem: kind 0 (general) lists its free variables and equations
+ * (as many of each); kinds 1 level, 2 turn and 3 pullup (the runtime's
+ * aerolin_trim_kind) give only conditions. values are written into the
+ * operating point before trimming: fixed values of the variables that are not
+ * free, initial guesses of those that are. */
+typedef struct aerolin_trim_problem {
+    const char *name;
+    int kind;
+    int nconditions;
+    const aerolin_trim_setting *conditions;
+    int nvalues;
+    const aerolin_point_value *values;
+    int nfree;
+    const aerolin_trim_free_var *free;
+    int nequations;
+    const aerolin_trim_equation *equations;
+} aerolin_trim_problem;
+
 typedef struct aerolin_model {
     int abi_version;              /* AEROLIN_ABI_VERSION */
     const char *name;             /* model name, also the C prefix */
@@ -140,6 +184,9 @@ typedef struct aerolin_model {
     int ntables;
     const aerolin_table_info *tables;
     aerolin_breakpoint_hits_fn breakpoint_hits;
+    /* ABI 3: the model file's named trim problems, in file order. */
+    int ntrims;
+    const aerolin_trim_problem *trims;
 } aerolin_model;
 
 #ifdef __cplusplus

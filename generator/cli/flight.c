@@ -23,6 +23,7 @@ static const char *const command_names[] = {"linearize", "trim", "modes"};
 const char cli_usage_linearize[] =
     "usage: aerolin linearize MODEL [--point NAME] [--set NAME=VALUE ...]\n"
     "                         [--trim KIND [--cond NAME=VALUE ...] [trim options]]\n"
+    "                         [--trim-problem NAME]\n"
     "                         [--axes body|stability]\n"
     "                         [--subsystem full|longitudinal|lateral] [--format text|json]\n"
     "\n"
@@ -37,6 +38,9 @@ const char cli_usage_linearize[] =
     "  --point NAME      named operating point (with --trim: the initial guess)\n"
     "  --set NAME=VALUE  set a state, input or parameter (repeatable); with\n"
     "                    --trim it may also be a trim condition (below)\n"
+    "  --trim-problem NAME  trim first, to the model file's `trim NAME { ... }`\n"
+    "                    (also spelt --problem; --set and --cond override its values\n"
+    "                    and conditions, --free/--xdot/--target add to it)\n"
     "  --trim KIND       trim first: level, turn, pullup or general; the trim\n"
     "                    options --cond, --free, --xdot, --target, --max-iter and\n"
     "                    --verbose are those of `aerolin trim --help`\n"
@@ -56,6 +60,7 @@ const char cli_usage_trim[] =
     "                    [--xdot STATE[=VALUE] ...] [--target NAME=VALUE ...]\n"
     "                    [--point NAME] [--max-iter N] [--verbose] [--format text|json]\n"
     "       aerolin trim MODEL --free NAME[LO,HI] ... --xdot STATE ... [--target ...]\n"
+    "       aerolin trim MODEL --problem NAME [--set ...] [--cond ...] [...]\n"
     "\n"
     "Finds an equilibrium of MODEL by Newton's method (Levenberg-Marquardt when far\n"
     "away) on the generated Jacobians, starting from the model's first named point\n"
@@ -70,6 +75,10 @@ const char cli_usage_trim[] =
     "  pullup   the instant of a symmetric pull-up at V, gamma and n or pitch_rate\n"
     "  general  only what --free, --xdot and --target give (the default when they\n"
     "           appear without --kind); as many equations as free variables\n"
+    "  --problem NAME      the model file's trim problem `trim NAME { ... }`: its\n"
+    "                      kind and conditions, or free variables and equations;\n"
+    "                      its values go into the starting point before --set;\n"
+    "                      --set/--cond conditions override its conditions\n"
     "  --set NAME=VALUE    a trim condition or a starting-point variable (below)\n"
     "  --cond NAME=VALUE   a trim condition\n"
     "  --free NAME[LO,HI]  a free variable (state, input or parameter) with optional\n"
@@ -92,7 +101,8 @@ const char cli_usage_trim[] =
 
 const char cli_usage_modes[] =
     "usage: aerolin modes MODEL [--point NAME] [--set NAME=VALUE ...]\n"
-    "                     [--trim KIND [trim options]] [--axes body|stability]\n"
+    "                     [--trim KIND [trim options] | --trim-problem NAME]\n"
+    "                     [--axes body|stability]\n"
     "                     [--subsystem full|longitudinal|lateral] [--vectors]\n"
     "                     [--format text|json]\n"
     "\n"
@@ -102,7 +112,8 @@ const char cli_usage_modes[] =
     "constant, time to half or to double amplitude, and the name: short period,\n"
     "phugoid, roll subsidence, spiral, Dutch roll (named from the eigenvectors), or\n"
     "the group and character of a mode that fits none (\"coupled oscillatory\"...).\n"
-    "  --point, --set, --trim and the trim options as for `aerolin linearize`\n"
+    "  --point, --set, --trim, --trim-problem and the trim options as for\n"
+    "                    `aerolin linearize`\n"
     "  --axes AXES       body (default) or stability: the eigenvectors' axes (the\n"
     "                    eigenvalues are the same in both)\n"
     "  --subsystem SYS   full (default), longitudinal [u w q theta] or lateral\n"
@@ -125,6 +136,7 @@ typedef struct item {
 typedef struct flight_args {
     int cmd;
     const char *model, *point, *format;
+    const char *problem; /* --problem NAME: the model file's trim problem */
     int kind;  /* aerolin_trim_kind, or -1: no trim asked for */
     int axes, subsystem, vectors, verbose, max_iterations;
     int nitems;
@@ -181,6 +193,8 @@ static int parse_args(int cmd, int argc, char **argv, flight_args *a)
             a->format = val;
             if (strcmp(val, "text") && strcmp(val, "json"))
                 return usage_error(a, "unknown format '%s' (text or json)", val);
+        } else if ((!strcmp(opt, "--problem") || !strcmp(opt, "--trim-problem")) && val) {
+            a->problem = val;
         } else if ((!strcmp(opt, "--kind") || !strcmp(opt, "--trim")) && val) {
             a->kind = aerolin_trim_kind_from_name(val);
             if (a->kind < 0)
@@ -217,11 +231,18 @@ static int parse_args(int cmd, int argc, char **argv, flight_args *a)
     }
     if (!a->model)
         return usage_error(a, "no model file given%s", "");
+    if (a->problem && a->kind >= 0)
+        return usage_error(a, "--problem %s names the whole trim problem: it takes no --kind",
+                           a->problem);
+    /* The problem's kind is known once the model is loaded (resolve_problem);
+     * until then it counts as a trim. */
+    if (a->problem)
+        a->kind = AEROLIN_TRIM_GENERAL;
     if (a->kind < 0 && want_trim)
         a->kind = AEROLIN_TRIM_GENERAL;
     if (cmd == CMD_TRIM && a->kind < 0)
-        return usage_error(a, "nothing to trim: give --kind%s or --free/--xdot/--target",
-                           " level|turn|pullup");
+        return usage_error(a, "nothing to trim: give --kind%s, --problem NAME or "
+                              "--free/--xdot/--target", " level|turn|pullup");
     for (int k = 0; k < a->nitems; k++)
         if (a->kind < 0 && a->items[k].what == ITEM_COND)
             return usage_error(a, "--cond %s needs a trim (--trim KIND)", a->items[k].text);
@@ -302,7 +323,28 @@ static int report_status(const flight_args *a, int status, const char *message)
     return status < 0 ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
 }
 
-/* Applies the point and the --set variables; collects the trim conditions. */
+/* --problem NAME: the kind becomes the problem's (so that --set knows its conditions). */
+static int resolve_problem(flight_args *a, const aerolin_model *m)
+{
+    if (!a->problem)
+        return 0;
+    const aerolin_trim_problem *tp = aerolin_trim_problem_find(m, a->problem);
+    if (!tp) {
+        fprintf(stderr, "aerolin %s: unknown trim problem '%s' (model %s ", command_names[a->cmd],
+                a->problem, m->name);
+        int n = m->abi_version >= 3 ? m->ntrims : 0;
+        if (n == 0)
+            fprintf(stderr, "declares none)\n");
+        for (int k = 0; k < n; k++)
+            fprintf(stderr, "%s%s%s", k ? ", " : "has: ", m->trims[k].name, k + 1 < n ? "" : ")\n");
+        return CLI_EXIT_USAGE;
+    }
+    a->kind = tp->kind;
+    return 0;
+}
+
+/* Applies the point, the trim problem's values and the --set variables; collects the
+ * trim conditions. */
 static int start_point(const flight_args *a, aerolin_ws *ws, aerolin_trim_condition *cond)
 {
     const aerolin_model *m = aerolin_ws_model(ws);
@@ -311,6 +353,8 @@ static int start_point(const flight_args *a, aerolin_ws *ws, aerolin_trim_condit
         st = aerolin_ws_use_point(ws, a->point);
     else if (m->npoints > 0)
         st = aerolin_ws_apply_point(ws, &m->points[0]);
+    if (st == AEROLIN_OK && a->problem)
+        st = aerolin_ws_use_trim_values(ws, a->problem);
     if (st != AEROLIN_OK)
         return report_status(a, st, aerolin_ws_message(ws));
     aerolin_trim_condition_init(cond);
@@ -393,7 +437,9 @@ static int run_trim(const flight_args *a, aerolin_trim *t, const aerolin_trim_co
     aerolin_ws *ws = aerolin_trim_ws(t);
     int st = AEROLIN_OK;
     *solved = 0;
-    if (a->kind != AEROLIN_TRIM_GENERAL)
+    if (a->problem)
+        st = aerolin_trim_setup_named(t, a->problem, cond);
+    else if (a->kind != AEROLIN_TRIM_GENERAL)
         st = aerolin_trim_setup(t, a->kind, cond);
     for (int k = 0; st == AEROLIN_OK && k < a->nitems; k++) {
         const item *it = &a->items[k];
@@ -479,9 +525,12 @@ static int print_trim_document(aerolin_ws *ws, const aerolin_trim_report *r, FIL
 /* "trim level of model navion: 2 iterations, ..." and the free variables on one line. */
 static void print_trim_line(const aerolin_trim_report *r, FILE *out)
 {
-    fprintf(out, "trim %s of model %s: %d iterations, max scaled residual %.3g\n ",
-            aerolin_trim_kind_name(r->kind), r->model->name, r->iterations,
-            r->max_scaled_residual);
+    fprintf(out, "trim %s%s%s of model %s: %d iterations, max scaled residual %.3g\n",
+            r->problem ? r->problem : "", r->problem ? ": " : "", aerolin_trim_kind_name(r->kind),
+            r->model->name, r->iterations, r->max_scaled_residual);
+    for (int k = 0; k < r->nwarnings; k++)
+        fprintf(out, "  warning: %s\n", r->warnings[k]);
+    fputc(' ', out);
     for (int j = 0; j < r->nfree; j++)
         fprintf(out, "%s %s = %.8g", j ? "," : "", r->free_names[j], r->free_value[j]);
     fputc('\n', out);
@@ -558,7 +607,7 @@ static int run(int cmd, int argc, char **argv)
     aerolin_trim *t = NULL;
     if (rc)
         goto out;
-    if ((rc = cli_load_model(a.model, &lm)))
+    if ((rc = cli_load_model(a.model, &lm)) || (rc = resolve_problem(&a, lm.model)))
         goto out;
     rc = CLI_EXIT_FAIL;
     char err[256] = "";

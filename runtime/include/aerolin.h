@@ -561,6 +561,32 @@ int aerolin_trim_set_scale(aerolin_trim *t, const char *label, double scale);
  * AEROLIN_ERR_UNKNOWN (model lacks a name the kind needs; message says which). */
 int aerolin_trim_setup(aerolin_trim *t, int kind, const aerolin_trim_condition *c);
 
+/* ---- named trim problems (ABI 3: the model file's `trim NAME { ... }`) ----
+ * A problem is used in two steps, like a point and a kind: its values go into
+ * the current point (aerolin_ws_use_trim_values), where --set-like changes may
+ * follow, then aerolin_trim_setup_named builds the problem. */
+
+/* The model's trim problem of that name; NULL if there is none (or the
+ * descriptor predates ABI 3). */
+const aerolin_trim_problem *aerolin_trim_problem_find(const aerolin_model *m, const char *name);
+
+/* Writes the problem's values (fixed values of the variables it does not
+ * free, initial guesses of those it does) into the current point; every other
+ * value stays. AEROLIN_ERR_UNKNOWN for an unknown name (the message lists the
+ * problems the model has). */
+int aerolin_ws_use_trim_values(aerolin_ws *ws, const char *problem);
+
+/* Replaces the problem with the named one. A built-in kind: aerolin_trim_setup
+ * with the problem's conditions, each replaced by the field of `overrides`
+ * that is given (overrides may be NULL). The general form: its free variables
+ * (with bounds) and equations; a given field of overrides is then
+ * AEROLIN_ERR_VALUE. The report names the problem. Does not write the
+ * problem's values (aerolin_ws_use_trim_values does). Errors as
+ * aerolin_trim_setup, aerolin_trim_add_free and aerolin_trim_add_xdot /
+ * aerolin_trim_add_target; AEROLIN_ERR_UNKNOWN for an unknown name. */
+int aerolin_trim_setup_named(aerolin_trim *t, const char *problem,
+                             const aerolin_trim_condition *overrides);
+
 typedef struct aerolin_trim_options {
     int max_iterations; /* 100 (outer, accepted or not) */
     double tolerance;   /* 1e-10 on max_i |r_i| / s_i */
@@ -599,6 +625,14 @@ typedef struct aerolin_trim_report {
     int have_linear;                  /* status 0: linear is the linearisation at
                                          the trim point (workspace-owned) */
     aerolin_linear linear;
+    const char *problem;              /* the named problem (aerolin_trim_setup_named), or NULL */
+    int nwarnings;                    /* status 0: notes on the trim point, e.g. "argument 1
+                                         of table CL lies on breakpoint 0 (linear table:
+                                         derivative jumps here)" for every lookup argument
+                                         on a breakpoint where the table's derivative jumps
+                                         (the descriptor's breakpoint_hits, ABI 2): there the
+                                         linearisation is one of two one-sided ones */
+    const char *const *warnings;
 } aerolin_trim_report;
 
 /* Solves. On success (0) the workspace's current point holds the trim point
@@ -608,7 +642,8 @@ typedef struct aerolin_trim_report {
 int aerolin_trim_solve(aerolin_trim *t, const aerolin_trim_options *opts,
                        aerolin_trim_report *out);
 
-/* Text: kind and condition, status, iterations, condition number, the free
+/* Text: kind and condition (and the problem's name), status, iterations,
+ * condition number, the warnings (one "  warning: ..." line each), the free
  * variables (initial, final, bounds, units) and the equations (target, value,
  * residual, scaled residual). AEROLIN_ERR_IO on a write error. */
 int aerolin_print_trim_text(const aerolin_trim_report *r, FILE *out);
@@ -621,7 +656,9 @@ int aerolin_print_trim_text(const aerolin_trim_report *r, FILE *out);
  * names), "residuals" (equation -> value - target), "targets" (equation ->
  * target), "scaled_residuals" (equation -> |r| / s), "max_scaled_residual",
  * "iterations", "evaluations", "condition_number" (number, or null if
- * singular). Residual objects are {} when not evaluated. Numbers %.17g. */
+ * singular), "problem" (the named problem's name, or null), "warnings" (array
+ * of strings, the report's warnings). Residual objects are {} when not
+ * evaluated. Numbers %.17g. */
 int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out);
 
 /* ---- axes, named derivatives, subsystems and modes ------------------------

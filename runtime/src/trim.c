@@ -20,6 +20,8 @@ static const char *const standard_states[S_COUNT] = {"u", "v", "w", "p", "q", "r
 #define LAMBDA_MAX 1e16    /* beyond this the step is nil: no decrease is possible */
 #define LAMBDA_NEWTON 1e-10 /* below this, back to pure Newton steps */
 #define SINGULAR_RCOND 1e-10
+#define MAX_WARNINGS 16    /* breakpoint warnings kept in a report (the last may say "N more") */
+#define WARNING_SIZE 192
 
 struct aerolin_trim {
     aerolin_ws *ws;
@@ -51,10 +53,15 @@ struct aerolin_trim {
     int *ipiv, *iwork;
     char message[RT_MESSAGE_SIZE];
     char eval_message[RT_MESSAGE_SIZE];
+    const char *problem; /* the named problem set up, or NULL */
+    int nwarnings;
+    const char *warning_ptr[MAX_WARNINGS];
+    char warning_text[MAX_WARNINGS][WARNING_SIZE];
 };
 
 /* Shared with trim_kinds.c (which builds problems through the public API). */
 RT_HIDDEN void rt_trim_note_kind(aerolin_trim *t, int kind, const aerolin_trim_condition *c);
+RT_HIDDEN void rt_trim_note_problem(aerolin_trim *t, const char *name);
 
 static int tfail(aerolin_trim *t, int status, const char *fmt, ...) RT_PRINTF(3, 4);
 static int tfail(aerolin_trim *t, int status, const char *fmt, ...)
@@ -213,6 +220,7 @@ void aerolin_trim_clear(aerolin_trim *t)
     t->kind = AEROLIN_TRIM_GENERAL;
     aerolin_trim_condition_init(&t->cond);
     t->message[0] = '\0';
+    t->problem = NULL;
 }
 
 void rt_trim_note_kind(aerolin_trim *t, int kind, const aerolin_trim_condition *c)
@@ -221,6 +229,8 @@ void rt_trim_note_kind(aerolin_trim *t, int kind, const aerolin_trim_condition *
     if (c)
         t->cond = *c;
 }
+
+void rt_trim_note_problem(aerolin_trim *t, const char *name) { t->problem = name; }
 
 /* ---- problem definition ------------------------------------------------------ */
 
@@ -740,7 +750,37 @@ static void fill_report(aerolin_trim *t, int status, int evaluated, int iteratio
         .eq_residual = t->eres, .eq_scale = t->escale,
         .max_scaled_residual = evaluated ? max_scaled(t, t->r, NULL) : 0.0,
         .evaluated = evaluated, .iterations = iterations, .evaluations = evaluations,
-        .condition_number = cond, .message = t->message, .have_linear = 0};
+        .condition_number = cond, .message = t->message, .have_linear = 0,
+        .problem = t->problem, .nwarnings = 0, .warnings = t->warning_ptr};
+}
+
+/* The warnings about the trim point lin: lookup arguments on a breakpoint where a
+ * table's derivative jumps (the linearisation there is one of the one-sided ones). */
+static void breakpoint_warnings(aerolin_trim *t, const aerolin_linear *lin)
+{
+    const aerolin_model *m = t->m;
+    t->nwarnings = 0;
+    if (m->abi_version < 2 || !m->breakpoint_hits)
+        return;
+    aerolin_breakpoint_hit hits[MAX_WARNINGS];
+    int n = m->breakpoint_hits(lin->x, lin->xd, lin->u, lin->p, hits, MAX_WARNINGS);
+    int shown = n > MAX_WARNINGS ? MAX_WARNINGS - 1 : n;
+    for (int k = 0; k < shown; k++) {
+        const aerolin_breakpoint_hit *h = &hits[k];
+        if (h->table < 0 || h->table >= m->ntables)
+            continue;
+        const aerolin_table_info *tb = &m->tables[h->table];
+        char *w = t->warning_text[t->nwarnings];
+        snprintf(w, WARNING_SIZE, "argument %d of table %s lies on breakpoint %.17g (%s: "
+                 "derivative jumps here)", h->arg + 1, tb->name, h->value,
+                 tb->interpolation == AEROLIN_INTERP_LINEAR ? "linear table" : "clamped end");
+        t->warning_ptr[t->nwarnings++] = w;
+    }
+    if (n > MAX_WARNINGS) {
+        char *w = t->warning_text[t->nwarnings];
+        snprintf(w, WARNING_SIZE, "%d more table arguments lie on breakpoints", n - shown);
+        t->warning_ptr[t->nwarnings++] = w;
+    }
 }
 
 static void list_names(char *buf, size_t size, const char *const *names, int n)
@@ -979,6 +1019,10 @@ int aerolin_trim_solve(aerolin_trim *t, const aerolin_trim_options *opts, aeroli
     if (out) {
         rc = aerolin_linearize(t->ws, &out->linear);
         out->have_linear = rc == AEROLIN_OK;
+        if (out->have_linear) {
+            breakpoint_warnings(t, &out->linear);
+            out->nwarnings = t->nwarnings;
+        }
     }
     return AEROLIN_OK;
 }

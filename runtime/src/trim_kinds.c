@@ -7,6 +7,8 @@
 #include <string.h>
 
 RT_HIDDEN void rt_trim_note_kind(aerolin_trim *t, int kind, const aerolin_trim_condition *c);
+RT_HIDDEN void rt_trim_note_problem(aerolin_trim *t, const char *name);
+RT_HIDDEN const char *rt_trim_problem_invalid(const aerolin_model *m, const aerolin_trim_problem *tp);
 
 static const char *const kind_names[] = {"general", "level", "turn", "pullup"};
 
@@ -346,6 +348,147 @@ int aerolin_trim_add_equation(aerolin_trim *t, const char *text)
     return aerolin_trim_add_target(t, name, target);
 }
 
+/* ---- named problems (ABI 3) ------------------------------------------------------------ */
+
+static int index_ok(const aerolin_model *m, int kind, int index)
+{
+    int lim = kind == AEROLIN_KIND_STATE ? m->nx : kind == AEROLIN_KIND_INPUT ? m->nu
+              : kind == AEROLIN_KIND_PARAM ? m->np : -1;
+    return index >= 0 && index < lim;
+}
+
+const char *rt_trim_problem_invalid(const aerolin_model *m, const aerolin_trim_problem *tp)
+{
+    if (!tp->name || !tp->name[0])
+        return "no name";
+    if (tp->kind < AEROLIN_TRIM_GENERAL || tp->kind > AEROLIN_TRIM_PULLUP)
+        return "unknown kind";
+    if (tp->nconditions < 0 || (tp->nconditions > 0 && !tp->conditions) || tp->nvalues < 0 ||
+        (tp->nvalues > 0 && !tp->values) || tp->nfree < 0 || (tp->nfree > 0 && !tp->free) ||
+        tp->nequations < 0 || (tp->nequations > 0 && !tp->equations))
+        return "bad list";
+    for (int k = 0; k < tp->nconditions; k++)
+        if (!tp->conditions[k].name || !isfinite(tp->conditions[k].value))
+            return "bad condition";
+    for (int k = 0; k < tp->nvalues; k++)
+        if (!index_ok(m, tp->values[k].kind, tp->values[k].index) ||
+            !isfinite(tp->values[k].value))
+            return "bad value";
+    for (int k = 0; k < tp->nfree; k++)
+        if (!index_ok(m, tp->free[k].kind, tp->free[k].index) || isnan(tp->free[k].lower) ||
+            isnan(tp->free[k].upper))
+            return "bad free variable";
+    for (int k = 0; k < tp->nequations; k++) {
+        const aerolin_trim_equation *e = &tp->equations[k];
+        if (!e->name || e->state < -1 || e->state >= m->nx || !isfinite(e->target))
+            return "bad equation";
+    }
+    return NULL;
+}
+
+const aerolin_trim_problem *aerolin_trim_problem_find(const aerolin_model *m, const char *name)
+{
+    if (!m || !name || m->abi_version < 3)
+        return NULL;
+    for (int k = 0; k < m->ntrims; k++)
+        if (strcmp(m->trims[k].name, name) == 0)
+            return &m->trims[k];
+    return NULL;
+}
+
+/* The problem, or NULL after an AEROLIN_ERR_UNKNOWN message listing those there are. */
+static const aerolin_trim_problem *find_problem(aerolin_ws *ws, const char *name)
+{
+    const aerolin_model *m = aerolin_ws_model(ws);
+    const aerolin_trim_problem *tp = aerolin_trim_problem_find(m, name);
+    if (tp)
+        return tp;
+    int n = m->abi_version >= 3 ? m->ntrims : 0;
+    if (n == 0) {
+        rt_fail(ws, AEROLIN_ERR_UNKNOWN, "unknown trim problem '%s' (model %s declares none)",
+                name ? name : "", m->name);
+        return NULL;
+    }
+    char list[RT_MESSAGE_SIZE / 2];
+    size_t used = 0;
+    list[0] = '\0';
+    for (int k = 0; k < n; k++) {
+        const char *pn = m->trims[k].name;
+        if (used + strlen(pn) + 7 >= sizeof list) {
+            snprintf(list + used, sizeof list - used, ", ...");
+            break;
+        }
+        used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", k ? ", " : "", pn);
+    }
+    rt_fail(ws, AEROLIN_ERR_UNKNOWN, "unknown trim problem '%s' (model %s has: %s)",
+            name ? name : "", m->name, list);
+    return NULL;
+}
+
+int aerolin_ws_use_trim_values(aerolin_ws *ws, const char *problem)
+{
+    if (!ws || !problem)
+        return ws ? rt_fail(ws, AEROLIN_ERR_ARGUMENT, "no trim problem name given")
+                  : AEROLIN_ERR_ARGUMENT;
+    const aerolin_trim_problem *tp = find_problem(ws, problem);
+    if (!tp)
+        return AEROLIN_ERR_UNKNOWN;
+    double *dest[3] = {aerolin_ws_x(ws), aerolin_ws_u(ws), aerolin_ws_p(ws)};
+    for (int k = 0; k < tp->nvalues; k++) {
+        const aerolin_point_value *v = &tp->values[k];
+        dest[v->kind][v->index] = v->value;
+    }
+    return AEROLIN_OK;
+}
+
+int aerolin_trim_setup_named(aerolin_trim *t, const char *problem,
+                             const aerolin_trim_condition *overrides)
+{
+    if (!t || !problem)
+        return t ? rt_fail(aerolin_trim_ws(t), AEROLIN_ERR_ARGUMENT, "no trim problem name given")
+                 : AEROLIN_ERR_ARGUMENT;
+    aerolin_ws *ws = aerolin_trim_ws(t);
+    const aerolin_model *m = aerolin_ws_model(ws);
+    const aerolin_trim_problem *tp = find_problem(ws, problem);
+    if (!tp)
+        return AEROLIN_ERR_UNKNOWN;
+    int any_override = 0;
+    for (int k = 0; overrides && k < NFIELDS; k++)
+        any_override |= given(field_value(overrides, k));
+    if (tp->kind == AEROLIN_TRIM_GENERAL) {
+        if (any_override)
+            return rt_fail(ws, AEROLIN_ERR_VALUE,
+                           "trim problem %s is of the general form: trim conditions (V, gamma, "
+                           "...) apply to the built-in kinds only",
+                           tp->name);
+        aerolin_trim_clear(t);
+        const char *const *names[3] = {m->state_names, m->input_names, m->param_names};
+        for (int k = 0; k < tp->nfree; k++) {
+            const aerolin_trim_free_var *fv = &tp->free[k];
+            TRY(aerolin_trim_add_free(t, names[fv->kind][fv->index], fv->lower, fv->upper));
+        }
+        for (int k = 0; k < tp->nequations; k++) {
+            const aerolin_trim_equation *e = &tp->equations[k];
+            TRY(e->state >= 0 ? aerolin_trim_add_xdot(t, m->state_names[e->state], e->target)
+                              : aerolin_trim_add_target(t, e->name, e->target));
+        }
+    } else {
+        aerolin_trim_condition c;
+        aerolin_trim_condition_init(&c);
+        for (int k = 0; k < tp->nconditions; k++)
+            if (aerolin_trim_condition_set(&c, tp->conditions[k].name, tp->conditions[k].value) !=
+                AEROLIN_OK)
+                return rt_fail(ws, AEROLIN_ERR_ABI, "trim problem %s: unknown condition '%s'",
+                               tp->name, tp->conditions[k].name);
+        for (int k = 0; overrides && k < NFIELDS; k++)
+            if (given(field_value(overrides, k)))
+                *field(&c, k) = field_value(overrides, k);
+        TRY(aerolin_trim_setup(t, tp->kind, &c));
+    }
+    rt_trim_note_problem(t, tp->name);
+    return AEROLIN_OK;
+}
+
 /* ---- printers ------------------------------------------------------------------------ */
 
 static const char *unit_of(const aerolin_model *m, int kind, int index)
@@ -374,7 +517,10 @@ int aerolin_print_trim_text(const aerolin_trim_report *r, FILE *out)
 {
     if (!r || !out)
         return AEROLIN_ERR_ARGUMENT;
-    fprintf(out, "trim %s", aerolin_trim_kind_name(r->kind) ? aerolin_trim_kind_name(r->kind) : "?");
+    fputs("trim ", out);
+    if (r->problem)
+        fprintf(out, "problem %s: ", r->problem);
+    fputs(aerolin_trim_kind_name(r->kind) ? aerolin_trim_kind_name(r->kind) : "?", out);
     print_condition_text(r, out);
     fprintf(out, " of model %s: %s (%s)\n", r->model->name, aerolin_status_string(r->status),
             aerolin_status_name(r->status) ? aerolin_status_name(r->status) : "?");
@@ -388,6 +534,8 @@ int aerolin_print_trim_text(const aerolin_trim_report *r, FILE *out)
     fputc('\n', out);
     if (r->message && r->message[0])
         fprintf(out, "  %s\n", r->message);
+    for (int k = 0; k < r->nwarnings; k++)
+        fprintf(out, "  warning: %s\n", r->warnings[k]);
     fprintf(out, "  %-14s %22s %22s %12s %12s  %s\n", "free variable", "initial", "final", "lower",
             "upper", "unit");
     for (int j = 0; j < r->nfree; j++)
@@ -502,6 +650,16 @@ int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out)
     fprintf(out, ", \"iterations\": %d, \"evaluations\": %d, \"condition_number\": ",
             r->iterations, r->evaluations);
     json_number(out, r->condition_number);
-    fputc('}', out);
+    fputs(", \"problem\": ", out);
+    if (r->problem)
+        json_string(out, r->problem);
+    else
+        fputs("null", out);
+    fputs(", \"warnings\": [", out);
+    for (int k = 0; k < r->nwarnings; k++) {
+        fputs(k ? ", " : "", out);
+        json_string(out, r->warnings[k]);
+    }
+    fputs("]}", out);
     return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;
 }

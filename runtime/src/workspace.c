@@ -120,12 +120,16 @@ static int names_ok(const char *const *names, int n)
     return 1;
 }
 
+/* trim_kinds.c: what is wrong with a named trim problem of the descriptor, or NULL. */
+RT_HIDDEN const char *rt_trim_problem_invalid(const aerolin_model *m, const aerolin_trim_problem *tp);
+
 static int validate(const aerolin_model *m, char *err, size_t errlen)
 {
 #define BAD(...) (snprintf(err, errlen, __VA_ARGS__), AEROLIN_ERR_ABI)
     if (!m)
         return snprintf(err, errlen, "no model"), AEROLIN_ERR_ARGUMENT;
-    /* ABI 2 only appended the table fields, which are read only for version >= 2. */
+    /* ABI 2 and 3 only appended fields (the tables; the trim problems), which are
+     * read only for a descriptor of that version or later. */
     if (m->abi_version < 1 || m->abi_version > AEROLIN_ABI_VERSION)
         return BAD("model ABI version %d, runtime expects 1 to %d", m->abi_version,
                    AEROLIN_ABI_VERSION);
@@ -166,6 +170,15 @@ static int validate(const aerolin_model *m, char *err, size_t errlen)
             int lim = pv->kind == 0 ? m->nx : pv->kind == 1 ? m->nu : pv->kind == 2 ? m->np : -1;
             if (pv->index < 0 || pv->index >= lim || !isfinite(pv->value))
                 return BAD("model %s: point %s has a bad value #%d", m->name, pt->name, v);
+        }
+    }
+    if (m->abi_version >= 3) {
+        if (m->ntrims < 0 || (m->ntrims > 0 && !m->trims))
+            return BAD("model %s: bad trim problem list", m->name);
+        for (int k = 0; k < m->ntrims; k++) {
+            const char *why = rt_trim_problem_invalid(m, &m->trims[k]);
+            if (why)
+                return BAD("model %s: trim problem #%d: %s", m->name, k, why);
         }
     }
     return AEROLIN_OK;

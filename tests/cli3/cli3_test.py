@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""cli3_test.py - end-to-end tests of `aerolin trim`, `aerolin modes`, `aerolin linearize --trim/--axes` and `aerolin explain` on the bundled Navion.
+"""cli3_test.py - end-to-end tests of `aerolin trim` (also of named trim problems), `aerolin modes`, `aerolin linearize --trim/--axes` and `aerolin explain` on the bundled Navion.
 
 Usage: cli3_test.py AEROLIN SOURCE_DIR TEST
 Expected values are derived by hand from the model's equations (models/navion.aero) or taken from
@@ -406,6 +406,127 @@ def test_trim_b747():
         want = ["Dutch roll", "phugoid", "roll subsidence", "short period", "spiral"]
         check(all(n in names for n in want), "747 trimmed: the five modes are named (%s)" % names)
 
+# ---- named trim problems (the model file's `trim NAME { ... }`) --------------------------------
+
+def test_trim_problem():
+    # models/navion.aero declares `trim cruise { kind = level, V = 176 }`: the same problem as
+    # the command line's --kind level --set V=176, so the same point.
+    named = run_json("trim", NAVION, "--problem", "cruise", "--format", "json")
+    direct = run_json("trim", NAVION, "--kind", "level", "--set", "V=176", "--format", "json")
+    if named and direct:
+        t = named["trim"]
+        check(t["status"] == 0 and t["kind"] == "level" and t["problem"] == "cruise" and
+              t["condition"] == {"V": 176}, "--problem cruise: level trim at V = 176, named cruise")
+        check(direct["trim"]["problem"] is None, "a command-line trim names no problem")
+        check(set(t["free"]) == set(direct["trim"]["free"]), "the same free variables")
+        diff = max(abs(named["point"][k] - direct["point"][k]) / max(abs(direct["point"][k]), 1.0)
+                   for k in direct["point"])
+        check(diff < 1e-12, "--problem cruise reaches the --kind level point (largest difference %.3g)"
+              % diff)
+        res = level_flight_balance(named["point"])
+        check(max(map(abs, res)) < 1e-9, "cruise: hand balance holds (worst %.3g)" % max(map(abs, res)))
+        check(t["warnings"] == [], "navion has no tables: no warnings")
+    # A condition given on the command line overrides the problem's.
+    slow = run_json("trim", NAVION, "--problem", "cruise", "--set", "V=150", "--format", "json")
+    if slow:
+        pt = slow["point"]
+        check(slow["trim"]["condition"]["V"] == 150 and
+              abs(math.sqrt(pt["u"] ** 2 + pt["v"] ** 2 + pt["w"] ** 2) - 150) < 1e-9,
+              "--problem cruise --set V=150 trims at 150 ft/s")
+    status, out, err = run("trim", NAVION, "--problem", "cruise")
+    check(out.startswith("trim problem cruise: level (V = 176) of model navion: success"),
+          "text report names the problem: " + out.split("\n")[0])
+    lin = run_json("linearize", NAVION, "--trim-problem", "cruise", "--format", "json")
+    if lin:
+        check(lin["trim"]["problem"] == "cruise" and len(lin["modes"]) == 5,
+              "linearize --trim-problem cruise: trimmed, five modes")
+    status, out, err = run("modes", NAVION, "--trim-problem", "cruise")
+    check(out.startswith("trim cruise: level of model navion") and "Dutch roll" in out,
+          "modes --trim-problem cruise")
+    # models/b747_fc2.aero: `trim approach { kind = level, V = 278 }`.
+    b747 = run_json("trim", "models/b747_fc2.aero", "--problem", "approach", "--format", "json")
+    if b747:
+        pt = b747["point"]
+        V = math.sqrt(pt["u"] ** 2 + pt["v"] ** 2 + pt["w"] ** 2)
+        check(b747["trim"]["status"] == 0 and abs(V - 278) < 1e-9 and
+              abs(math.atan2(pt["w"], pt["u"]) - pt["theta"]) < 1e-9,
+              "747 --problem approach: level at V = 278 ft/s")
+    status, out, err = run("trim", NAVION, "--problem", "landing", expect=2)
+    check("landing" in err and "cruise" in err, "unknown problem: named, with the ones there are")
+    run("trim", NAVION, "--problem", "cruise", "--kind", "level", expect=2)
+    run("trim", NAVION, "--problem", "cruise", "--cond", "bank=0.3", expect=2)  # not a turn
+
+    # The general form, in a copy of the Navion: the command line's general trim of test_trim_general
+    # written in the model file, plus a climb with a parameter value and a pull-up.
+    import tempfile
+    with open(os.path.join(SRC, NAVION)) as f:
+        text = f.read()
+    text += ("\ntrim written {\n"
+             "    free = [u, w, theta, thrust(0,), de(-0.5, 0.5)],\n"
+             "    zero = [der(u), der(w), der(q)],\n"
+             "    V = 160, gamma = 0,\n"
+             "}\n"
+             "trim heavy_climb { kind = climb, V = 150, gamma = 2*pi/180, m = 95 }\n"
+             "trim pull { kind = pullup, V = 176, n = 2 }\n")
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "navion_trims.aero")
+        with open(path, "w") as f:
+            f.write(text)
+        doc = run_json("trim", path, "--problem", "written", "--format", "json")
+        if doc:
+            pt, t = doc["point"], doc["trim"]
+            check(t["kind"] == "general" and t["status"] == 0 and t["problem"] == "written",
+                  "general problem from the model file converges (%s)" % t["message"])
+            check(abs(math.hypot(pt["u"], pt["w"]) - 160) < 1e-9 and
+                  max(map(abs, level_flight_balance(pt))) < 1e-9,
+                  "general problem: V = 160 and the hand balance holds")
+            check(set(t["targets"]) == {"der(u)", "der(w)", "der(q)", "V", "gamma"} and
+                  t["targets"]["V"] == 160, "general problem: its five equations")
+        climb = run_json("trim", path, "--problem", "heavy_climb", "--format", "json")
+        if climb:
+            cp = climb["point"]
+            check(cp["m"] == 95 and abs(cp["theta"] - math.atan2(cp["w"], cp["u"]) - 2 * DEG) < 1e-9
+                  and max(map(abs, level_flight_balance(cp, 2 * DEG))) < 1e-9,
+                  "climb problem: m = 95 from the problem, gamma = 2 deg, hand balance")
+        pull = run_json("trim", path, "--problem", "pull", "--format", "json")
+        if pull:
+            q = pull["point"]["g"] * (2 - 1) / 176
+            check(pull["trim"]["status"] == 0 and abs(pull["point"]["q"] - q) < 1e-12,
+                  "pull-up problem at n = 2: q = g (n - 1)/V")
+
+
+def test_trim_breakpoint():
+    # tests/tables/tables_plane.aero with w = 0 and de = 0 held: alpha = 0 and de = 0 lie on
+    # breakpoints of the linear tables CL(ALPHA, DE), CM(ALPHA, DE) and CMQ(ALPHA) (CD is cubic).
+    # Free u, theta, thrust with der(u) = der(w) = 0 and gamma = 0 (so theta = 0): by hand,
+    # lift = weight with CL(0, 0) = 0.3 gives V^2 = 2 m g / (rho S 0.3), and thrust = drag
+    # = m g CD(0) / CL(0, 0) with CD(0) = 0.03 (the table's breakpoint value).
+    plane = "tests/tables/tables_plane.aero"
+    args = ["trim", plane, "--free", "u", "--free", "theta", "--free", "thrust", "--xdot", "u",
+            "--xdot", "w", "--target", "gamma=0", "--set", "w=0", "--set", "de=0", "--set", "u=150"]
+    doc = run_json(*(args + ["--format", "json"]))
+    if not doc:
+        return
+    pt, t = doc["point"], doc["trim"]
+    m, g, rho, S = 85.4, 32.174, 0.002378, 184.0
+    check(t["status"] == 0 and rel(pt["u"], math.sqrt(2 * m * g / (rho * S * 0.3))) < 1e-12 and
+          rel(pt["thrust"], m * g * 0.03 / 0.3) < 1e-12 and abs(pt["theta"]) < 1e-12,
+          "trim on the breakpoints: u = %.12g, thrust = %.12g by hand" % (pt["u"], pt["thrust"]))
+    want = ["argument %d of table %s lies on breakpoint 0 (linear table: derivative jumps here)"
+            % (arg, table) for table, arg in (("CL", 1), ("CL", 2), ("CM", 1), ("CM", 2), ("CMQ", 1))]
+    check(sorted(t["warnings"]) == sorted(want), "JSON warnings name the five arguments: %s"
+          % t["warnings"])
+    status, out, err = run(*args)
+    check(all("  warning: " + w + "\n" in out for w in want), "text report warns likewise")
+    off = run_json("trim", plane, "--kind", "level", "--set", "V=176", "--format", "json")
+    if off:
+        pt = off["point"]
+        a = math.atan2(pt["w"], pt["u"]) / DEG
+        check(off["trim"]["status"] == 0 and off["trim"]["warnings"] == [] and
+              abs(pt["de"] / DEG - round(pt["de"] / DEG / 10) * 10) > 1e-6 and
+              abs(a - round(a / 5) * 5) > 1e-6, "level trim off the breakpoints: no warnings")
+
+
 TESTS = {
     "trim_level": test_trim_level,
     "trim_b747": test_trim_b747,
@@ -417,6 +538,8 @@ TESTS = {
     "failures": test_failures,
     "help": test_help,
     "explain": test_explain,
+    "trim_problem": test_trim_problem,
+    "trim_breakpoint": test_trim_breakpoint,
 }
 
 if __name__ == "__main__":

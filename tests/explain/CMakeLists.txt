@@ -23,6 +23,10 @@ add_test(NAME explain_derivations
          COMMAND explain_test tests/explain/textbook.aero models/navion.aero models/b747_fc2.aero
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
+# Table lookups print by the table's name (the tables test model, reused by path).
+add_test(NAME explain_tables COMMAND explain_test --tables tests/tables/tables_plane.aero
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 # The same report from separate processes, one of which loaded another model first (other GiNaC
 # serial numbers, so another internal term order), must be byte-identical.
 set(explain_warmup_navion tests/explain/textbook.aero)

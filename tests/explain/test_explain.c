@@ -1,8 +1,9 @@
-/* test_explain.c - the derivation report: textbook derivatives checked against hand derivations, Navion against its generated code. */
+/* test_explain.c - the derivation report: textbook derivatives checked against hand derivations, Navion against its generated code, table lookups by name. */
 /*
  * Usage:
  *   explain_test TEXTBOOK.aero NAVION.aero [B747.aero]
  *                                               every check below; prints "N passed, M failed"
+ *   explain_test --tables TABLES.aero           table lookups by the table's name (tests/tables model)
  *   explain_test --report MODEL [md] [--warmup OTHER]
  *                                               prints the report (for the determinism test, which
  *                                               compares runs in separate processes; --warmup first
@@ -626,6 +627,76 @@ static void test_generated(const char *path, const aerolin_model *M, const char 
 }
 #endif
 
+/* ---- tables: lookups by the table's name ------------------------------------------------- */
+
+/* The tag of table `name` of the loaded model, or -1. */
+static int table_tag(const loaded *L, const char *name)
+{
+    for (int k = 0; k < L->m->ntable; k++)
+        if (!strcmp(L->m->tables[k].name, name))
+            return L->m->tables[k].tag;
+    return -1;
+}
+
+static gx_ex def_symbol(const loaded *L, const char *name)
+{
+    for (int k = 0; k < L->m->ndef; k++)
+        if (!strcmp(L->m->defs[k].var.name, name))
+            return L->m->defs[k].var.sym;
+    return -1;
+}
+
+/* tests/tables/tables_plane.aero looks up CL(alpha_deg, de_deg), CD(alpha_deg),
+ * CM(alpha_deg, de_deg) and CMQ(alpha_deg): the report must name them so (a lookup as
+ * NAME(args), its partial with respect to argument k as dNAME/dargk(args)), never by the
+ * shim's internal tab__N(tag, ...) / tabd__N(tag, k, ...). */
+static void test_tables(const char *path)
+{
+    loaded L;
+    CHECK(load_text(path, NULL, &L) == 0, "cannot load %s", path);
+    if (!L.m)
+        return;
+    int cl = table_tag(&L, "CL"), cmq = table_tag(&L, "CMQ");
+    CHECK(cl >= 0 && cmq >= 0 && cl != cmq, "tables CL and CMQ have tags (%d, %d)", cl, cmq);
+    char text[160];
+    snprintf(text, sizeof text, "tab__2(%d,alpha_deg,de_deg)", cl);
+    gx_ex lookup = parse(&L, text);
+    char *t = show(&L, lookup);
+    CHECK(!strcmp(t, "CL(alpha_deg, de_deg)"), "a lookup of CL prints as %s", t);
+    free(t);
+    /* d CL(a, b)/d b is the partial with respect to the second argument. */
+    gx_ex partial = gx_diff(L.m->gx, lookup, def_symbol(&L, "de_deg"));
+    t = show(&L, partial);
+    CHECK(!strcmp(t, "dCL/darg2(alpha_deg, de_deg)"), "dCL/dde_deg prints as %s", t);
+    free(t);
+    char *tex = partial >= 0 ? aero_explain_print(L.m, L.dv, partial, 1) : NULL;
+    CHECK(tex && strstr(tex, "\\frac{\\partial ") && strstr(tex, "}{\\partial x_{2}}\\left(") &&
+          tex_balanced(tex) && !strstr(tex, "tab"), "the partial's TeX: %s", tex ? tex : "(none)");
+    free(tex);
+    snprintf(text, sizeof text, "2*tab__1(%d,2*alpha_deg)", cmq);
+    t = show(&L, parse(&L, text));
+    CHECK(!strcmp(t, "2*CMQ(2*alpha_deg)"), "a lookup of CMQ with an expression prints as %s", t);
+    free(t);
+
+    aero_explain_options opt = {0};
+    opt.include_outputs = 1;
+    int status = -1;
+    char *rep = report(&L, &opt, &status);
+    CHECK(rep && status == 0, "the tables_plane report failed (status %d)", status);
+    CHECK(rep && !strstr(rep, "tab__") && !strstr(rep, "tabd__"),
+          "the report shows no internal lookup names");
+    /* M_de = qbar S cbar dCmt/dde / Iyy with dCmt/dde = (180/pi) dCM/darg2(alpha_deg, de_deg). */
+    CHECK(rep && strstr(rep, "dCM/darg2(alpha_deg, de_deg)"), "M_de's chain rule has dCM/darg2");
+    CHECK(rep && strstr(rep, "CMQ(alpha_deg)"), "M_q's chain rule has CMQ(alpha_deg)");
+    opt.format = AERO_EXPLAIN_MARKDOWN;
+    char *md = report(&L, &opt, &status);
+    CHECK(md && status == 0 && tex_balanced(md) && !strstr(md, "tab__") && !strstr(md, "tabd__"),
+          "the Markdown tables_plane report: balanced, no internal names");
+    free(rep);
+    free(md);
+    unload(&L);
+}
+
 static int print_report(const char *path, int markdown, const char *warmup)
 {
     loaded W = {0}, L;
@@ -655,6 +726,11 @@ int main(int argc, char **argv)
                 warmup = argv[++i];
         }
         return print_report(argv[2], markdown, warmup);
+    }
+    if (argc == 3 && !strcmp(argv[1], "--tables")) {
+        test_tables(argv[2]);
+        printf("%d passed, %d failed\n", passed, failed);
+        return failed ? 1 : 0;
     }
     if (argc != 3 && argc != 4) {
         fprintf(stderr, "usage: explain_test TEXTBOOK.aero NAVION.aero [B747.aero]\n"
