@@ -9,7 +9,7 @@ if(NOT Python3_Interpreter_FOUND)
   message(STATUS "aerolin: python3 not found; the f16 tests are not registered")
   return()
 endif()
-foreach(t atmosphere trim_published trim_grid check modes)
+foreach(t atmosphere trim_published trim_grid trim_problems check modes)
   if(t STREQUAL "check")
     set(name f16_derivative_check)   # f16_check is the model's own build-time check
   else()

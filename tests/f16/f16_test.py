@@ -263,6 +263,15 @@ def trim_ok(doc, V, label, aero, prop):
           "%s: V = %.12g ft/s, alpha = theta = %.4f deg (level)" % (label, Vt, a / DEG))
     check(all(abs(pt[k]) < 1e-9 for k in ("v", "p", "q", "r", "phi", "da", "dr")),
           "%s: symmetric: v p q r phi da dr are 0" % label)
+    # beta = 0 is a breakpoint of the lateral tables (of |beta| for the basic Cl, Cn), and every
+    # altitude of the tests is one of the thrust tables' (0, 10 000, 30 000 ft): the report says so.
+    warnings = t.get("warnings") or []
+    want = ["argument 1 of table aero_Cl0_table_def lies on breakpoint 0 ",
+            "argument 1 of table aero_dlda_table_def lies on breakpoint 0 ",
+            "argument 2 of table prop_T_MIL_table lies on breakpoint %.17g " % pt["alt"]]
+    check(all(any(w.startswith(x) for w in warnings) for x in want),
+          "%s: the trim report warns about the beta and altitude breakpoints (%d warnings)"
+          % (label, len(warnings)))
     res = hand_balance(pt, aero, prop)
     check(max(map(abs, res)) < 1e-9,
           "%s: by hand from the NASA files: thrust = drag, lift + T sin(alpha) = weight, Cm_cg = 0 "
@@ -376,6 +385,25 @@ def hand_thrust(pt, prop):
     mach, pwr = V / atmosphere(pt["alt"])[3], pt["throttle"]
     idle, mil, mx = (prop(n, RMACH=mach, ALT=pt["alt"]) for n in ("T_IDLE", "T_MIL", "T_MAX"))
     return idle + pwr * (mil - idle) / 50 if pwr < 50 else mil + (pwr - 50) * (mx - mil) / 50
+
+
+def test_trim_problems():
+    """The model's named trim problems are the level trims written out above."""
+    aero, prop = aero_tables(), prop_tables()
+    for problem, V, alt, extra in (("level_sl", 500.0, 0.0, ()), ("level_30k", 700.0, 30000.0, ()),
+                                   ("level_sl", 500.0, 10000.0, ("--set", "alt=10000", "--set", "xcg=30"))):
+        label = "--problem %s %s" % (problem, " ".join(extra))
+        status, doc = run_json("trim", F16, "--problem", problem, *(list(extra) + ["--format", "json"]))
+        status, ref = run_json(*level_trim_args(V, alt, extra))
+        if not doc or not ref:
+            continue
+        pt = trim_ok(doc, V, label, aero, prop)
+        if not pt or ref["trim"]["status"] != 0:
+            continue
+        diff = max(abs(pt[k] - ref["point"][k]) / max(abs(ref["point"][k]), 1.0) for k in ref["trim"]["free"])
+        check(doc["trim"]["problem"] == problem and set(doc["trim"]["free"]) == set(ref["trim"]["free"])
+              and pt["alt"] == alt and diff < 1e-9,
+              "%s: the level trim at %g ft/s, %g ft (largest difference %.2g)" % (label, V, alt, diff))
 
 
 # ---- the derivative check ----------------------------------------------------------------------
@@ -526,6 +554,7 @@ TESTS = {
     "atmosphere": test_atmosphere,
     "trim_published": test_trim_published,
     "trim_grid": test_trim_grid,
+    "trim_problems": test_trim_problems,
     "check": test_check,
     "modes": test_modes,
 }
