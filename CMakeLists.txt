@@ -4,6 +4,7 @@ project(aerolin VERSION 0.1.0 LANGUAGES C CXX)
 
 option(AEROLIN_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(AEROLIN_BUILD_TESTS "Build the test suite" ON)
+option(AEROLIN_WITH_GENERATOR "Build the generator (needs GiNaC); OFF builds the models from generated/" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -38,7 +39,7 @@ target_link_libraries(aerolin_rt PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m
 set_target_properties(aerolin_rt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- generator: needs GiNaC; without it the build uses generated/ ----------
-if(GINAC_FOUND AND NETTLE_FOUND AND LIBXML2_FOUND)
+if(AEROLIN_WITH_GENERATOR AND GINAC_FOUND AND NETTLE_FOUND AND LIBXML2_FOUND)
   set(AEROLIN_HAVE_GENERATOR ON)
   file(GLOB AEROLIN_GEN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.c)
   list(REMOVE_ITEM AEROLIN_GEN_SOURCES ${PROJECT_SOURCE_DIR}/generator/main.c)
@@ -54,7 +55,7 @@ if(GINAC_FOUND AND NETTLE_FOUND AND LIBXML2_FOUND)
   endif()
 else()
   set(AEROLIN_HAVE_GENERATOR OFF)
-  message(STATUS "aerolin: GiNaC, nettle or libxml2 not found; building models from ${AEROLIN_GENERATED_DIR}")
+  message(STATUS "aerolin: no generator (AEROLIN_WITH_GENERATOR=OFF, or GiNaC, nettle or libxml2 missing); building models from ${AEROLIN_GENERATED_DIR}")
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)

@@ -1,4 +1,5 @@
 # golden.cmake - regenerate every bundled model and require generated/ to match byte for byte.
+string(REPLACE "," ";" MODELS "${MODELS}")
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 foreach(m ${MODELS})
