@@ -64,6 +64,7 @@ include(AerolinModel)
 # ---- the bundled models ----------------------------------------------------
 aerolin_add_model(navion MODEL models/navion.aero)
 aerolin_add_model(b747_fc2 MODEL models/b747_fc2.aero)
+aerolin_add_model(f16 MODEL models/f16.aero)
 
 if(AEROLIN_BUILD_TESTS)
   enable_testing()

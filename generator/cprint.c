@@ -646,6 +646,11 @@ static void print_call(pctx *c, int n)
         print_atom(c, k[0]);
         aero_buf_puts(c->b, " < 0)))");
         return;
+    case AF_SIGNR:
+        aero_buf_puts(c->b, "((");
+        print_atom(c, k[0]);
+        aero_buf_puts(c->b, ") >= 0 ? 1.0 : -1.0)");
+        return;
     case AF_IFPOS:
     case AF_IFNONNEG:
         aero_buf_putn(c->b, "(", 1);

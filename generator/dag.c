@@ -375,12 +375,22 @@ static int cmp_numval(const numval *a, const numval *b)
     return a->num < b->num ? -1 : a->num > b->num;
 }
 
+/* By magnitude first: GiNaC may hand over a sum or product with its signs
+ * flipped (c*(a - b) as -c*(b - a)), and folding the magnitudes in the same
+ * order makes the result the same up to its sign, which is exact. */
+static int cmp_magnitude(const numval *a, const numval *b)
+{
+    double x = fabs(a->v), y = fabs(b->v);
+    if (x != y) return x < y ? -1 : 1;
+    return cmp_numval(a, b);
+}
+
 static numval combine(numval *vs, int n, int product)
 {
     for (int i = 1; i < n; i++) {
         numval v = vs[i];
         int j = i;
-        while (j > 0 && cmp_numval(&vs[j - 1], &v) > 0) {
+        while (j > 0 && cmp_magnitude(&vs[j - 1], &v) > 0) {
             vs[j] = vs[j - 1];
             j--;
         }
@@ -455,6 +465,13 @@ int aero_dag_mul(aero_dag *g, int n, const int *ops)
     }
     if (nid == 1 && nv_is(coef, 1)) {
         result = ids[0];
+        goto out;
+    }
+    /* -P of a product P is negate_term's flat form, the one a sum's sign
+     * normal form makes: -H (GiNaC's -1*H for a def H = c*a*b) and the
+     * negated term of (H - k) must be one node, whichever sign GiNaC chose. */
+    if (nid == 1 && nv_is(coef, -1) && g->nodes[ids[0]].kind == AN_MUL) {
+        result = negate_term(g, ids[0]);
         goto out;
     }
     if (!nv_is(coef, 1)) {
@@ -906,7 +923,7 @@ static const struct {
     {"sin", 1},  {"cos", 1},   {"tan", 1},   {"asin", 1},  {"acos", 1},
     {"atan", 1}, {"exp", 1},   {"log", 1},   {"atan2", 2}, {"fabs", 1},
     {"sign", 1}, {"fmin", 2},  {"fmax", 2},  {"ifpos", 3}, {"ifnonneg", 3},
-    {"floor", 1}, {"ceil", 1},
+    {"floor", 1}, {"ceil", 1}, {"signr", 1},
 };
 
 const char *aero_fn_name(aero_fn fn)
@@ -948,6 +965,7 @@ static double fold_call(aero_fn fn, const double *a)
     case AF_IFNONNEG: return a[0] >= 0 ? a[1] : a[2];
     case AF_FLOOR: return floor(a[0]);
     case AF_CEIL: return ceil(a[0]);
+    case AF_SIGNR: return a[0] >= 0 ? 1.0 : -1.0;
     default: return NAN;
     }
 }

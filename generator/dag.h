@@ -60,6 +60,7 @@ typedef enum aero_fn {
     AF_SIN = 0, AF_COS, AF_TAN, AF_ASIN, AF_ACOS, AF_ATAN, AF_EXP, AF_LOG,
     AF_ATAN2, AF_FABS, AF_SIGN, AF_FMIN, AF_FMAX, AF_IFPOS, AF_IFNONNEG,
     AF_FLOOR, AF_CEIL,
+    AF_SIGNR, /* x >= 0 ? 1 : -1: sign's right-hand limit, in derivatives only */
     AF_COUNT
 } aero_fn;
 

@@ -105,7 +105,11 @@ static int chain(diff_state *s, gx_ex e, int self_def, aero_loc loc)
             rc = -2;
             break;
         }
+        /* Right-hand derivatives at the kinks of sign and abs (shim.h, gx_right_limits): the
+         * partial's sign(x) become signr(x), so sign(b)*T(|b|) has slope T'(0+) at b = 0. */
         gx_ex partial = gx_diff(m->gx, e, gx_symbol_by_id(m->gx, ids[k]));
+        if (partial >= 0)
+            partial = gx_right_limits(m->gx, partial);
         if (partial < 0) {
             rc = -1;
             break;
@@ -460,5 +464,6 @@ gx_ex aero_expand_defs(aero_model *m, gx_ex e)
 gx_ex aero_total_derivative(aero_model *m, gx_ex e, gx_ex var)
 {
     gx_ex full = aero_expand_defs(m, e);
-    return full < 0 ? -1 : gx_diff(m->gx, full, var);
+    gx_ex partial = full < 0 ? -1 : gx_diff(m->gx, full, var);
+    return partial < 0 ? -1 : gx_right_limits(m->gx, partial); /* as chain() does */
 }

@@ -30,6 +30,7 @@ using GiNaC::numeric;
 namespace aero_fn {
 DECLARE_FUNCTION_1P(fabs)
 DECLARE_FUNCTION_1P(sign)
+DECLARE_FUNCTION_1P(signr)
 DECLARE_FUNCTION_2P(fmin)
 DECLARE_FUNCTION_2P(fmax)
 DECLARE_FUNCTION_3P(ifpos)
@@ -49,6 +50,12 @@ static ex fabs_eval(const ex &x) {
 static ex sign_eval(const ex &x) {
     if (real_number(x)) return num(x).is_zero() ? 0 : (num(x).is_positive() ? 1 : -1);
     return sign(x).hold();
+}
+// The right-hand limit of sign at 0 (1 there): what derivatives use in place of sign, see
+// gx_right_limits.
+static ex signr_eval(const ex &x) {
+    if (real_number(x)) return num(x).is_negative() ? -1 : 1;
+    return signr(x).hold();
 }
 static ex fmin_eval(const ex &a, const ex &b) {
     if (real_number(a) && real_number(b)) return num(b) < num(a) ? b : a;
@@ -92,8 +99,10 @@ static ex ceil_eval(const ex &x) {
 // Real semantics: d|x| = sign(x); the derivative of a selector follows the selected branch. At a
 // tie min/max credit their first argument only (as their eval returns it), so the partials sum
 // to 1 there: min(x + t, y + t) = min(x, y) + t.
-static ex fabs_deriv(const ex &x, unsigned) { return sign(x); }
+// The derivative of |x| at its kink is the right-hand one, 1, like a table's at a breakpoint.
+static ex fabs_deriv(const ex &x, unsigned) { return signr(x); }
 static ex sign_deriv(const ex &, unsigned) { return 0; }
+static ex signr_deriv(const ex &, unsigned) { return 0; }
 static ex fmin_deriv(const ex &a, const ex &b, unsigned i) {
     return i == 0 ? ex(ifnonneg(b - a, 1, 0)) : ex(ifnonneg(b - a, 0, 1));
 }
@@ -120,6 +129,7 @@ static void call_print(const char *name, std::initializer_list<const ex *> args,
 }
 static void fabs_print(const ex &x, const GiNaC::print_context &c) { call_print("abs", {&x}, c); }
 static void sign_print(const ex &x, const GiNaC::print_context &c) { call_print("sign", {&x}, c); }
+static void signr_print(const ex &x, const GiNaC::print_context &c) { call_print("signr", {&x}, c); }
 static void fmin_print(const ex &a, const ex &b, const GiNaC::print_context &c) {
     call_print("min", {&a, &b}, c);
 }
@@ -145,6 +155,9 @@ static void fabs_latex(const ex &x, const GiNaC::print_context &c) {
 }
 static void sign_latex(const ex &x, const GiNaC::print_context &c) {
     c.s << "\\operatorname{sign}\\left("; x.print(c); c.s << "\\right)";
+}
+static void signr_latex(const ex &x, const GiNaC::print_context &c) {
+    c.s << "\\operatorname{sgn}^{+}\\left("; x.print(c); c.s << "\\right)";
 }
 static void minmax_latex(const char *op, const ex &a, const ex &b, const GiNaC::print_context &c) {
     c.s << op << "\\left("; a.print(c); c.s << ", "; b.print(c); c.s << "\\right)";
@@ -174,6 +187,7 @@ static void ifnonneg_latex(const ex &p, const ex &a, const ex &b, const GiNaC::p
         print_func<GiNaC::print_dflt>(NAME##_print).print_func<GiNaC::print_latex>(NAME##_latex)
 REGISTER_FUNCTION(fabs, AERO_FN_OPTIONS(fabs))
 REGISTER_FUNCTION(sign, AERO_FN_OPTIONS(sign))
+REGISTER_FUNCTION(signr, AERO_FN_OPTIONS(signr))
 REGISTER_FUNCTION(fmin, AERO_FN_OPTIONS(fmin))
 REGISTER_FUNCTION(fmax, AERO_FN_OPTIONS(fmax))
 REGISTER_FUNCTION(ifpos, AERO_FN_OPTIONS(ifpos))
@@ -471,6 +485,7 @@ static GiNaC::prototype_table make_prototypes() {
     }
     t[GiNaC::prototype("abs", 1)] = serial_reader(fabs_SERIAL::serial);
     t[GiNaC::prototype("sign", 1)] = serial_reader(sign_SERIAL::serial);
+    t[GiNaC::prototype("signr", 1)] = serial_reader(signr_SERIAL::serial);
     t[GiNaC::prototype("min", 2)] = serial_reader(fmin_SERIAL::serial);
     t[GiNaC::prototype("max", 2)] = serial_reader(fmax_SERIAL::serial);
     t[GiNaC::prototype("ifpos", 3)] = serial_reader(ifpos_SERIAL::serial);
@@ -490,7 +505,7 @@ static GiNaC::prototype_table make_prototypes() {
 static bool is_parser_function(const std::string &name) {
     static const std::set<std::string> names = {
         "sin", "cos", "tan", "asin", "acos", "atan", "exp", "log", "sqrt", "atan2",
-        "abs", "sign", "min", "max", "ifpos", "ifnonneg", "floor", "ceil",
+        "abs", "sign", "signr", "min", "max", "ifpos", "ifnonneg", "floor", "ceil",
         "tab__1", "tab__2", "tab__3", "tab__4", "tab__5",
         "tabd__1", "tabd__2", "tabd__3", "tabd__4", "tabd__5"};
     return names.count(name) != 0;
@@ -822,6 +837,23 @@ GX_BINARY(gx_pow, (refuse_pole(a, b, 1), GiNaC::pow(a, b)))
 gx_ex gx_diff(gx_ctx *ctx, gx_ex e, gx_ex sym) {
     GX_TRY(ctx, -1)
     return ctx->put(ctx->get(e).diff(ctx->get_sym(sym)));
+    GX_CATCH(ctx, -1)
+}
+
+// Rebuilds every sign(...) (arguments first) as signr(...); everything else is kept.
+struct right_limit_map : GiNaC::map_function {
+    ex operator()(const ex &e) override {
+        if (!e.has(aero_fn::sign(GiNaC::wild()))) return e;
+        ex inner = e.map(*this);
+        if (is_ex_the_function(inner, aero_fn::sign)) return aero_fn::signr(inner.op(0));
+        return inner;
+    }
+};
+
+gx_ex gx_right_limits(gx_ctx *ctx, gx_ex e) {
+    GX_TRY(ctx, -1)
+    right_limit_map to_right;
+    return ctx->put(to_right(ctx->get(e)));
     GX_CATCH(ctx, -1)
 }
 

@@ -10,11 +10,11 @@
  * creation, and the printer imposes its own canonical order on top.
  *
  * Functions the parser knows (name/arity): sin cos tan asin acos atan exp log
- * sqrt (1), atan2 (2; atan2(y, x)), abs (1, real: d|x|/dx = sign(x)),
+ * sqrt (1), atan2 (2; atan2(y, x)), abs (1, real: d|x|/dx = signr(x), see gx_right_limits),
  * sign (1), min max (2), and the conditionals ifpos(c, a, b) = (c > 0 ? a : b)
  * and ifnonneg(c, a, b) = (c >= 0 ? a : b). Inside GiNaC they are the
  * built-ins, or shim-registered functions named
- *   "fabs" "sign" "fmin" "fmax" "ifpos" "ifnonneg"
+ *   "fabs" "sign" "signr" "fmin" "fmax" "ifpos" "ifnonneg"
  * which gx_func_name() reports so the C printer can map them; floor and ceil
  * (1, derivative 0) are shim-registered under their own names.
  * The constant pi is a numeric, not a symbol.
@@ -77,6 +77,12 @@ gx_ex gx_pow(gx_ctx *ctx, gx_ex a, gx_ex b);
 
 /* Calculus and algebra. */
 gx_ex gx_diff(gx_ctx *ctx, gx_ex e, gx_ex sym);
+/* e with every sign(x) replaced by signr(x) = (x >= 0 ? 1 : -1), sign's right-hand
+ * limit at 0. Derivatives are taken as right-hand ones at the kinks of sign and abs
+ * (d|x|/dx = signr(x)), like tables' at a breakpoint: diff.c applies this to each partial, so
+ * d[sign(x)*g(|x|)]/dx at x = 0 is g'(0+), not 0. Values keep sign(0) = 0. signr has
+ * derivative 0, prints as "signr" and parses back, but is not in the model language. */
+gx_ex gx_right_limits(gx_ctx *ctx, gx_ex e);
 /* Substitute syms[k] -> vals[k] simultaneously (one pass, not recursive). */
 gx_ex gx_subs(gx_ctx *ctx, gx_ex e, int n, const gx_ex *syms, const gx_ex *vals);
 gx_ex gx_expand(gx_ctx *ctx, gx_ex e);

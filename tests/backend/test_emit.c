@@ -118,11 +118,12 @@ static void relative_to_cwd(const char *abs, char *out, size_t n)
     snprintf(out + len, n - len, "%s", abs + 1);
 }
 
-static void test_determinism(const char *model, const char *name)
+/* runs (at most 5) generations of model, each in its own process. */
+static void test_determinism(const char *model, const char *name, int runs)
 {
-    static const char *jitter[4] = {"0", "37", "501", "2000"};
-    char dirs[4][512], a[1024], b[1024], file[300];
-    for (int i = 0; i < 4; i++) {
+    static const char *jitter[5] = {"0", "37", "501", "2000", "13"};
+    char dirs[5][512], a[1024], b[1024], file[300];
+    for (int i = 0; i < runs; i++) {
         char sub[64];
         snprintf(sub, sizeof sub, "det_%s_%d", name, i);
         fresh_dir(dirs[i], sizeof dirs[i], sub);
@@ -135,7 +136,7 @@ static void test_determinism(const char *model, const char *name)
     static const char *exts[2] = {".c", ".h"};
     for (int e = 0; e < 2; e++) {
         snprintf(file, sizeof file, "%s%s", name, exts[e]);
-        for (int i = 1; i < 4; i++) {
+        for (int i = 1; i < runs; i++) {
             path(a, sizeof a, dirs[0], file);
             path(b, sizeof b, dirs[i], file);
             int same = same_file(a, b);
@@ -267,8 +268,11 @@ int main(int argc, char **argv)
     be_gen = argv[1];
     templates = argv[2];
     scratch = argv[3];
-    test_determinism("models/navion.aero", "navion");
-    test_determinism("tests/backend/toy.aero", "toy");
+    test_determinism("models/navion.aero", "navion", 4);
+    test_determinism("tests/backend/toy.aero", "toy", 4);
+    /* Chose among three outputs at random before -X had one form in the DAG
+     * (5 runs catch that 19 times in 20). */
+    test_determinism("tests/backend/atmosphere.aero", "atmosphere", 5);
     test_rewrite_rules();
     return be_summary();
 }

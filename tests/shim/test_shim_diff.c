@@ -74,6 +74,11 @@ static void check_against_expansion(aero_model *m, const aero_derived *dv, const
                 gx_ex total = aero_total_derivative(m, fi, column_sym(m, j));
                 gx_ex chain_full = aero_expand_defs(m, chain);
                 int ok = total >= 0 && chain_full >= 0;
+                /* The total derivative has signr (sign's right-hand limit) for every sign; the
+                 * chain only inside partials, a def's value keeps sign: they agree off sign's
+                 * kink, which the slice and the point avoid. */
+                if (ok && sl)
+                    chain_full = gx_right_limits(m->gx, chain_full);
                 if (ok && sl) {
                     whole += tk_same(m->gx, chain_full, total);
                     ok = tk_same(m->gx, on_slice(m->gx, sl, chain_full),
@@ -500,6 +505,46 @@ static void test_deep(void)
 }
 
 /* ---- bad input: reported, not crashed ---------------------------------------------------------- */
+/* Derivatives at the kinks of sign and abs are the right-hand ones, through the chain rule over
+ * definitions: f0 = sign(x)*g(|x|), g(t) = 3t + t^2 (odd, smooth: slope g'(0) = 3 at 0 and
+ * 3 + 2|x| elsewhere, by hand), f1 = |y| (slope 1 at 0) + sign(y)*y^2 (slope 2|y|). */
+static void test_kinks(void)
+{
+    static const char *const states[] = {"x", "y"};
+    static const tk_def defs[] = {{"a", "abs(x)", 0}, {"ga", "3*a + a^2", 0}};
+    static const char *const eqns[] = {"sign(x)*ga", "abs(y) + sign(y)*y^2"};
+    aero_model *m = tk_model(states, 2, NULL, 0, NULL, NULL, 0, defs, 2, eqns);
+    aero_diag d;
+    aero_diag_init(&d, stdout);
+    aero_derived *dv = aero_differentiate(m, &d);
+    tk_check(dv != NULL && d.errors == 0, "kink model differentiates");
+    if (!dv) {
+        tk_model_free(m);
+        return;
+    }
+    gx_ex syms[2] = {m->states[0].sym, m->states[1].sym};
+    gx_ex dfx = aero_expand_defs(m, dv->fx[0]), dfy = aero_expand_defs(m, dv->fx[1 + 2]);
+    gx_ex f0 = aero_expand_defs(m, dv->f[0]);
+    static const struct { double x, want; } px[] = {{0, 3}, {0.5, 4}, {-0.5, 4}, {1e-9, 3 + 2e-9}};
+    for (size_t k = 0; k < sizeof px / sizeof px[0]; k++) {
+        double vals[2] = {px[k].x, 0.25};
+        double v = tk_eval(m->gx, dfx, 2, syms, vals);
+        tk_check(tk_close(v, px[k].want, 1e-12), "d(sign(x)*g(|x|))/dx at %g = %.15g, want %.15g",
+                 px[k].x, v, px[k].want);
+    }
+    double zero[2] = {0, 0};
+    tk_check(tk_eval(m->gx, f0, 2, syms, zero) == 0, "the value keeps sign(0) = 0");
+    static const struct { double y, want; } py[] = {{0, 1}, {0.5, 2}, {-0.5, 0}};
+    for (size_t k = 0; k < sizeof py / sizeof py[0]; k++) {
+        double vals[2] = {0.25, py[k].y};
+        double v = tk_eval(m->gx, dfy, 2, syms, vals);
+        tk_check(tk_close(v, py[k].want, 1e-12), "d(|y| + sign(y)*y^2)/dy at %g = %.15g, want %g",
+                 py[k].y, v, py[k].want);
+    }
+    aero_derived_free(dv);
+    tk_model_free(m);
+}
+
 static void test_bad_model(void)
 {
     static const char *const states[] = {"u"};
@@ -533,6 +578,7 @@ int main(void)
     test_textbook();
     test_navion();
     test_deep();
+    test_kinks();
     test_bad_model();
     return tk_summary();
 }

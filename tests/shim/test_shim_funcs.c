@@ -44,8 +44,8 @@ static const dcase cases[] = {
     {"sqrt(x^2 + y^2)", 0, "x/sqrt(x^2 + y^2)", {{0.3, 2}, {-3, 0.5}, {4, -1}}},
     {"x^y", 1, "x^y*log(x)", {{0.3, 2}, {3, 0.5}, {4, -1}}},
     {"pi*x", 0, "pi", {{0.3, 0}, {-3, 0}, {4, 0}}},
-    {"abs(x^3 - y)", 0, "3*x^2*sign(x^3 - y)", {{2, 1}, {0.5, 1}, {-1, 0}}},
-    {"abs(x^3 - y)", 1, "-sign(x^3 - y)", {{2, 1}, {0.5, 1}, {-1, 0}}},
+    {"abs(x^3 - y)", 0, "3*x^2*signr(x^3 - y)", {{2, 1}, {0.5, 1}, {-1, 0}}},
+    {"abs(x^3 - y)", 1, "-signr(x^3 - y)", {{2, 1}, {0.5, 1}, {-1, 0}}},
     {"sign(x)*y", 0, "0", {{2, 1}, {-0.5, 1}, {-1, 3}}},
     {"sign(x)*y", 1, "sign(x)", {{2, 1}, {-0.5, 1}, {-1, 3}}},
     {"min(x^2, y)", 0, "2*x*ifnonneg(y - x^2, 1, 0)", {{0.5, 1}, {2, 1}, {-3, 4}}},
@@ -85,14 +85,14 @@ static void test_derivatives(void)
 }
 
 /* At a tie the derivative follows the documented branch: min/max credit their first argument,
- * ifpos takes its else branch at 0 and ifnonneg its then branch. */
+ * ifpos takes its else branch at 0 and ifnonneg its then branch, abs has its right-hand slope. */
 static void test_ties(void)
 {
     static const struct { const char *text; int var; double x, y, want; } ties[] = {
         {"min(x, y)", 0, 1, 1, 1}, {"min(x, y)", 1, 1, 1, 0},
         {"max(x, y)", 0, 2, 2, 1}, {"max(x, y)", 1, 2, 2, 0},
         {"ifpos(x - y, 3*x, 5*x)", 0, 1, 1, 5}, {"ifnonneg(x - y, 3*x, 5*x)", 0, 1, 1, 3},
-        {"abs(x)", 0, 0, 0, 0}, {"sign(x)", 0, 0, 0, 0},
+        {"abs(x)", 0, 0, 0, 1}, {"sign(x)", 0, 0, 0, 0},
     };
     for (size_t k = 0; k < sizeof ties / sizeof ties[0]; k++) {
         gx_ex df = gx_diff(g, P(ties[k].text), ties[k].var ? Y : X);
@@ -100,6 +100,30 @@ static void test_ties(void)
         tk_check(v == ties[k].want, "d(%s)/d%c at the tie (%g, %g) = %g, want %g", ties[k].text,
                  "xy"[ties[k].var], ties[k].x, ties[k].y, v, ties[k].want);
     }
+}
+
+static void expect_value(const char *text, double want);
+
+/* gx_right_limits: sign -> signr (1 at 0, -1 below) everywhere, nested ones too; the derivative
+ * of sign(x)*g(|x|), g(t) = 3t + t^2, is then g'(0+) = 3 at 0, and 3 + 2|x| (by hand: sign(x)^2
+ * * (3 + 2|x|)) elsewhere. */
+static void test_right_limits(void)
+{
+    gx_ex f = P("sign(x)*(3*abs(x) + abs(x)^2)");
+    gx_ex df = gx_right_limits(g, gx_diff(g, f, X));
+    tk_check(df >= 0, "right limits of d(sign(x)*g(|x|))/dx");
+    double d0 = at(df, 0, 0), dp = at(df, 0.5, 0), dm = at(df, -0.5, 0);
+    tk_check(d0 == 3, "d(sign(x)*g(|x|))/dx at 0 = %g, want g'(0) = 3", d0);
+    tk_check(tk_close(dp, 4, 1e-15) && tk_close(dm, 4, 1e-15),
+             "d(sign(x)*g(|x|))/dx at +-0.5 = %g, %g, want 3 + 2*0.5 = 4", dp, dm);
+    tk_check(at(f, 0, 0) == 0, "values keep sign(0) = 0");
+    gx_ex r = gx_right_limits(g, P("sign(x - sign(y)) + y*sign(z)"));
+    tk_check(tk_same(g, r, P("signr(x - signr(y)) + y*signr(z)")), "nested signs are all mapped");
+    tk_check(at(r, 1, 0) == 1 && at(r, 0.5, -2) == -1, "signr(0) = 1, signr(-0.5) = -1");
+    tk_check(gx_is_zero(g, gx_diff(g, P("signr(x)"), X)) == 1, "d signr(x)/dx = 0");
+    tk_check(gx_right_limits(g, -1) < 0, "a bad handle is an error");
+    expect_value("signr(0)", 1);
+    expect_value("signr(-2/3)", -1);
 }
 
 static void expect_value(const char *text, double want)
@@ -271,6 +295,7 @@ int main(void)
     }
     test_derivatives();
     test_ties();
+    test_right_limits();
     test_folding_and_names();
     test_numbers();
     test_errors();
