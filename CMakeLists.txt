@@ -64,7 +64,9 @@ include(AerolinModel)
 # ---- the bundled models ----------------------------------------------------
 aerolin_add_model(navion MODEL models/navion.aero)
 aerolin_add_model(b747_fc2 MODEL models/b747_fc2.aero)
-aerolin_add_model(f16 MODEL models/f16.aero)
+aerolin_add_model(f16 MODEL models/f16.aero
+                  DATA tests/data/daveml/nesc-f16/F16_aero.dml tests/data/daveml/nesc-f16/F16_prop.dml
+                       tests/data/daveml/nesc-f16/F16_inertia.dml)
 
 if(AEROLIN_BUILD_TESTS)
   enable_testing()

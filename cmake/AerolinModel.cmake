@@ -1,27 +1,33 @@
 # AerolinModel.cmake - aerolin_add_model(): generate C from a model, compile it, check its derivatives.
 #
-#   aerolin_add_model(<name> MODEL <file.aero> [GEN_ARGS ...] [CHECK_ARGS ...] [NO_BUILD_CHECK])
+#   aerolin_add_model(<name> MODEL <file.aero> [DATA <files>...] [GEN_ARGS ...] [CHECK_ARGS ...]
+#                     [NO_BUILD_CHECK])
 #
 # Creates
 #   <name>_model        static library with the generated C (include dir has <name>.h)
 #   <name>_check        program comparing symbolic and numeric Jacobians at every operating point
 #                       and at random points around them; it runs as part of the build (the build
 #                       fails on a mismatch) unless NO_BUILD_CHECK, and is also a CTest test.
-# The generator runs with DEPENDS on the generator target, the model and every template, so a
-# change to any of them regenerates. Without GiNaC (no generator target) the committed copy in
+# The generator runs with DEPENDS on the generator target, the model, every template and the DATA
+# files the model reads (CSV tables, DAVE-ML files), so a change to any of them regenerates. Without GiNaC (no generator target) the committed copy in
 # generated/<name>.c is compiled instead.
 
 set(AEROLIN_CMAKE_DIR ${CMAKE_CURRENT_LIST_DIR})
 file(GLOB AEROLIN_TEMPLATES CONFIGURE_DEPENDS ${AEROLIN_TEMPLATE_DIR}/*)
 
 function(aerolin_add_model name)
-  cmake_parse_arguments(AM "NO_BUILD_CHECK" "MODEL;OUTPUT_DIR" "GEN_ARGS;CHECK_ARGS" ${ARGN})
+  cmake_parse_arguments(AM "NO_BUILD_CHECK" "MODEL;OUTPUT_DIR" "DATA;GEN_ARGS;CHECK_ARGS" ${ARGN})
   if(NOT AM_MODEL)
     message(FATAL_ERROR "aerolin_add_model(${name}): MODEL is required")
   endif()
   get_filename_component(model_abs ${AM_MODEL} ABSOLUTE BASE_DIR ${PROJECT_SOURCE_DIR})
   # The model is named relative to the source tree so the banner has no absolute path.
   file(RELATIVE_PATH model_rel ${PROJECT_SOURCE_DIR} ${model_abs})
+  set(data_abs "")
+  foreach(f ${AM_DATA})
+    get_filename_component(f_abs ${f} ABSOLUTE BASE_DIR ${PROJECT_SOURCE_DIR})
+    list(APPEND data_abs ${f_abs})
+  endforeach()
 
   if(TARGET aerolin)
     if(AM_OUTPUT_DIR)
@@ -34,7 +40,7 @@ function(aerolin_add_model name)
       COMMAND ${CMAKE_COMMAND} -E make_directory ${outdir}
       COMMAND aerolin gen ${model_rel} -o ${outdir} ${AM_GEN_ARGS}
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-      DEPENDS aerolin ${model_abs} ${AEROLIN_TEMPLATES}
+      DEPENDS aerolin ${model_abs} ${AEROLIN_TEMPLATES} ${data_abs}
       COMMENT "aerolin: generating ${name} from ${model_rel}"
       VERBATIM)
   else()

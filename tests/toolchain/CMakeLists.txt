@@ -7,7 +7,7 @@ set(tc ${CMAKE_CURRENT_SOURCE_DIR})
 # generated/ must be exactly what the generator writes today.
 add_test(NAME toolchain_golden_generated
   COMMAND ${CMAKE_COMMAND} -DAEROLIN=$<TARGET_FILE:aerolin> -DSRC=${PROJECT_SOURCE_DIR}
-          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/golden -DMODELS=navion,b747_fc2 -P ${tc}/golden.cmake)
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/golden -DMODELS=navion,b747_fc2,f16 -P ${tc}/golden.cmake)
 
 # A deliberately wrong derivative (M_w off by 1e-3) must make the derivative check fail, by name.
 set(pdir ${CMAKE_CURRENT_BINARY_DIR}/perturbed)
