@@ -3,6 +3,6 @@
 # Usage: scripts/run-main.sh [extra aerolin linearize args, e.g. --format json]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-"$here/scripts/setup.sh" "$here/build"
+AEROLIN_QUIET_BUILD=1 "$here/scripts/setup.sh" "$here/build"
 cd "$here"
 exec "$here/build/aerolin" linearize models/navion.aero --point reference "$@"

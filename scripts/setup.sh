@@ -21,4 +21,10 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 cmake -S "$here" -B "$build" "$@" >/dev/null
-cmake --build "$build" -j"$(nproc)"
+if [ -n "${AEROLIN_QUIET_BUILD:-}" ]; then
+  # The main job shows its result, not the build; the build log appears only if the build fails.
+  log="$build/build.log"
+  cmake --build "$build" -j"$(nproc)" >"$log" 2>&1 || { cat "$log"; exit 1; }
+else
+  cmake --build "$build" -j"$(nproc)"
+fi

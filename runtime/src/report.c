@@ -97,7 +97,8 @@ static void text_values(FILE *out, const char *heading, const char *const *names
     fprintf(out, "  %s\n", heading);
     for (int i = 0; i < n; i++) {
         const char *unit = rt_unit(units, i);
-        fprintf(out, "    %-*s = %-16.12g %s%s%s\n", w, names[i], v[i], unit[0] ? "[" : "", unit,
+        /* + 0.0 prints a negative zero as 0 */
+        fprintf(out, "    %-*s = %-16.12g %s%s%s\n", w, names[i], v[i] + 0.0, unit[0] ? "[" : "", unit,
                 unit[0] ? "]" : "");
     }
 }
@@ -122,7 +123,7 @@ int aerolin_print_linear_text(aerolin_ws *ws, const aerolin_linear *lin, FILE *o
     int w = max_len(m->state_names, nx, 1);
     for (int i = 0; i < nx; i++)
         fprintf(out, "    der(%s)%*s = %.12g\n", m->state_names[i],
-                w - (int)strlen(m->state_names[i]), "", lin->xd[i]);
+                w - (int)strlen(m->state_names[i]), "", lin->xd[i] + 0.0);
     if (m->ny > 0) {
         fprintf(out, "\n");
         text_values(out, "outputs", m->output_names, m->output_units, lin->y, m->ny);
@@ -148,7 +149,7 @@ int aerolin_print_linear_text(aerolin_ws *ws, const aerolin_linear *lin, FILE *o
         for (int k = 0; k < m->nderiv; k++) {
             const aerolin_derivative *d = &m->derivatives[k];
             const char *unit = d->unit ? d->unit : "";
-            fprintf(out, "    %-*s = %-16.12g %s%s%s\n", dw, d->name, lin->deriv[k],
+            fprintf(out, "    %-*s = %-16.12g %s%s%s\n", dw, d->name, lin->deriv[k] + 0.0,
                     unit[0] ? "[" : "", unit, unit[0] ? "]" : "");
         }
     }
