@@ -388,8 +388,7 @@ static int parse_list(translator *t, xmlNode *n, const char *what, double **out)
     return cnt;
 }
 
-/* Shortest decimal text that reads back as exactly v; plain notation unless v is very large or small. */
-static void fmt_num(double v, char buf[40])
+void aero_number_text(double v, char buf[40])
 {
     if (v == 0) {
         strcpy(buf, "0");
@@ -509,7 +508,7 @@ static void emit_list(translator *t, int line, const char *head, const double *v
     sb_puts(&b, "[");
     for (int k = 0; k < n; k++) {
         char num[40];
-        fmt_num(v[k], num);
+        aero_number_text(v[k], num);
         sb_puts(&b, num);
         if (k + 1 < n) {
             sb_puts(&b, ",");
@@ -568,7 +567,7 @@ static const char *right_operand(translator *t, ex e, int min_prec)
 static ex number_ex(translator *t, double v)
 {
     char num[40];
-    fmt_num(v, num);
+    aero_number_text(v, num);
     return mk(kstrdup(t, num), v < 0 ? P_NEG : P_ATOM);
 }
 
@@ -1604,8 +1603,8 @@ static const char *lookup_arg(translator *t, const dml_arg *a, const dml_bp *bp,
             has_hi = 0;
     }
     char slo[40], shi[40];
-    fmt_num(lo, slo);
-    fmt_num(hi, shi);
+    aero_number_text(lo, slo);
+    aero_number_text(hi, shi);
     if (has_lo && has_hi)
         return kprintf(t, "min(max(%s, %s), %s)", x, slo, shi);
     if (has_lo)
@@ -1663,8 +1662,8 @@ static void emit_variable(translator *t, int k, const aero_loc *bind_loc)
         return;
     if (x->has_min || x->has_max) {
         char slo[40], shi[40];
-        fmt_num(x->min, slo);
-        fmt_num(x->max, shi);
+        aero_number_text(x->min, slo);
+        aero_number_text(x->max, shi);
         if (x->has_min && x->has_max)
             text = kprintf(t, "min(max(%s, %s), %s)", text, slo, shi);
         else if (x->has_min)

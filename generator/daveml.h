@@ -93,4 +93,8 @@ int aero_daveml_read_info(const char *path, aero_diag *d, aero_daveml_info *info
 
 void aero_daveml_info_free(aero_daveml_info *info); /* NULL-safe; frees the members, not info */
 
+/* The shortest decimal text that reads back as exactly v (plain notation unless v is very large or
+ * small), as the translated model text and the verification model write numbers. */
+void aero_number_text(double v, char buf[40]);
+
 #endif /* AEROLIN_GEN_DAVEML_H */

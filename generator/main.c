@@ -1,12 +1,9 @@
 /* main.c - the `aerolin` command: dispatch, and the gen, check and explain subcommands (linearize, trim, modes: cli/flight.c). */
 #define _POSIX_C_SOURCE 200809L
-#include <dirent.h>
-#include <dlfcn.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cli/cli.h"
@@ -14,9 +11,6 @@
 #include "model.h"
 #include "verify.h"
 
-#ifndef AEROLIN_C_COMPILER
-#define AEROLIN_C_COMPILER "cc"
-#endif
 
 enum { EXIT_FAIL = CLI_EXIT_FAIL, EXIT_USAGE = CLI_EXIT_USAGE };
 
@@ -152,89 +146,29 @@ static int cmd_gen(int argc, char **argv)
     return generate(model, &opt, NULL);
 }
 
-static void remove_tree(const char *dir)
-{
-    DIR *dp = opendir(dir);
-    if (!dp)
-        return;
-    struct dirent *e;
-    char path[512];
-    while ((e = readdir(dp))) {
-        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
-            continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        unlink(path);
-    }
-    closedir(dp);
-    rmdir(dir);
-}
-
-static int run_compiler(const char *cc, const char *src, const char *so)
-{
-    pid_t pid = fork();
-    if (pid < 0)
-        return -1;
-    if (pid == 0) {
-        execlp(cc, cc, "-std=c99", "-O2", "-fPIC", "-shared", "-o", so, src, "-lm", (char *)NULL);
-        fprintf(stderr, "aerolin: cannot run the C compiler '%s': %s\n", cc, strerror(errno));
-        _exit(127);
-    }
-    int status;
-    if (waitpid(pid, &status, 0) < 0)
-        return -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 int cli_load_model(const char *path, cli_model *lm)
 {
-    memset(lm, 0, sizeof *lm);
-    const char *tmp = getenv("TMPDIR");
-    snprintf(lm->dir, sizeof lm->dir, "%s/aerolin-XXXXXX",
-             tmp && *tmp && strlen(tmp) < 40 ? tmp : "/tmp");
-    if (!mkdtemp(lm->dir)) {
-        fprintf(stderr, "aerolin: cannot create a temporary directory: %s\n", strerror(errno));
-        lm->dir[0] = '\0';
+    lm->model = NULL;
+    if (aero_cmodule_open(&lm->cm, "model", "aerolin", stderr) != 0)
         return EXIT_FAIL;
-    }
     aero_gen_options opt = {0};
-    opt.outdir = lm->dir;
+    opt.outdir = lm->cm.dir;
     opt.template_dir = template_dir_default();
     aero_model *m = NULL;
     if (generate(path, &opt, &m) != 0)
         return EXIT_FAIL;
-
-    char src[512], so[512], sym[300];
-    snprintf(src, sizeof src, "%s/%s.c", lm->dir, m->name);
-    snprintf(so, sizeof so, "%s/%s.so", lm->dir, m->name);
-    snprintf(sym, sizeof sym, "%s_model", m->name);
+    int rc = aero_cmodule_load(&lm->cm, m->name, NULL, "aerolin", stderr);
     aero_model_free(m);
-
-    const char *cc = getenv("CC");
-    if (!cc || !*cc)
-        cc = AEROLIN_C_COMPILER;
-    if (run_compiler(cc, src, so) != 0) {
-        fprintf(stderr, "aerolin: compiling the generated code with '%s' failed\n", cc);
+    if (rc != 0)
         return EXIT_FAIL;
-    }
-    lm->handle = dlopen(so, RTLD_NOW | RTLD_LOCAL);
-    if (!lm->handle) {
-        fprintf(stderr, "aerolin: cannot load the compiled model: %s\n", dlerror());
-        return EXIT_FAIL;
-    }
-    lm->model = (const aerolin_model *)dlsym(lm->handle, sym);
-    if (!lm->model) {
-        fprintf(stderr, "aerolin: the compiled model has no symbol '%s'\n", sym);
-        return EXIT_FAIL;
-    }
+    lm->model = (const aerolin_model *)lm->cm.descriptor;
     return 0;
 }
 
 void cli_unload_model(cli_model *lm)
 {
-    if (lm->handle)
-        dlclose(lm->handle);
-    if (lm->dir[0])
-        remove_tree(lm->dir);
+    aero_cmodule_close(&lm->cm);
+    lm->model = NULL;
 }
 
 static int cmd_check(int argc, char **argv)

@@ -1,17 +1,15 @@
 /* verify.c - `aerolin verify FILE.dml`: runs a DAVE-ML file's check cases through the generated C. */
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
-#include <dirent.h>
-#include <dlfcn.h>
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "../templates/aerolin_model.h"
+#include "cmodule.h"
 #include "verify.h"
 
 const char aero_verify_usage[] =
@@ -60,27 +58,6 @@ static int sb_printf(strbuf *b, const char *fmt, ...)
     va_end(ap);
     b->len += (size_t)n;
     return 0;
-}
-
-/* Shortest text that reads back as v (plain notation where reasonable). */
-static void num_text(double v, char buf[40])
-{
-    if (v == 0) {
-        strcpy(buf, "0");
-        return;
-    }
-    if (fabs(v) >= 1e-4 && fabs(v) < 1e15) {
-        for (int dec = 0; dec <= 20; dec++) {
-            snprintf(buf, 40, "%.*f", dec, v);
-            if (strtod(buf, NULL) == v)
-                return;
-        }
-    }
-    for (int prec = 1; prec <= 17; prec++) {
-        snprintf(buf, 40, "%.*g", prec, v);
-        if (strtod(buf, NULL) == v)
-            return;
-    }
 }
 
 /* The model name: the file's base name as an identifier. */
@@ -229,7 +206,7 @@ static int build_text(const char *path, aero_diag *d, const aero_daveml_info *in
                 if (sh->in[i].var == k)
                     v = sh->in[i].value;
             char buf[512], num[40];
-            num_text(v, num);
+            aero_number_text(v, num);
             sb_printf(&b, "%s %s = %s", first ? "" : ",", input_name(&info->vars[k], buf, sizeof buf),
                       num);
             first = 0;
@@ -267,40 +244,6 @@ int aero_verify_model_text(const char *dml_path, aero_diag *d, char **text, aero
 }
 
 /* ---- generate, compile, load ------------------------------------------------------------------------ */
-static void remove_tree(const char *dir)
-{
-    DIR *dp = opendir(dir);
-    if (!dp)
-        return;
-    struct dirent *e;
-    char path[1024];
-    while ((e = readdir(dp))) {
-        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
-            continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        unlink(path);
-    }
-    closedir(dp);
-    rmdir(dir);
-}
-
-static int run_compiler(const char *cc, const char *src, const char *so, FILE *err)
-{
-    fflush(NULL);
-    pid_t pid = fork();
-    if (pid < 0)
-        return -1;
-    if (pid == 0) {
-        execlp(cc, cc, "-std=c99", "-O1", "-fPIC", "-shared", "-o", so, src, "-lm", (char *)NULL);
-        fprintf(err, "aerolin verify: cannot run the C compiler '%s': %s\n", cc, strerror(errno));
-        _exit(127);
-    }
-    int status;
-    if (waitpid(pid, &status, 0) < 0)
-        return -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 static const char *default_templates(void)
 {
     const char *env = getenv("AEROLIN_TEMPLATES");
@@ -379,8 +322,7 @@ int aero_verify_file(const char *dml_path, const aero_verify_options *opt, int *
     aero_diag_init(&d, errf);
     aero_daveml_info info = {0};
     char *text = NULL, *name = NULL;
-    char dir[256] = "";
-    void *handle = NULL;
+    aero_cmodule cm = {0};
     int rc = 1, pass = 0, fail = 0;
     plan p = {0};
 
@@ -395,13 +337,8 @@ int aero_verify_file(const char *dml_path, const aero_verify_options *opt, int *
         }
     }
 
-    const char *tmp = getenv("TMPDIR");
-    snprintf(dir, sizeof dir, "%s/aerolin-verify-XXXXXX", tmp && *tmp && strlen(tmp) < 200 ? tmp : "/tmp");
-    if (!mkdtemp(dir)) {
-        fprintf(errf, "aerolin verify: cannot create a temporary directory: %s\n", strerror(errno));
-        dir[0] = '\0';
+    if (aero_cmodule_open(&cm, "verify", "aerolin verify", errf) != 0)
         goto out;
-    }
     /* Messages about the verification model name it after the .dml file (FILE.dml.aero); its text is
      * what --model-out writes. */
     char label[1024];
@@ -409,31 +346,15 @@ int aero_verify_file(const char *dml_path, const aero_verify_options *opt, int *
         snprintf(label, sizeof label, "%s", opt->model_out);
     else
         snprintf(label, sizeof label, "%s.aero", dml_path);
-    name = generate(label, text, dir, opt->template_dir ? opt->template_dir : default_templates(), &d);
+    name = generate(label, text, cm.dir, opt->template_dir ? opt->template_dir : default_templates(), &d);
     if (!name) {
         fprintf(errf, "aerolin verify: the model made from %s does not generate%s\n", dml_path,
                 opt->model_out ? "" : " (--model-out FILE writes it for inspection)");
         goto out;
     }
-    char src[1400], so[1400], sym[600];
-    snprintf(src, sizeof src, "%s/%s.c", dir, name);
-    snprintf(so, sizeof so, "%s/%s.so", dir, name);
-    snprintf(sym, sizeof sym, "%s_model", name);
-    const char *cc = opt->cc;
-    if (!cc || !*cc)
-        cc = getenv("CC");
-    if (!cc || !*cc)
-        cc = "cc";
-    if (run_compiler(cc, src, so, errf) != 0) {
-        fprintf(errf, "aerolin verify: compiling the generated code with '%s' failed\n", cc);
+    if (aero_cmodule_load(&cm, name, opt->cc, "aerolin verify", errf) != 0)
         goto out;
-    }
-    handle = dlopen(so, RTLD_NOW | RTLD_LOCAL);
-    if (!handle) {
-        fprintf(errf, "aerolin verify: cannot load the compiled model: %s\n", dlerror());
-        goto out;
-    }
-    const aerolin_model *m = (const aerolin_model *)dlsym(handle, sym);
+    const aerolin_model *m = (const aerolin_model *)cm.descriptor;
     if (!m || m->abi_version != AEROLIN_ABI_VERSION || m->ny != p.ny ||
         m->npoints != info.nshot) {
         fprintf(errf, "aerolin verify: the compiled model does not match the verification model\n");
@@ -517,10 +438,7 @@ int aero_verify_file(const char *dml_path, const aero_verify_options *opt, int *
 out:
     if (d.errors)
         fprintf(errf, "%d error%s generated.\n", d.errors, d.errors == 1 ? "" : "s");
-    if (handle)
-        dlclose(handle);
-    if (dir[0])
-        remove_tree(dir);
+    aero_cmodule_close(&cm);
     free(name);
     free(text);
     plan_free(&p);

@@ -3,6 +3,7 @@
 #define AEROLIN_CLI_H
 
 #include "aerolin.h"
+#include "cmodule.h"
 
 /* Exit statuses of every subcommand: 0 success, CLI_EXIT_FAIL when the work
  * itself failed (model errors, a trim that did not converge), CLI_EXIT_USAGE
@@ -11,9 +12,8 @@ enum { CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2 };
 
 /* A generated model compiled into a temporary shared object and loaded. */
 typedef struct cli_model {
-    char dir[64];
-    void *handle;
-    const aerolin_model *model;
+    aero_cmodule cm;            /* the temporary directory and the loaded shared object */
+    const aerolin_model *model; /* its descriptor */
 } cli_model;
 
 /* Generates MODEL into a fresh temporary directory, compiles it with $CC and

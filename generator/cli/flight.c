@@ -601,7 +601,7 @@ static int run(int cmd, int argc, char **argv)
 {
     flight_args a;
     int rc = parse_args(cmd, argc, argv, &a);
-    cli_model lm = {{0}, NULL, NULL};
+    cli_model lm = {.model = NULL}; /* everything zero: nothing to unload yet */
     aerolin_ws *ws = NULL;
     aerolin_flight *fl = NULL;
     aerolin_trim *t = NULL;
