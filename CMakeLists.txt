@@ -32,27 +32,13 @@ set(AEROLIN_TEMPLATE_DIR ${PROJECT_SOURCE_DIR}/templates)
 set(AEROLIN_GENERATED_DIR ${PROJECT_SOURCE_DIR}/generated)
 
 # ---- runtime: permissive licence, no GiNaC ---------------------------------
-file(GLOB AEROLIN_RT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/runtime/src/*.c)
-add_library(aerolin_rt STATIC ${AEROLIN_RT_SOURCES})
-target_include_directories(aerolin_rt PUBLIC ${PROJECT_SOURCE_DIR}/runtime/include ${AEROLIN_TEMPLATE_DIR})
-target_link_libraries(aerolin_rt PUBLIC PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
-set_target_properties(aerolin_rt PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_subdirectory(runtime)
 
-# ---- generator: needs GiNaC; without it the build uses generated/ ----------
+# ---- generator (GPL, needs GiNaC) and the command line; without them the build uses generated/
 if(AEROLIN_WITH_GENERATOR AND GINAC_FOUND AND NETTLE_FOUND AND LIBXML2_FOUND)
   set(AEROLIN_HAVE_GENERATOR ON)
-  file(GLOB AEROLIN_GEN_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/*.c)
-  list(REMOVE_ITEM AEROLIN_GEN_SOURCES ${PROJECT_SOURCE_DIR}/generator/main.c)
-  add_library(aerolin_gen STATIC ${AEROLIN_GEN_SOURCES} ${PROJECT_SOURCE_DIR}/generator/shim.cpp)
-  target_include_directories(aerolin_gen PUBLIC ${PROJECT_SOURCE_DIR}/generator)
-  target_compile_definitions(aerolin_gen PUBLIC AEROLIN_TEMPLATE_DIR="${AEROLIN_TEMPLATE_DIR}"
-                             PRIVATE AEROLIN_C_COMPILER="${CMAKE_C_COMPILER}")
-  target_link_libraries(aerolin_gen PUBLIC PkgConfig::GINAC PkgConfig::NETTLE PkgConfig::LIBXML2 m ${CMAKE_DL_LIBS})
-  if(EXISTS ${PROJECT_SOURCE_DIR}/generator/main.c)
-    file(GLOB AEROLIN_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generator/cli/*.c)
-    add_executable(aerolin ${PROJECT_SOURCE_DIR}/generator/main.c ${AEROLIN_CLI_SOURCES})
-    target_link_libraries(aerolin PRIVATE aerolin_gen aerolin_rt ${CMAKE_DL_LIBS})
-  endif()
+  add_subdirectory(generator)
+  add_subdirectory(cli)
 else()
   set(AEROLIN_HAVE_GENERATOR OFF)
   message(STATUS "aerolin: no generator (AEROLIN_WITH_GENERATOR=OFF, or GiNaC, nettle or libxml2 missing); building models from ${AEROLIN_GENERATED_DIR}")

@@ -9,7 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model.h"
+#include "driver.h"
+#include "front/front.h"
+#include "core/core.h"
 
 static void *jitter; /* the chain of jitter blocks */
 

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "be_check.h"
-#include "dag.h"
+#include "back/back.h"
 
 /* ---- helpers -------------------------------------------------------------- */
 

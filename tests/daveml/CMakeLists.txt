@@ -4,7 +4,7 @@ if(NOT TARGET aerolin_gen)
 endif()
 
 add_executable(daveml_test test_daveml.c)
-target_link_libraries(daveml_test PRIVATE aerolin_gen ${CMAKE_DL_LIBS})
+target_link_libraries(daveml_test PRIVATE aerolin_cli)
 
 # Translation: MathML forms, tables, bindings, check-case reading and the error messages; then
 # `aerolin verify` on a file of ours whose check cases are wrong on purpose.

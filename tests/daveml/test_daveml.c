@@ -6,7 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "daveml.h"
+#include "front/daveml.h"
 #include "verify.h"
 
 static int npass, nfail;

@@ -20,7 +20,9 @@
 #include <string.h>
 #include <time.h>
 
-#include "explain.h"
+#include "explain/explain.h"
+#include "front/front.h"
+#include "core/core.h"
 #ifdef EXPLAIN_HAVE_NAVION_MODEL
 #include "navion.h"
 #endif

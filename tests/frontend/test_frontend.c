@@ -11,8 +11,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "expr.h"
-#include "model.h"
+#include "front/expr.h"
+#include "driver.h"
+#include "front/front.h"
+#include "core/core.h"
 
 static int passed, failed;
 

@@ -7,7 +7,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "model.h"
+#include "driver.h"
+#include "front/front.h"
+#include "core/core.h"
 
 static int tk_passed, tk_failed;
 

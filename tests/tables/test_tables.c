@@ -17,7 +17,9 @@
 #include <string.h>
 #include <unistd.h>
 #include "aerolin_model.h"
-#include "model.h"
+#include "driver.h"
+#include "front/front.h"
+#include "core/core.h"
 
 #ifndef TABLES_CC
 #define TABLES_CC "cc"

@@ -1,0 +1,689 @@
+/* cprint.c - prints DAG nodes and assignment lists as C99, and counts their operations.
+ *
+ * Table-driven and conservative: integer powers become products (x*x,
+ * (x*x)*(x*x)), half-integer powers sqrt, negative ones a division; numbers
+ * are exact double literals; anything it cannot print correctly is refused.
+ * Parentheses follow the DAG's structure, so the C evaluates exactly the
+ * operations of the DAG in the printed order; sums print their positive terms
+ * first. Operation counts: each + - * / and each call (sign and the
+ * conditionals count as one); unary minus is not counted.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "back/back.h"
+
+/* ---- numbers ------------------------------------------------------------- */
+
+int aero_format_double(char *out, size_t outsz, double v)
+{
+    if (!isfinite(v) || outsz < 32) return -1;
+    if (v == 0.0) v = 0.0;
+    char tmp[40];
+    for (int prec = 1; prec <= 17; prec++) {
+        snprintf(tmp, sizeof tmp, "%.*g", prec, v);
+        if (strtod(tmp, NULL) == v) break;
+    }
+    /* A double literal needs a '.' or an exponent. */
+    if (!strpbrk(tmp, ".eE"))
+        snprintf(out, outsz, "%s.0", tmp);
+    else
+        snprintf(out, outsz, "%s", tmp);
+    return 0;
+}
+
+/* ---- layout rules shared by printing and counting ------------------------ */
+
+enum { P_ADD = 1, P_MUL = 2, P_UNARY = 3, P_ATOM = 4 };
+
+/* Powers printed without pow(): integers 1..8 and odd halves up to 7/2. */
+static int nice_power(long num, long den)
+{
+    return (den == 1 && num >= 1 && num <= 8) ||
+           (den == 2 && (num & 1) && num >= 1 && num <= 7);
+}
+
+/* Multiplications for x^k by squaring. */
+static int chain_mults(long k)
+{
+    if (k <= 1) return 0;
+    return chain_mults(k % 2 ? k - 1 : k / 2) + 1;
+}
+
+/* Ops of x^(num/den), num/den a nice power; with_sqrt: count the sqrt call
+ * (not when the shared sqrt(x) node supplies it). */
+static int nice_power_ops(long num, long den, int with_sqrt)
+{
+    if (den == 1) return chain_mults(num);
+    long whole = (num - 1) / 2;
+    return chain_mults(whole) + with_sqrt + (whole >= 1);
+}
+
+static int is_temp(const int *temp_of, int n)
+{
+    return temp_of && temp_of[n] >= 0;
+}
+
+/* The exponent of a power as an exact rational, if it is one. */
+static int exact_exponent(const aero_dag *g, int pw, long *num, long *den)
+{
+    int e = aero_kids(g, pw)[1];
+    if (g->nodes[e].kind != AN_NUM || g->nodes[e].den <= 0) return 0;
+    *num = g->nodes[e].num;
+    *den = g->nodes[e].den;
+    return 1;
+}
+
+int aero_uses_alt(const aero_dag *g, int node, const int *temp_of)
+{
+    const aero_node *n = &g->nodes[node];
+    return n->kind == AN_POW && n->alt >= 0 && is_temp(temp_of, n->alt);
+}
+
+int aero_is_denominator(const aero_dag *g, int kid, const int *temp_of)
+{
+    long num = 0, den = 1;
+    if (g->nodes[kid].kind != AN_POW || is_temp(temp_of, kid) || aero_uses_alt(g, kid, temp_of))
+        return 0;
+    return exact_exponent(g, kid, &num, &den) && num < 0 && nice_power(-num, den);
+}
+
+int aero_repeats_base(const aero_dag *g, int node)
+{
+    const aero_node *n = &g->nodes[node];
+    long num = 0, den = 1;
+    if (n->kind == AN_CALL) return n->fn == AF_SIGN;
+    if (n->kind != AN_POW || !exact_exponent(g, node, &num, &den)) return 0;
+    if (num < 0) num = -num;
+    return nice_power(num, den) && !(den == 2 && num == 1) && !(den == 1 && num == 1);
+}
+
+double aero_node_ops(const aero_dag *g, int node, const int *temp_of)
+{
+    const aero_node *n = &g->nodes[node];
+    const int *k = aero_kids(g, node);
+    long num = 0, den = 1;
+    switch (n->kind) {
+    case AN_ADD:
+        return n->nkids - 1;
+    case AN_MUL: {
+        int first = 0, nnum = 0, nden = 0;
+        double ops = 0;
+        if (g->nodes[k[0]].kind == AN_NUM) {
+            first = 1;
+            if (fabs(g->nodes[k[0]].v) != 1.0) nnum++;
+        }
+        for (int i = first; i < n->nkids; i++) {
+            if (aero_is_denominator(g, k[i], temp_of)) {
+                exact_exponent(g, k[i], &num, &den);
+                ops += nice_power_ops(-num, den, g->nodes[k[i]].aux < 0);
+                nden++;
+            } else {
+                nnum++;
+            }
+        }
+        ops += nnum > 1 ? nnum - 1 : 0;
+        if (nden) ops += nden; /* one division and nden-1 products */
+        return ops;
+    }
+    case AN_POW:
+        if (aero_uses_alt(g, node, temp_of)) return chain_mults(n->alt_pow);
+        if (exact_exponent(g, node, &num, &den)) {
+            int with_sqrt = n->aux < 0;
+            if (num > 0 && nice_power(num, den)) return nice_power_ops(num, den, with_sqrt);
+            if (num < 0 && nice_power(-num, den))
+                return nice_power_ops(-num, den, with_sqrt) + 1;
+        }
+        return 1;
+    case AN_CALL:
+    case AN_LOOKUP:
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+/* ---- printing ------------------------------------------------------------ */
+
+typedef struct pctx {
+    aero_buf *b;
+    const aero_dag *g;
+    const int *temp_of;
+    const aero_lowered *L; /* regrouped products and pairs, or NULL */
+    char *err;
+    size_t errsz;
+    int failed;
+} pctx;
+
+static void refuse(pctx *c, const char *msg)
+{
+    if (!c->failed && c->err && c->errsz) snprintf(c->err, c->errsz, "%s", msg);
+    c->failed = 1;
+}
+
+static int is_negative_term(const pctx *c, int n)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    if (is_temp(c->temp_of, n)) return 0;
+    if (nd->kind == AN_NUM) return nd->v < 0;
+    if (nd->kind == AN_MUL) {
+        int k0 = aero_kids(c->g, n)[0];
+        return c->g->nodes[k0].kind == AN_NUM && c->g->nodes[k0].v < 0;
+    }
+    return 0;
+}
+
+/* For a product with a coefficient: its first factor that is a sum
+ * printed inline, which can absorb the product's sign (b - a rather than
+ * -(a - b)); else -1. (A factor in a shared pair is used twice, so it is a
+ * temporary, never an inline sum.) */
+static int sign_sum(const pctx *c, int n)
+{
+    const aero_dag *g = c->g;
+    const aero_node *nd = &g->nodes[n];
+    const int *k = aero_kids(g, n);
+    if (nd->kind != AN_MUL || g->nodes[k[0]].kind != AN_NUM) return -1;
+    for (int i = 1; i < nd->nkids; i++)
+        if (g->nodes[k[i]].kind == AN_ADD && !is_temp(c->temp_of, k[i])) return k[i];
+    return -1;
+}
+
+/* For +-1 times a product P without a coefficient, printed inline: P (the
+ * sign then goes into P, where a sum may absorb it); else -1. */
+static int sign_product(const pctx *c, int n)
+{
+    const aero_dag *g = c->g;
+    const aero_node *nd = &g->nodes[n];
+    const int *k = aero_kids(g, n);
+    if (nd->kind != AN_MUL || nd->nkids != 2 || g->nodes[k[0]].kind != AN_NUM ||
+        fabs(g->nodes[k[0]].v) != 1.0 || g->nodes[k[1]].kind != AN_MUL ||
+        is_temp(c->temp_of, k[1]) || g->nodes[aero_kids(g, k[1])[0]].kind == AN_NUM)
+        return -1;
+    if (c->L && c->L->items_of && c->L->items_of[n] >= 0) return -1;
+    return k[1];
+}
+
+/* Precedence of what print_node writes for n (negated: its absolute value,
+ * for terms that a sum subtracts). */
+static int prec_of(const pctx *c, int n, int root, int negated)
+{
+    const aero_dag *g = c->g;
+    const aero_node *nd = &g->nodes[n];
+    long num = 0, den = 1;
+    if (!root && is_temp(c->temp_of, n)) return P_ATOM;
+    switch (nd->kind) {
+    case AN_NUM:
+        return (negated ? -nd->v : nd->v) < 0 ? P_UNARY : P_ATOM;
+    case AN_ADD:
+        return P_ADD;
+    case AN_MUL: {
+        int k0 = aero_kids(g, n)[0];
+        double cf = g->nodes[k0].kind == AN_NUM ? g->nodes[k0].v : 1.0;
+        if (negated) cf = -cf;
+        int inner = sign_product(c, n);
+        if (inner >= 0) return prec_of(c, inner, 0, cf < 0);
+        if (cf < 0 && sign_sum(c, n) >= 0)
+            return nd->nkids == 2 && cf == -1.0 ? P_ADD : P_MUL;
+        return cf < 0 ? P_UNARY : P_MUL;
+    }
+    case AN_POW:
+        if (aero_uses_alt(g, n, c->temp_of)) return P_MUL;
+        if (exact_exponent(g, n, &num, &den)) {
+            if (num > 0 && nice_power(num, den))
+                return (den == 2 && num == 1) ? P_ATOM : P_MUL;
+            if (num < 0 && nice_power(-num, den)) return P_MUL;
+        }
+        return P_ATOM;
+    default:
+        return P_ATOM;
+    }
+}
+
+static void print_node(pctx *c, int n, int root, int negated);
+static void print_add(pctx *c, int n, int negated);
+
+static void print_wrapped(pctx *c, int n, int need_parens)
+{
+    if (need_parens) aero_buf_putn(c->b, "(", 1);
+    print_node(c, n, 0, 0);
+    if (need_parens) aero_buf_putn(c->b, ")", 1);
+}
+
+/* An operand that must read as one unit (x in x*x, a function argument in
+ * a comparison...). */
+static void print_atom(pctx *c, int n)
+{
+    print_wrapped(c, n, prec_of(c, n, 0, 0) < P_ATOM);
+}
+
+static void print_number(pctx *c, double v)
+{
+    char lit[40];
+    if (aero_format_double(lit, sizeof lit, v) < 0) {
+        refuse(c, "a constant is not a finite number");
+        return;
+    }
+    aero_buf_puts(c->b, lit);
+}
+
+static void print_chain(pctx *c, int base, long k)
+{
+    if (k == 1) {
+        print_atom(c, base);
+    } else if (k % 2) {
+        print_chain(c, base, k - 1);
+        aero_buf_putn(c->b, "*", 1);
+        print_atom(c, base);
+    } else if (k == 2) {
+        print_atom(c, base);
+        aero_buf_putn(c->b, "*", 1);
+        print_atom(c, base);
+    } else {
+        /* (x^(k/2))*(x^(k/2)): the compiler computes the repeated pure
+         * product once. */
+        aero_buf_putn(c->b, "(", 1);
+        print_chain(c, base, k / 2);
+        aero_buf_puts(c->b, ")*(");
+        print_chain(c, base, k / 2);
+        aero_buf_putn(c->b, ")", 1);
+    }
+}
+
+/* base^(num/den) for a nice power; sq: the node sqrt(base) to print for
+ * the half (a shared temporary), or -1. Returns its precedence. */
+static int print_nice_power(pctx *c, int base, long num, long den, int sq)
+{
+    if (den == 1) {
+        if (num == 1) {
+            int p = prec_of(c, base, 0, 0);
+            print_node(c, base, 0, 0);
+            return p;
+        }
+        print_chain(c, base, num);
+        return P_MUL;
+    }
+    long whole = (num - 1) / 2;
+    if (whole >= 1) {
+        print_chain(c, base, whole);
+        aero_buf_putn(c->b, "*", 1);
+    }
+    if (sq >= 0) {
+        print_node(c, sq, 0, 0);
+    } else {
+        aero_buf_puts(c->b, "sqrt(");
+        print_node(c, base, 0, 0);
+        aero_buf_putn(c->b, ")", 1);
+    }
+    return whole >= 1 ? P_MUL : P_ATOM;
+}
+
+static int nice_power_prec(long num, long den)
+{
+    if (den == 1) return num == 1 ? -1 : P_MUL; /* -1: that of the base */
+    return num == 1 ? P_ATOM : P_MUL;
+}
+
+/* The numerator elements of product n in print order: its |coefficient|
+ * when that is not 1 (element -1), then its kids that are not printed as
+ * denominators (their node ids). Returns how many; out may be NULL. */
+static int mul_elements(const aero_dag *g, int n, const int *temp_of, int *out)
+{
+    const aero_node *nd = &g->nodes[n];
+    const int *k = aero_kids(g, n);
+    int first = 0, count = 0;
+    if (g->nodes[k[0]].kind == AN_NUM) {
+        first = 1;
+        if (fabs(g->nodes[k[0]].v) != 1.0) {
+            if (out) out[count] = -1;
+            count++;
+        }
+    }
+    for (int i = first; i < nd->nkids; i++) {
+        if (aero_is_denominator(g, k[i], temp_of)) continue;
+        if (out) out[count] = k[i];
+        count++;
+    }
+    return count;
+}
+
+int aero_mul_factors(const aero_dag *g, int n, const int *temp_of, int *out)
+{
+    if (g->nodes[n].kind != AN_MUL) return 0;
+    return mul_elements(g, n, temp_of, out);
+}
+
+/* An item of a regrouped product (see aero_lowered). */
+static void print_item(pctx *c, int code, int first)
+{
+    if (code < 0) {
+        aero_buf_printf(c->b, "t%d", c->L->pair[-1 - code].temp);
+    } else if (code >= AERO_ITEM_COEF) {
+        print_number(c, c->L->coef[code - AERO_ITEM_COEF]);
+    } else {
+        int p = prec_of(c, code, 0, 0);
+        print_wrapped(c, code, p == P_UNARY || (first ? p < P_MUL : p <= P_MUL));
+    }
+}
+
+/* The numerator factors el[0..nel) of product n, joined by '*'; the
+ * factor flip (a sum) is printed negated. */
+static void print_elements(pctx *c, int n, const int *el, int nel, int flip)
+{
+    for (int i = 0; i < nel; i++) {
+        if (i) aero_buf_putn(c->b, "*", 1);
+        if (el[i] < 0) {
+            print_number(c, fabs(c->g->nodes[aero_kids(c->g, n)[0]].v));
+        } else if (el[i] == flip) {
+            aero_buf_putn(c->b, "(", 1);
+            print_add(c, flip, 1);
+            aero_buf_putn(c->b, ")", 1);
+        } else {
+            int p = prec_of(c, el[i], 0, 0);
+            print_wrapped(c, el[i], p == P_UNARY || (i ? p <= P_MUL : p < P_MUL));
+        }
+    }
+}
+
+static void print_mul(pctx *c, int n, int negated)
+{
+    const aero_dag *g = c->g;
+    const aero_node *nd = &g->nodes[n];
+    const int *k = aero_kids(g, n);
+    int first = g->nodes[k[0]].kind == AN_NUM;
+    double cf = first ? g->nodes[k[0]].v : 1.0;
+    if (negated) cf = -cf;
+    int inner = sign_product(c, n);
+    if (inner >= 0) {
+        print_mul(c, inner, cf < 0);
+        return;
+    }
+    int flip = cf < 0 ? sign_sum(c, n) : -1;
+    if (flip >= 0 && nd->nkids == 2 && cf == -1.0) {
+        print_add(c, flip, 1); /* -(a - b) as b - a */
+        return;
+    }
+    if (cf < 0 && flip < 0) aero_buf_putn(c->b, "-", 1);
+    int *el = malloc((size_t)nd->nkids * sizeof *el);
+    if (!el) {
+        refuse(c, "out of memory");
+        return;
+    }
+    int nel = mul_elements(g, n, c->temp_of, el), elements = 0;
+    /* Factors regrouped into shared pairs (lower.c). */
+    int at = c->L && c->L->items_of ? c->L->items_of[n] : -1;
+    if (at >= 0) {
+        const int *it = c->L->items + at;
+        elements = c->L->nitems[n];
+        for (int i = 0; i < elements; i++) {
+            if (i) aero_buf_putn(c->b, "*", 1);
+            if (it[i] == flip && flip >= 0) {
+                aero_buf_putn(c->b, "(", 1);
+                print_add(c, flip, 1);
+                aero_buf_putn(c->b, ")", 1);
+            } else {
+                print_item(c, it[i], i == 0);
+            }
+        }
+    } else {
+        print_elements(c, n, el, nel, flip);
+        elements = nel;
+    }
+    free(el);
+    int nden = 0, single_atom = 0;
+    for (int i = first; i < nd->nkids; i++) {
+        long num = 0, den = 1;
+        if (!aero_is_denominator(g, k[i], c->temp_of)) continue;
+        exact_exponent(g, k[i], &num, &den);
+        int p = nice_power_prec(-num, den);
+        if (p < 0) p = prec_of(c, aero_kids(g, k[i])[0], 0, 0);
+        single_atom = p == P_ATOM;
+        nden++;
+    }
+    if (!nden) return;
+    if (!elements) aero_buf_puts(c->b, "1.0");
+    aero_buf_putn(c->b, "/", 1);
+    int group = nden > 1 || !single_atom;
+    if (group) aero_buf_putn(c->b, "(", 1);
+    int items = 0;
+    for (int i = first; i < nd->nkids; i++) {
+        long num = 0, den = 1;
+        if (!aero_is_denominator(g, k[i], c->temp_of)) continue;
+        exact_exponent(g, k[i], &num, &den);
+        int base = aero_kids(g, k[i])[0];
+        int p = nice_power_prec(-num, den);
+        if (p < 0) p = prec_of(c, base, 0, 0);
+        if (items++) aero_buf_putn(c->b, "*", 1);
+        int wrap = nden > 1 ? (p == P_UNARY || p < P_MUL) : 0;
+        if (wrap) aero_buf_putn(c->b, "(", 1);
+        print_nice_power(c, base, -num, den, g->nodes[k[i]].aux);
+        if (wrap) aero_buf_putn(c->b, ")", 1);
+    }
+    if (group) aero_buf_putn(c->b, ")", 1);
+}
+
+/* const double tK = a * b, a pair of items. */
+static void print_pair(pctx *c, const aero_pair *px)
+{
+    print_item(c, px->a, 1);
+    aero_buf_putn(c->b, "*", 1);
+    print_item(c, px->b, 0);
+}
+
+static void print_add(pctx *c, int n, int negated)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    const int *k = aero_kids(c->g, n);
+    int printed = 0;
+    /* Positive terms first, then the subtracted ones, each in canonical order. */
+    for (int pass = 0; pass < 2; pass++) {
+        for (int i = 0; i < nd->nkids; i++) {
+            int own = is_negative_term(c, k[i]), neg = own ^ negated;
+            if (neg != pass) continue;
+            /* The term's absolute value is the term itself or its negation. */
+            int p = prec_of(c, k[i], 0, own);
+            if (!neg) {
+                if (printed) aero_buf_puts(c->b, " + ");
+                int wrap = p == P_UNARY || (printed && p <= P_ADD);
+                if (wrap) aero_buf_putn(c->b, "(", 1);
+                print_node(c, k[i], 0, own);
+                if (wrap) aero_buf_putn(c->b, ")", 1);
+            } else {
+                aero_buf_puts(c->b, printed ? " - " : "-");
+                int wrap = p <= P_ADD || p == P_UNARY;
+                if (wrap) aero_buf_putn(c->b, "(", 1);
+                print_node(c, k[i], 0, own);
+                if (wrap) aero_buf_putn(c->b, ")", 1);
+            }
+            printed++;
+        }
+    }
+}
+
+static void print_pow(pctx *c, int n)
+{
+    const aero_dag *g = c->g;
+    int base = aero_kids(g, n)[0], expo = aero_kids(g, n)[1];
+    long num = 0, den = 1;
+    if (aero_uses_alt(g, n, c->temp_of)) {
+        print_chain(c, g->nodes[n].alt, g->nodes[n].alt_pow); /* t*t, no division */
+        return;
+    }
+    if (exact_exponent(g, n, &num, &den)) {
+        if (num > 0 && nice_power(num, den)) {
+            print_nice_power(c, base, num, den, g->nodes[n].aux);
+            return;
+        }
+        if (num < 0 && nice_power(-num, den)) {
+            int p = nice_power_prec(-num, den);
+            if (p < 0) p = prec_of(c, base, 0, 0);
+            aero_buf_puts(c->b, "1.0/");
+            if (p < P_ATOM) aero_buf_putn(c->b, "(", 1);
+            print_nice_power(c, base, -num, den, g->nodes[n].aux);
+            if (p < P_ATOM) aero_buf_putn(c->b, ")", 1);
+            return;
+        }
+    }
+    aero_buf_puts(c->b, "pow(");
+    print_node(c, base, 0, 0);
+    aero_buf_puts(c->b, ", ");
+    print_node(c, expo, 0, 0);
+    aero_buf_putn(c->b, ")", 1);
+}
+
+static void print_call(pctx *c, int n)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    const int *k = aero_kids(c->g, n);
+    if (nd->fn < 0 || nd->fn >= AF_COUNT || nd->nkids != aero_fn_arity((aero_fn)nd->fn)) {
+        refuse(c, "unknown function");
+        return;
+    }
+    switch (nd->fn) {
+    case AF_SIGN:
+        aero_buf_puts(c->b, "((double)((");
+        print_atom(c, k[0]);
+        aero_buf_puts(c->b, " > 0) - (");
+        print_atom(c, k[0]);
+        aero_buf_puts(c->b, " < 0)))");
+        return;
+    case AF_SIGNR:
+        aero_buf_puts(c->b, "((");
+        print_atom(c, k[0]);
+        aero_buf_puts(c->b, ") >= 0 ? 1.0 : -1.0)");
+        return;
+    case AF_IFPOS:
+    case AF_IFNONNEG:
+        aero_buf_putn(c->b, "(", 1);
+        print_atom(c, k[0]);
+        aero_buf_puts(c->b, nd->fn == AF_IFPOS ? " > 0 ? " : " >= 0 ? ");
+        print_atom(c, k[1]);
+        aero_buf_puts(c->b, " : ");
+        print_atom(c, k[2]);
+        aero_buf_putn(c->b, ")", 1);
+        return;
+    default:
+        aero_buf_puts(c->b, aero_fn_name((aero_fn)nd->fn));
+        aero_buf_putn(c->b, "(", 1);
+        for (int i = 0; i < nd->nkids; i++) {
+            if (i) aero_buf_puts(c->b, ", ");
+            print_node(c, k[i], 0, 0);
+        }
+        aero_buf_putn(c->b, ")", 1);
+    }
+}
+
+/* A lookup's result: tK (a value-only lookup) or tK[j] (the lookup filled
+ * an array: value, partials). */
+static void print_table_result(pctx *c, int n)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    int lookup = aero_kids(c->g, n)[0];
+    if (!is_temp(c->temp_of, lookup)) {
+        refuse(c, "a table lookup is printed by its own statement");
+        return;
+    }
+    int grad = c->L && c->L->lookup_grad ? c->L->lookup_grad[lookup] : 1;
+    if (grad)
+        aero_buf_printf(c->b, "t%d[%d]", c->temp_of[lookup], nd->fn);
+    else if (nd->fn == 0)
+        aero_buf_printf(c->b, "t%d", c->temp_of[lookup]);
+    else
+        refuse(c, "a partial of a value-only table lookup");
+}
+
+/* The statement of a lookup: const double tK = NAME_lookup__T(args); or,
+ * when partials are used, double tK[1 + N]; NAME_lookup__T__grad(args, tK); */
+static void print_lookup(pctx *c, int n, int temp)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    const int *k = aero_kids(c->g, n);
+    if (nd->leaf < 0 || nd->leaf >= c->g->ntab || !c->g->tab_fn || !c->g->tab_fn[nd->leaf]) {
+        refuse(c, "a lookup of a table without a C function");
+        return;
+    }
+    int grad = c->L && c->L->lookup_grad ? c->L->lookup_grad[n] : 1;
+    if (grad)
+        aero_buf_printf(c->b, "    double t%d[%d];\n    %s__grad(", temp, nd->nkids + 1,
+                        c->g->tab_fn[nd->leaf]);
+    else
+        aero_buf_printf(c->b, "    const double t%d = %s(", temp, c->g->tab_fn[nd->leaf]);
+    for (int i = 0; i < nd->nkids; i++) {
+        if (i) aero_buf_puts(c->b, ", ");
+        print_node(c, k[i], 0, 0);
+    }
+    if (grad) aero_buf_printf(c->b, ", t%d", temp);
+    aero_buf_putn(c->b, ")", 1);
+}
+
+static void print_node(pctx *c, int n, int root, int negated)
+{
+    const aero_node *nd = &c->g->nodes[n];
+    if (c->failed) return;
+    if (!root && is_temp(c->temp_of, n)) {
+        aero_buf_printf(c->b, "t%d", c->temp_of[n]);
+        return;
+    }
+    switch (nd->kind) {
+    case AN_NUM: print_number(c, negated ? -nd->v : nd->v); return;
+    case AN_P: aero_buf_printf(c->b, "p[%d]", nd->leaf); return;
+    case AN_X: aero_buf_printf(c->b, "x[%d]", nd->leaf); return;
+    case AN_XD: aero_buf_printf(c->b, "xd[%d]", nd->leaf); return;
+    case AN_U: aero_buf_printf(c->b, "u[%d]", nd->leaf); return;
+    case AN_ADD: print_add(c, n, 0); return;
+    case AN_MUL: print_mul(c, n, negated); return;
+    case AN_POW: print_pow(c, n); return;
+    case AN_CALL: print_call(c, n); return;
+    case AN_TABV: print_table_result(c, n); return;
+    case AN_LOOKUP: refuse(c, "a table lookup is printed by its own statement"); return;
+    default: refuse(c, "unknown kind of expression node"); return;
+    }
+}
+
+int aero_print_expr(aero_buf *b, const aero_dag *g, int node, const int *temp_of,
+                    char *err, size_t errsz)
+{
+    pctx c = {b, g, temp_of, NULL, err, errsz, 0};
+    if (node < 0 || node >= g->n) {
+        refuse(&c, "bad node");
+        return -1;
+    }
+    print_node(&c, node, 1, 0);
+    if (b->failed) refuse(&c, "out of memory");
+    return c.failed ? -1 : 0;
+}
+
+int aero_print_body(aero_buf *b, const aero_dag *g, const aero_lowered *L,
+                    const aero_output *outs, const char *const *labels,
+                    char *err, size_t errsz)
+{
+    pctx c = {b, g, L->temp_of, L, err, errsz, 0};
+    for (int i = 0; i < L->nstmt && !c.failed; i++) {
+        const aero_stmt *s = &L->stmt[i];
+        const char *note = NULL;
+        if (s->kind == AERO_STMT_PAIR) {
+            aero_buf_printf(b, "    const double t%d = ", L->pair[s->id].temp);
+            print_pair(&c, &L->pair[s->id]);
+        } else if (s->kind == AERO_STMT_TEMP && g->nodes[s->node].kind == AN_LOOKUP) {
+            int v = L->lookup_value ? L->lookup_value[s->node] : -1;
+            note = labels && v >= 0 ? labels[v] : NULL;
+            print_lookup(&c, s->node, s->id);
+        } else if (s->kind == AERO_STMT_TEMP) {
+            aero_buf_printf(b, "    const double t%d = ", s->id);
+            note = labels ? labels[s->node] : NULL;
+            print_node(&c, s->node, 1, 0);
+        } else {
+            aero_buf_printf(b, "    %s[%d] = ", outs[s->id].array, outs[s->id].index);
+            note = outs[s->id].comment;
+            print_node(&c, s->node, 0, 0); /* its temporary if it has one */
+        }
+        aero_buf_putn(b, ";", 1);
+        if (note) {
+            aero_buf_puts(b, " /* ");
+            aero_buf_comment_text(b, note);
+            aero_buf_puts(b, " */");
+        }
+        aero_buf_putn(b, "\n", 1);
+    }
+    if (b->failed && !c.failed) refuse(&c, "out of memory");
+    return c.failed ? -1 : 0;
+}
