@@ -1,14 +1,33 @@
-/* cli.h - what the source files of the `aerolin` command (main.c and those in cli/) share: exit codes, loading a compiled model, subcommands. */
+/* cli.h - what the files of the `aerolin` command share: exit codes, generating and loading a model, the subcommands.
+ *
+ * The command line is a thin layer over two libraries it links: the generator (aerolin_gen, entry
+ * points in generator/driver.h) and the runtime (aerolin_rt, runtime/include/aerolin.h). Receives
+ * the command line; prints reports to stdout and messages to stderr, and returns an exit status
+ * (below). Never runs a generator pass itself: the front half (aero_derive) and the whole pipeline
+ * (aero_generate*) go through the driver. Every file but main.c is the library aerolin_cli, so
+ * tests can call the subcommands; main.c is the executable. Each subcommand has its file:
+ *   main.c         dispatch: `aerolin COMMAND ...`, --help, --version
+ *   gen.c          gen (write the generated C) and check (its Jacobians against differences)
+ *   flight.c       linearize, trim and modes
+ *   explain_cmd.c  explain (explain_cmd.h; the report itself is generator/explain/)
+ *   verify.c       verify FILE.dml (verify.h)
+ * and what they share:
+ *   load.c         a model file generated, compiled and loaded (cli_load_model)
+ *   cmodule.c      generated C compiled into a temporary shared object and loaded (cmodule.h)
+ */
 #ifndef AEROLIN_CLI_H
 #define AEROLIN_CLI_H
 
 #include "aerolin.h"
 #include "cmodule.h"
+#include "driver.h"
 
 /* Exit statuses of every subcommand: 0 success, CLI_EXIT_FAIL when the work
  * itself failed (model errors, a trim that did not converge), CLI_EXIT_USAGE
  * for a wrong command line (unknown option, kind or name, malformed value). */
 enum { CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2 };
+
+/* ---- load.c ---- */
 
 /* A generated model compiled into a temporary shared object and loaded. */
 typedef struct cli_model {
@@ -16,17 +35,32 @@ typedef struct cli_model {
     const aerolin_model *model; /* its descriptor */
 } cli_model;
 
+/* The template directory: $AEROLIN_TEMPLATES, else the installed templates/. */
+const char *cli_template_dir(void);
+
+/* aero_generate_ex with the error count printed to stderr. Returns 0 (and the model in
+ * *model_out when it is not NULL) or CLI_EXIT_FAIL. */
+int cli_generate(const char *path, const aero_gen_options *opt, aero_model **model_out);
+
 /* Generates MODEL into a fresh temporary directory, compiles it with $CC and
  * loads it. Returns 0 or CLI_EXIT_FAIL after printing why. cli_unload_model
  * must be called either way. */
 int cli_load_model(const char *path, cli_model *lm);
 void cli_unload_model(cli_model *lm);
 
-/* The subcommands of cli/flight.c: argv holds the arguments after the
- * subcommand's name. Each returns the exit status. */
-extern const char cli_usage_linearize[], cli_usage_trim[], cli_usage_modes[];
+/* ---- the subcommands: argv holds the arguments after the subcommand's name; each returns the
+ * exit status. verify: verify.h. ---- */
+
+extern const char cli_usage_gen[], cli_usage_check[];                      /* gen.c */
+int cli_gen(int argc, char **argv);
+int cli_check(int argc, char **argv);
+
+extern const char cli_usage_linearize[], cli_usage_trim[], cli_usage_modes[]; /* flight.c */
 int cli_linearize(int argc, char **argv);
 int cli_trim(int argc, char **argv);
 int cli_modes(int argc, char **argv);
+
+extern const char cli_usage_explain[];                                     /* explain_cmd.c */
+int cli_explain(int argc, char **argv);
 
 #endif /* AEROLIN_CLI_H */

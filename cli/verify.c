@@ -11,9 +11,7 @@
 #include "aerolin_model.h"
 #include "cmodule.h"
 #include "verify.h"
-#include "back/back.h"
-#include "front/front.h"
-#include "core/core.h"
+#include "driver.h"
 
 const char aero_verify_usage[] =
     "usage: aerolin verify FILE.dml [--model-out FILE] [--templates DIR]\n"
@@ -259,28 +257,17 @@ static const char *default_templates(void)
 #endif
 }
 
-/* Runs the pipeline on the model text into dir; returns the model name (malloc'd) or NULL. */
+/* Runs the pipeline (the driver's) on the model text into dir; returns the model name (malloc'd) or NULL. */
 static char *generate(const char *label, const char *text, const char *dir, const char *templates,
                       aero_diag *d)
 {
-    aero_model *m = aero_parse_text(label, text, strlen(text), d);
-    aero_derived *dv = NULL;
-    char *name = NULL;
-    if (!m || d->errors)
-        goto out;
-    if (aero_symbols(m, d) != 0 || d->errors)
-        goto out;
-    dv = aero_differentiate(m, d);
-    if (!dv || d->errors)
-        goto out;
     aero_gen_options opt = {0};
     opt.outdir = dir;
     opt.template_dir = templates;
-    if (aero_emit(m, dv, &opt, d) != 0 || d->errors)
-        goto out;
-    name = strdup(m->name);
-out:
-    aero_derived_free(dv);
+    aero_model *m = NULL;
+    char *name = NULL;
+    if (aero_generate_text(label, text, strlen(text), &opt, d, &m) == 0)
+        name = strdup(m->name);
     aero_model_free(m);
     return name;
 }

@@ -1,12 +1,12 @@
-/* cprint.c - prints DAG nodes and assignment lists as C99, and counts their operations.
+/* cprint.c - prints DAG nodes and assignment lists as C99.
  *
  * Table-driven and conservative: integer powers become products (x*x,
  * (x*x)*(x*x)), half-integer powers sqrt, negative ones a division; numbers
  * are exact double literals; anything it cannot print correctly is refused.
  * Parentheses follow the DAG's structure, so the C evaluates exactly the
  * operations of the DAG in the printed order; sums print their positive terms
- * first. Operation counts: each + - * / and each call (sign and the
- * conditionals count as one); unary minus is not counted.
+ * first. Which powers print without pow(), which factors form the denominator
+ * and what each node costs are core/shape.c's rules, which lowering counts by.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -32,116 +32,9 @@ int aero_format_double(char *out, size_t outsz, double v)
     return 0;
 }
 
-/* ---- layout rules shared by printing and counting ------------------------ */
+/* ---- precedence ---------------------------------------------------------- */
 
 enum { P_ADD = 1, P_MUL = 2, P_UNARY = 3, P_ATOM = 4 };
-
-/* Powers printed without pow(): integers 1..8 and odd halves up to 7/2. */
-static int nice_power(long num, long den)
-{
-    return (den == 1 && num >= 1 && num <= 8) ||
-           (den == 2 && (num & 1) && num >= 1 && num <= 7);
-}
-
-/* Multiplications for x^k by squaring. */
-static int chain_mults(long k)
-{
-    if (k <= 1) return 0;
-    return chain_mults(k % 2 ? k - 1 : k / 2) + 1;
-}
-
-/* Ops of x^(num/den), num/den a nice power; with_sqrt: count the sqrt call
- * (not when the shared sqrt(x) node supplies it). */
-static int nice_power_ops(long num, long den, int with_sqrt)
-{
-    if (den == 1) return chain_mults(num);
-    long whole = (num - 1) / 2;
-    return chain_mults(whole) + with_sqrt + (whole >= 1);
-}
-
-static int is_temp(const int *temp_of, int n)
-{
-    return temp_of && temp_of[n] >= 0;
-}
-
-/* The exponent of a power as an exact rational, if it is one. */
-static int exact_exponent(const aero_dag *g, int pw, long *num, long *den)
-{
-    int e = aero_kids(g, pw)[1];
-    if (g->nodes[e].kind != AN_NUM || g->nodes[e].den <= 0) return 0;
-    *num = g->nodes[e].num;
-    *den = g->nodes[e].den;
-    return 1;
-}
-
-int aero_uses_alt(const aero_dag *g, int node, const int *temp_of)
-{
-    const aero_node *n = &g->nodes[node];
-    return n->kind == AN_POW && n->alt >= 0 && is_temp(temp_of, n->alt);
-}
-
-int aero_is_denominator(const aero_dag *g, int kid, const int *temp_of)
-{
-    long num = 0, den = 1;
-    if (g->nodes[kid].kind != AN_POW || is_temp(temp_of, kid) || aero_uses_alt(g, kid, temp_of))
-        return 0;
-    return exact_exponent(g, kid, &num, &den) && num < 0 && nice_power(-num, den);
-}
-
-int aero_repeats_base(const aero_dag *g, int node)
-{
-    const aero_node *n = &g->nodes[node];
-    long num = 0, den = 1;
-    if (n->kind == AN_CALL) return n->fn == AF_SIGN;
-    if (n->kind != AN_POW || !exact_exponent(g, node, &num, &den)) return 0;
-    if (num < 0) num = -num;
-    return nice_power(num, den) && !(den == 2 && num == 1) && !(den == 1 && num == 1);
-}
-
-double aero_node_ops(const aero_dag *g, int node, const int *temp_of)
-{
-    const aero_node *n = &g->nodes[node];
-    const int *k = aero_kids(g, node);
-    long num = 0, den = 1;
-    switch (n->kind) {
-    case AN_ADD:
-        return n->nkids - 1;
-    case AN_MUL: {
-        int first = 0, nnum = 0, nden = 0;
-        double ops = 0;
-        if (g->nodes[k[0]].kind == AN_NUM) {
-            first = 1;
-            if (fabs(g->nodes[k[0]].v) != 1.0) nnum++;
-        }
-        for (int i = first; i < n->nkids; i++) {
-            if (aero_is_denominator(g, k[i], temp_of)) {
-                exact_exponent(g, k[i], &num, &den);
-                ops += nice_power_ops(-num, den, g->nodes[k[i]].aux < 0);
-                nden++;
-            } else {
-                nnum++;
-            }
-        }
-        ops += nnum > 1 ? nnum - 1 : 0;
-        if (nden) ops += nden; /* one division and nden-1 products */
-        return ops;
-    }
-    case AN_POW:
-        if (aero_uses_alt(g, node, temp_of)) return chain_mults(n->alt_pow);
-        if (exact_exponent(g, node, &num, &den)) {
-            int with_sqrt = n->aux < 0;
-            if (num > 0 && nice_power(num, den)) return nice_power_ops(num, den, with_sqrt);
-            if (num < 0 && nice_power(-num, den))
-                return nice_power_ops(-num, den, with_sqrt) + 1;
-        }
-        return 1;
-    case AN_CALL:
-    case AN_LOOKUP:
-        return 1;
-    default:
-        return 0;
-    }
-}
 
 /* ---- printing ------------------------------------------------------------ */
 
@@ -164,7 +57,7 @@ static void refuse(pctx *c, const char *msg)
 static int is_negative_term(const pctx *c, int n)
 {
     const aero_node *nd = &c->g->nodes[n];
-    if (is_temp(c->temp_of, n)) return 0;
+    if (aero_is_temp(c->temp_of, n)) return 0;
     if (nd->kind == AN_NUM) return nd->v < 0;
     if (nd->kind == AN_MUL) {
         int k0 = aero_kids(c->g, n)[0];
@@ -184,7 +77,7 @@ static int sign_sum(const pctx *c, int n)
     const int *k = aero_kids(g, n);
     if (nd->kind != AN_MUL || g->nodes[k[0]].kind != AN_NUM) return -1;
     for (int i = 1; i < nd->nkids; i++)
-        if (g->nodes[k[i]].kind == AN_ADD && !is_temp(c->temp_of, k[i])) return k[i];
+        if (g->nodes[k[i]].kind == AN_ADD && !aero_is_temp(c->temp_of, k[i])) return k[i];
     return -1;
 }
 
@@ -197,7 +90,7 @@ static int sign_product(const pctx *c, int n)
     const int *k = aero_kids(g, n);
     if (nd->kind != AN_MUL || nd->nkids != 2 || g->nodes[k[0]].kind != AN_NUM ||
         fabs(g->nodes[k[0]].v) != 1.0 || g->nodes[k[1]].kind != AN_MUL ||
-        is_temp(c->temp_of, k[1]) || g->nodes[aero_kids(g, k[1])[0]].kind == AN_NUM)
+        aero_is_temp(c->temp_of, k[1]) || g->nodes[aero_kids(g, k[1])[0]].kind == AN_NUM)
         return -1;
     if (c->L && c->L->items_of && c->L->items_of[n] >= 0) return -1;
     return k[1];
@@ -210,7 +103,7 @@ static int prec_of(const pctx *c, int n, int root, int negated)
     const aero_dag *g = c->g;
     const aero_node *nd = &g->nodes[n];
     long num = 0, den = 1;
-    if (!root && is_temp(c->temp_of, n)) return P_ATOM;
+    if (!root && aero_is_temp(c->temp_of, n)) return P_ATOM;
     switch (nd->kind) {
     case AN_NUM:
         return (negated ? -nd->v : nd->v) < 0 ? P_UNARY : P_ATOM;
@@ -228,10 +121,10 @@ static int prec_of(const pctx *c, int n, int root, int negated)
     }
     case AN_POW:
         if (aero_uses_alt(g, n, c->temp_of)) return P_MUL;
-        if (exact_exponent(g, n, &num, &den)) {
-            if (num > 0 && nice_power(num, den))
+        if (aero_exact_exponent(g, n, &num, &den)) {
+            if (num > 0 && aero_nice_power(num, den))
                 return (den == 2 && num == 1) ? P_ATOM : P_MUL;
-            if (num < 0 && nice_power(-num, den)) return P_MUL;
+            if (num < 0 && aero_nice_power(-num, den)) return P_MUL;
         }
         return P_ATOM;
     default:
@@ -323,35 +216,6 @@ static int nice_power_prec(long num, long den)
     return num == 1 ? P_ATOM : P_MUL;
 }
 
-/* The numerator elements of product n in print order: its |coefficient|
- * when that is not 1 (element -1), then its kids that are not printed as
- * denominators (their node ids). Returns how many; out may be NULL. */
-static int mul_elements(const aero_dag *g, int n, const int *temp_of, int *out)
-{
-    const aero_node *nd = &g->nodes[n];
-    const int *k = aero_kids(g, n);
-    int first = 0, count = 0;
-    if (g->nodes[k[0]].kind == AN_NUM) {
-        first = 1;
-        if (fabs(g->nodes[k[0]].v) != 1.0) {
-            if (out) out[count] = -1;
-            count++;
-        }
-    }
-    for (int i = first; i < nd->nkids; i++) {
-        if (aero_is_denominator(g, k[i], temp_of)) continue;
-        if (out) out[count] = k[i];
-        count++;
-    }
-    return count;
-}
-
-int aero_mul_factors(const aero_dag *g, int n, const int *temp_of, int *out)
-{
-    if (g->nodes[n].kind != AN_MUL) return 0;
-    return mul_elements(g, n, temp_of, out);
-}
-
 /* An item of a regrouped product (see aero_lowered). */
 static void print_item(pctx *c, int code, int first)
 {
@@ -408,7 +272,7 @@ static void print_mul(pctx *c, int n, int negated)
         refuse(c, "out of memory");
         return;
     }
-    int nel = mul_elements(g, n, c->temp_of, el), elements = 0;
+    int nel = aero_mul_factors(g, n, c->temp_of, el), elements = 0;
     /* Factors regrouped into shared pairs (lower.c). */
     int at = c->L && c->L->items_of ? c->L->items_of[n] : -1;
     if (at >= 0) {
@@ -433,7 +297,7 @@ static void print_mul(pctx *c, int n, int negated)
     for (int i = first; i < nd->nkids; i++) {
         long num = 0, den = 1;
         if (!aero_is_denominator(g, k[i], c->temp_of)) continue;
-        exact_exponent(g, k[i], &num, &den);
+        aero_exact_exponent(g, k[i], &num, &den);
         int p = nice_power_prec(-num, den);
         if (p < 0) p = prec_of(c, aero_kids(g, k[i])[0], 0, 0);
         single_atom = p == P_ATOM;
@@ -448,7 +312,7 @@ static void print_mul(pctx *c, int n, int negated)
     for (int i = first; i < nd->nkids; i++) {
         long num = 0, den = 1;
         if (!aero_is_denominator(g, k[i], c->temp_of)) continue;
-        exact_exponent(g, k[i], &num, &den);
+        aero_exact_exponent(g, k[i], &num, &den);
         int base = aero_kids(g, k[i])[0];
         int p = nice_power_prec(-num, den);
         if (p < 0) p = prec_of(c, base, 0, 0);
@@ -508,12 +372,12 @@ static void print_pow(pctx *c, int n)
         print_chain(c, g->nodes[n].alt, g->nodes[n].alt_pow); /* t*t, no division */
         return;
     }
-    if (exact_exponent(g, n, &num, &den)) {
-        if (num > 0 && nice_power(num, den)) {
+    if (aero_exact_exponent(g, n, &num, &den)) {
+        if (num > 0 && aero_nice_power(num, den)) {
             print_nice_power(c, base, num, den, g->nodes[n].aux);
             return;
         }
-        if (num < 0 && nice_power(-num, den)) {
+        if (num < 0 && aero_nice_power(-num, den)) {
             int p = nice_power_prec(-num, den);
             if (p < 0) p = prec_of(c, base, 0, 0);
             aero_buf_puts(c->b, "1.0/");
@@ -578,7 +442,7 @@ static void print_table_result(pctx *c, int n)
 {
     const aero_node *nd = &c->g->nodes[n];
     int lookup = aero_kids(c->g, n)[0];
-    if (!is_temp(c->temp_of, lookup)) {
+    if (!aero_is_temp(c->temp_of, lookup)) {
         refuse(c, "a table lookup is printed by its own statement");
         return;
     }
@@ -619,7 +483,7 @@ static void print_node(pctx *c, int n, int root, int negated)
 {
     const aero_node *nd = &c->g->nodes[n];
     if (c->failed) return;
-    if (!root && is_temp(c->temp_of, n)) {
+    if (!root && aero_is_temp(c->temp_of, n)) {
         aero_buf_printf(c->b, "t%d", c->temp_of[n]);
         return;
     }

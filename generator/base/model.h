@@ -1,16 +1,12 @@
-/* model.h - the generator's intermediate form and the interface of each pass.
+/* model.h - the generator's intermediate form: what the stages hand each other (base/).
  *
- * Passes, each in its own file:
- *   parse.c    model text -> aero_model (names, locations, expression text)
- *   symbols.c  creates GiNaC symbols in file order, parses every expression,
- *              checks names, cycles, equations; orders definitions
- *   diff.c     chain-rule differentiation -> aero_derived
- *   dag.c      GiNaC trees -> hash-consed DAG in canonical order (the CSE)
- *   lower.c    DAG -> per-function assignment lists, op counts
- *   cprint.c   assignment lists -> C text
- *   emit.c     fills templates/ and writes the files reproducibly
- * Diagnostics (diag.c) are collected, not fatal: a pass reports as many errors
- * as it can, and the driver stops after the pass if any were reported.
+ * The front end (front/front.h) fills an aero_model from the model text and checks it; the core
+ * (core/core.h) adds an aero_derived with every partial derivative; the core's DAG and the back end
+ * (back/back.h) only read them. driver.c owns both and frees them. This header also holds what every
+ * stage uses: diagnostics (diag.c), the model's lifetime and source locations (model.c) and the
+ * derivative naming rule (names.c). Nothing here calls a stage.
+ * Diagnostics are collected, not fatal: a pass reports as many errors as it can, and the driver
+ * stops after the pass if any were reported.
  */
 #ifndef AEROLIN_GEN_MODEL_H
 #define AEROLIN_GEN_MODEL_H
@@ -106,7 +102,7 @@ typedef struct aero_point {
     aero_point_entry *entries;
 } aero_point;
 
-/* ---- named trim problems (parse.c fills, symbols.c resolves) -------------
+/* ---- named trim problems (trim_parse.c fills, trim_check.c resolves) -------------
  * trim NAME { kind = K, free = [a, b(lo, hi)], zero = [der(s), y], NAME = expr, ... } */
 typedef enum aero_trim_kind {
     AERO_TRIM_GENERAL = 0, /* the runtime's aerolin_trim_kind values */
@@ -123,14 +119,14 @@ typedef enum aero_trim_what {
 } aero_trim_what;
 
 typedef struct aero_trim_entry {
-    char *name;          /* as written; a condition: its canonical name (symbols.c) */
+    char *name;          /* as written; a condition: its canonical name (trim_check.c) */
     aero_loc loc;
     int is_der;          /* zero = [der(name)] */
     int in_zero;         /* from the zero list: the target is 0, src is empty */
     aero_expr_src src;   /* NAME = src: a constant expression (parameters, pi) */
-    int what;            /* aero_trim_what (symbols.c) */
-    aero_symref target;  /* VALUE: the variable; is_der: the state (symbols.c) */
-    double value;        /* evaluated (symbols.c); 0 for the zero list */
+    int what;            /* aero_trim_what (trim_check.c) */
+    aero_symref target;  /* VALUE: the variable; is_der: the state (trim_check.c) */
+    double value;        /* evaluated (trim_check.c); 0 for the zero list */
 } aero_trim_entry;
 
 typedef struct aero_trim_free {
@@ -138,8 +134,8 @@ typedef struct aero_trim_free {
     aero_loc loc;
     int has_bound[2];         /* lower, upper given */
     aero_expr_src bound_src[2];
-    aero_symref target;       /* (symbols.c) */
-    double bound[2];          /* -HUGE_VAL / HUGE_VAL when not given (symbols.c) */
+    aero_symref target;       /* (trim_check.c) */
+    double bound[2];          /* -HUGE_VAL / HUGE_VAL when not given (trim_check.c) */
 } aero_trim_free;
 
 typedef struct aero_trim {
@@ -238,10 +234,16 @@ typedef struct aero_model {
     aero_trim *trims;
 } aero_model;
 
-/* Frees the model and its GiNaC context. NULL-safe. */
+/* model.c: frees the model and its GiNaC context. NULL-safe. */
 void aero_model_free(aero_model *m);
+/* The parts aero_model_free frees, for the front end's error paths: an
+ * expression's text and line tables (left empty), a point's and a trim
+ * problem's members (not the struct itself). */
+void fe_src_free(aero_expr_src *src);
+void free_point(aero_point *pt);
+void free_trim(aero_trim *tr);
 
-/* Map a byte offset inside an expression to a file location. */
+/* model.c: map a byte offset inside an expression to a file location. */
 aero_loc aero_expr_loc(const aero_expr_src *src, int offset);
 
 /* ---- derivatives (diff.c) ------------------------------------------------ */

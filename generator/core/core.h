@@ -1,8 +1,20 @@
-/* core.h - the symbolic core: differentiation (diff.c), then the DAG/CSE and lowering (core/dag.h).
+/* core.h - the symbolic core: a model's partial derivatives, then the expression DAG and lowering.
  *
- * Receives a model the front end checked (aero_symbols returned 0). Guarantees every partial
- * derivative of f and of the outputs by the chain rule, once per definition, with structural zeros
- * as the integer 0. Never parses model text and never prints C.
+ *   diff.c        chain-rule differentiation over the defs -> aero_derived (this header)
+ *   dag.c         the DAG itself: hash-consed nodes, exact constants, canonical order, calls
+ *   dag_normal.c  sums, products and powers in normal form (like terms, signs, common factors)
+ *   dag_build.c   a differentiated model's GiNaC expressions -> DAG nodes (aero_dag_build)
+ *   lower.c       one generated function's outputs -> an assignment list with temporaries
+ *   shape.c       how a node prints (op counts, factor order), shared by lower.c and back/
+ *   dag.h         the DAG, lowering and node shapes; dag_internal.h what dag.c gives dag_normal.c
+ *
+ * Receives a model the front end checked (aero_symbols returned 0): symbols with their roles and
+ * the defs in dependency order, in the model's GiNaC context. Guarantees every partial derivative
+ * of f and of the outputs with respect to x, xdot and u, by the chain rule with each def
+ * differentiated once, right-hand at the kinks of sign and abs, and structural zeros as the
+ * integer 0; then (dag.h) nodes and assignment lists that depend on the model's content only.
+ * Never parses model text, never prints C or writes files, and never calls front/ or back/:
+ * it uses only base/ and ginac/.
  */
 #ifndef AEROLIN_GEN_CORE_H
 #define AEROLIN_GEN_CORE_H

@@ -1,10 +1,14 @@
 /* dag.h - the symbolic core's back half: expression DAG (the CSE) and lowering to assignment lists.
  *
- *   dag.c       one global hash-consed DAG in canonical order (the CSE)
- *   lower.c     per generated function: reachable nodes -> assignment list
- * Receives the GiNaC expressions of a differentiated model (aero_derived); guarantees
- * a DAG whose node order and every derived list depend only on the model's content
- * (never on addresses or hash order); never prints C or writes files (back/ does).
+ *   dag.c         one global hash-consed DAG in canonical order (the CSE): nodes, constants, calls
+ *   dag_normal.c  its sums, products and powers, built in normal form
+ *   dag_build.c   aero_dag_build: a differentiated model's expressions -> nodes
+ *   lower.c       per generated function: reachable nodes -> assignment list
+ *   shape.c       how a node prints, so lowering can count and order what back/ will write
+ * Receives the GiNaC expressions of a differentiated model (aero_derived), and reports to the
+ * diagnostics whatever cannot become C. Guarantees a DAG whose node order and every derived list
+ * depend only on the model's content (never on addresses, GiNaC's operand order or hash order).
+ * Never prints C or writes files (back/ does; back/ may use this header, the core never calls it).
  */
 #ifndef AEROLIN_GEN_DAG_H
 #define AEROLIN_GEN_DAG_H
@@ -12,7 +16,7 @@
 #include <stdint.h>
 #include "base/model.h"
 
-/* ---- the DAG (dag.c) ---------------------------------------------------- */
+/* ---- the DAG (dag.c; sums, products, powers: dag_normal.c) ------------- */
 /* Leaf kinds come first and in this order: it is the canonical operand order
  * (numbers, then parameters, states, state derivatives, inputs, then compound
  * nodes). */
@@ -109,6 +113,7 @@ int aero_fn_arity(aero_fn fn);
 /* The function GiNaC calls `name` (also "abs" -> fabs); -1 if unknown. */
 int aero_fn_lookup(const char *name);
 
+/* ---- the model as nodes (dag_build.c) ----------------------------------- */
 /* Everything a model needs, as nodes of one DAG. Matrix blocks column-major
  * as in aero_derived. */
 typedef struct aero_dag_model {
@@ -185,7 +190,15 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout,
                aero_lowered *L);
 void aero_lowered_free(aero_lowered *L); /* NULL-safe */
 
-/* ---- how nodes print (shared by lowering's op counts and the printer) -- */
+/* ---- how nodes print (shape.c; lowering's op counts and the printer) --- */
+/* 1 if node n is a temporary (temp_of may be NULL: nothing is). */
+int aero_is_temp(const int *temp_of, int n);
+/* 1 if x^(num/den) prints without pow(): integers 1..8 and odd halves up
+ * to 7/2. */
+int aero_nice_power(long num, long den);
+/* The exponent of power node pw as an exact rational in *num, *den and 1,
+ * if it is one; else 0. */
+int aero_exact_exponent(const aero_dag *g, int pw, long *num, long *den);
 /* Operations (+ - * / and calls) the printer writes for node itself, not
  * counting its kids (but counting the powers it folds into a division). */
 double aero_node_ops(const aero_dag *g, int node, const int *temp_of);

@@ -345,31 +345,12 @@ static void emit_temp(aero_lowered *L, char *hoist, const int *exact_of, int w)
     add_stmt(L, AERO_STMT_TEMP, w, L->temp_of[w]);
 }
 
-int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowered *L)
+/* Counts the uses of every node reachable from the outputs (a power's shared
+ * sqrt included), hoists the bases the printer writes twice and the lookups,
+ * and notes the leaves and lookup results read. */
+static void count_uses(const aero_dag *g, const aero_output *outs, int nout, int *uses,
+                       char *hoist, char *seen, frame *stack, aero_lowered *L)
 {
-    int n = g->n, rc = -1;
-    memset(L, 0, sizeof *L);
-    int *uses = calloc((size_t)n + 1, sizeof *uses);
-    char *hoist = calloc((size_t)n + 1, 1);
-    char *seen = calloc((size_t)n + 1, 1);
-    int *order = malloc(((size_t)n + 1) * sizeof *order); /* post-order */
-    int *pnode = malloc(((size_t)n + 1) * sizeof *pnode);
-    frame *stack = malloc(((size_t)n + 1) * sizeof *stack);
-    double *tree = malloc(((size_t)n + 1) * sizeof *tree);
-    double *inl = malloc(((size_t)n + 1) * sizeof *inl);
-    L->temp_of = malloc(((size_t)n + 1) * sizeof *L->temp_of);
-    /* statements: a temporary per node, a pair per factor of a product (each
-     * pair removes one factor), the outputs */
-    L->stmt = malloc(((size_t)n + g->nkids + (size_t)nout + 1) * sizeof *L->stmt);
-    L->lookup_grad = calloc((size_t)n + 1, 1);
-    L->lookup_value = malloc(((size_t)n + 1) * sizeof *L->lookup_value);
-    int norder = 0;
-    if (!uses || !hoist || !seen || !order || !pnode || !stack || !tree || !inl ||
-        !L->temp_of || !L->stmt || !L->lookup_grad || !L->lookup_value)
-        goto out;
-    for (int i = 0; i < n; i++) L->temp_of[i] = pnode[i] = L->lookup_value[i] = -1;
-
-    /* 1. Uses of every node reachable from the outputs. */
     int sp = 0;
     for (int o = 0; o < nout; o++) {
         int v = outs[o].node;
@@ -409,6 +390,61 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
             }
         }
     }
+}
+
+/* Operation counts, kids before parents. tree[]: the node as a tree
+ * without any sharing; inl[]: the node as printed (temporaries cost
+ * nothing where they are used, a shared leading product of depth d
+ * saves d-1 products and costs its own once). */
+static void count_ops(const aero_dag *g, const aero_output *outs, int nout, const int *order,
+                      int norder, double *tree, double *inl, aero_lowered *L)
+{
+    for (int i = 0; i < norder; i++) {
+        int w = order[i];
+        tree[w] = inl[w] = 0;
+        if (AN_IS_LEAF(g->nodes[w].kind)) continue;
+        tree[w] = aero_node_ops(g, w, NULL) + kid_ops(g, w, NULL, tree);
+        inl[w] = aero_node_ops(g, w, L->temp_of) + kid_ops(g, w, L->temp_of, inl);
+        if (L->items_of[w] >= 0)
+            inl[w] -= aero_mul_factors(g, w, L->temp_of, NULL) - L->nitems[w];
+    }
+    for (int o = 0; o < nout; o++) L->ops_before += tree[outs[o].node];
+    for (int i = 0; i < L->nstmt; i++) {
+        const aero_stmt *s = &L->stmt[i];
+        if (s->kind == AERO_STMT_PAIR) {
+            L->ops_after += 1;
+        } else if (s->kind == AERO_STMT_TEMP || L->temp_of[s->node] < 0) {
+            L->ops_after += inl[s->node];
+        }
+    }
+}
+
+int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowered *L)
+{
+    int n = g->n, rc = -1;
+    memset(L, 0, sizeof *L);
+    int *uses = calloc((size_t)n + 1, sizeof *uses);
+    char *hoist = calloc((size_t)n + 1, 1);
+    char *seen = calloc((size_t)n + 1, 1);
+    int *order = malloc(((size_t)n + 1) * sizeof *order); /* post-order */
+    int *pnode = malloc(((size_t)n + 1) * sizeof *pnode);
+    frame *stack = malloc(((size_t)n + 1) * sizeof *stack);
+    double *tree = malloc(((size_t)n + 1) * sizeof *tree);
+    double *inl = malloc(((size_t)n + 1) * sizeof *inl);
+    L->temp_of = malloc(((size_t)n + 1) * sizeof *L->temp_of);
+    /* statements: a temporary per node, a pair per factor of a product (each
+     * pair removes one factor), the outputs */
+    L->stmt = malloc(((size_t)n + g->nkids + (size_t)nout + 1) * sizeof *L->stmt);
+    L->lookup_grad = calloc((size_t)n + 1, 1);
+    L->lookup_value = malloc(((size_t)n + 1) * sizeof *L->lookup_value);
+    int norder = 0;
+    if (!uses || !hoist || !seen || !order || !pnode || !stack || !tree || !inl ||
+        !L->temp_of || !L->stmt || !L->lookup_grad || !L->lookup_value)
+        goto out;
+    for (int i = 0; i < n; i++) L->temp_of[i] = pnode[i] = L->lookup_value[i] = -1;
+
+    /* 1. Uses of every node reachable from the outputs. */
+    count_uses(g, outs, nout, uses, hoist, seen, stack, L);
     /* b^-k as a power of r = 1/b (or 1/b as s*s, s = b^(-1/2)) when r is
      * computed anyway: one more use of r, which hoists it. */
     for (int v = 0; v < n; v++) {
@@ -439,7 +475,7 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
             int root = outs[o].node;
             if (is_zero_number(g, root) != pass) continue;
             if (!seen[root]) {
-                sp = 0;
+                int sp = 0;
                 stack[sp].node = root;
                 stack[sp++].next = 0;
                 seen[root] = 1;
@@ -473,28 +509,8 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
         }
     }
 
-    /* 4. Operation counts, kids before parents. tree[]: the node as a tree
-     * without any sharing; inl[]: the node as printed (temporaries cost
-     * nothing where they are used, a shared leading product of depth d
-     * saves d-1 products and costs its own once). */
-    for (int i = 0; i < norder; i++) {
-        int w = order[i];
-        tree[w] = inl[w] = 0;
-        if (AN_IS_LEAF(g->nodes[w].kind)) continue;
-        tree[w] = aero_node_ops(g, w, NULL) + kid_ops(g, w, NULL, tree);
-        inl[w] = aero_node_ops(g, w, L->temp_of) + kid_ops(g, w, L->temp_of, inl);
-        if (L->items_of[w] >= 0)
-            inl[w] -= aero_mul_factors(g, w, L->temp_of, NULL) - L->nitems[w];
-    }
-    for (int o = 0; o < nout; o++) L->ops_before += tree[outs[o].node];
-    for (int i = 0; i < L->nstmt; i++) {
-        const aero_stmt *s = &L->stmt[i];
-        if (s->kind == AERO_STMT_PAIR) {
-            L->ops_after += 1;
-        } else if (s->kind == AERO_STMT_TEMP || L->temp_of[s->node] < 0) {
-            L->ops_after += inl[s->node];
-        }
-    }
+    /* 4. Operation counts. */
+    count_ops(g, outs, nout, order, norder, tree, inl, L);
     rc = 0;
 out:
     free(uses);

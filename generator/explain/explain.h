@@ -1,4 +1,14 @@
-/* explain.h - the symbolic derivation report (`aerolin explain MODEL`): each named derivative in general and at a point. */
+/* explain.h - the symbolic derivation report (`aerolin explain MODEL`): each named derivative in general and at a point.
+ *
+ * Receives a model after aero_symbols and its aero_differentiate result (the driver's aero_derive
+ * gives both). Guarantees terms and factors in an order that depends on the expression and the
+ * model, not on GiNaC's hash order, so a report does not change with what the process computed
+ * before (tests/explain checks it byte for byte). Never runs a pass itself and never prints C.
+ * Files: explain.c (the text and Markdown layout), derive.c (the named derivatives, their general
+ * forms and values at a point), simplify.c (the form shown, sign assumptions), print.c (the
+ * canonical printer), tex.c (identifiers as TeX), context.c (what one report knows), and their
+ * shared explain_internal.h.
+ */
 #ifndef AEROLIN_GEN_EXPLAIN_H
 #define AEROLIN_GEN_EXPLAIN_H
 
@@ -28,12 +38,9 @@ typedef struct aero_explain_options {
 
 /* Writes the report for m (after aero_symbols) and dv (aero_differentiate of m) to out.
  * Returns 0, or 1 after reporting an error (unknown point or derivative name, a GiNaC or
- * output failure). A derivative that is undefined at the point is a warning, not an error. */
+ * output failure). A derivative that is undefined at the point is a warning, not an error.
+ * From a model file (the `aerolin explain MODEL` command): aero_explain_file, cli/explain_cmd.h. */
 int aero_explain(aero_model *m, aero_derived *dv, const aero_explain_options *opt, FILE *out);
-
-/* The whole `aerolin explain MODEL` command: parse, symbols, differentiate, report. Returns
- * the exit status (0, or 1 after reporting errors to opt->diag / stderr). */
-int aero_explain_file(const char *model_path, const aero_explain_options *opt, FILE *out);
 
 /* One named derivative (as aero_explain names them). *general: the total derivative with every
  * definition substituted away, parameters symbolic, as diff produced it (not simplified).

@@ -4,40 +4,8 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include "front/alloc.h"
 #include "front/expr.h"
-
-/* ---- allocation ------------------------------------------------------------ */
-
-static void *check_alloc(void *p)
-{
-    if (!p) {
-        fputs("aerolin: error: out of memory\n", stderr);
-        abort();
-    }
-    return p;
-}
-
-void *fe_alloc(size_t size) { return check_alloc(calloc(1, size ? size : 1)); }
-void *fe_grow(void *p, size_t size) { return check_alloc(realloc(p, size ? size : 1)); }
-
-char *fe_strndup(const char *s, size_t n)
-{
-    char *r = fe_alloc(n + 1);
-    if (n)
-        memcpy(r, s, n);
-    r[n] = '\0';
-    return r;
-}
-
-void fe_src_free(aero_expr_src *src)
-{
-    free(src->text);
-    free(src->line_starts);
-    free(src->line_cols);
-    src->text = NULL;
-    src->line_starts = src->line_cols = NULL;
-    src->nlines = 0;
-}
 
 /* printf into a new string. */
 static char *format(const char *fmt, ...) __attribute__((format(printf, 1, 2)));

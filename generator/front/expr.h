@@ -1,4 +1,4 @@
-/* expr.h - the front end's expression checker/rewriter (expr.c) and its small shared helpers. */
+/* expr.h - the front end's expression checker/rewriter (expr.c). */
 #ifndef AEROLIN_GEN_EXPR_H
 #define AEROLIN_GEN_EXPR_H
 
@@ -50,22 +50,5 @@ void expr_info_free(expr_info *info);
 /* 1 if name (len bytes) is a function name, der, if, pi or a statement
  * keyword, which a model may not declare. */
 int expr_is_reserved(const char *name, size_t len);
-
-/* Allocation for the front end: memory exhaustion prints a message and
- * aborts (a model is small; there is nothing sensible to continue with). */
-void *fe_alloc(size_t size);               /* zeroed */
-void *fe_grow(void *p, size_t size);       /* realloc */
-char *fe_strndup(const char *s, size_t n); /* always NUL-terminated */
-void fe_src_free(aero_expr_src *src);      /* frees text and line tables */
-
-/* Append item to a malloc'd array of count elements. The capacity is implied
- * by the count (it grows to 2*count+1 whenever count is a power of two), so
- * appending n items costs O(n). */
-#define FE_PUSH(array, count, item)                                                  \
-    do {                                                                             \
-        if (((count) & ((count) - 1)) == 0)                                          \
-            (array) = fe_grow((array), ((size_t)(count) * 2 + 1) * sizeof *(array)); \
-        (array)[(count)++] = (item);                                                 \
-    } while (0)
 
 #endif /* AEROLIN_GEN_EXPR_H */

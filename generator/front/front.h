@@ -1,10 +1,27 @@
-/* front.h - the front end: model text -> a checked aero_model (parse.c, expr.c, symbols.c, daveml.c).
+/* front.h - the front end: model text -> a checked aero_model (aero_parse_file, then aero_symbols).
+ *
+ *   parse.c        aero_parse_text/aero_parse_file: runs the parser over the model's statements
+ *   lexer.c        tokens, statements ended and continued lines joined, locations, expression text
+ *   statements.c   model, states, inputs, param, let, output, der, point; the statement helpers
+ *   trim_parse.c   trim NAME { kind, free, zero, NAME = value }
+ *   table_parse.c  breakpoints and table statements, CSV files, the files a model reads (hashed)
+ *   import.c       the daveml statement: the translated text parsed in place of the statement
+ *   alloc.c        allocation that aborts on exhaustion (alloc.h, with FE_PUSH)
+ *   expr.c         one expression's syntax, rewritten as unambiguous text for gx_parse (expr.h)
+ *   symbols.c      aero_symbols: declarations, GiNaC symbols, outputs, points, order of defs/eqns
+ *   resolve.c      an expression's names checked against the declarations, parsed, evaluated
+ *   trim_check.c   the trim problems: what each name is, what each kind needs, their values
+ *   daveml.c       DAVE-ML import (daveml.h, also for cli/verify.c): reads the file, its
+ *                  variables and check cases, writes model-language text; with daveml_math.c
+ *                  (MathML), daveml_tables.c (tables and functions), daveml_util.c (helpers)
+ *   parse_internal.h, symbols_internal.h, daveml_internal.h: what the files of each part share.
  *
  * Receives the model file (or text) and the files it names (CSV tables, DAVE-ML imports). Guarantees,
  * when it reports no error: every name resolved and declared once, every expression parsed into GiNaC,
- * definitions in dependency order, equations indexed by state, points and trim problems evaluated.
- * Reports every problem it finds at file:line:column and keeps going. Never differentiates, never
- * builds the DAG, never writes a file.
+ * definitions in dependency order, equations indexed by state, points and trim problems evaluated,
+ * the files read besides the model recorded with their SHA-256. Reports every problem it finds at
+ * file:line:column (a .dml file: its line) and keeps going. Never differentiates, never builds the
+ * DAG, never writes a file; it uses only base/ and ginac/.
  */
 #ifndef AEROLIN_GEN_FRONT_H
 #define AEROLIN_GEN_FRONT_H
@@ -12,8 +29,9 @@
 #include <stddef.h>
 #include "base/model.h"
 
-/* parse.c: read and parse a model file. Returns NULL only on I/O or memory
- * failure (reported); syntax errors are reported to d and counted. */
+/* parse.c: read and parse a model file. Returns NULL only when the file cannot
+ * be read or is too large (reported; running out of memory aborts, alloc.h);
+ * syntax errors are reported to d and counted. */
 aero_model *aero_parse_file(const char *path, aero_diag *d);
 aero_model *aero_parse_text(const char *file, const char *text, size_t len,
                             aero_diag *d);

@@ -1,4 +1,4 @@
-/* shim.h - the C interface to GiNaC; shim.cpp is the only file that includes GiNaC.
+/* shim.h - the C interface to GiNaC; only the shim's .cpp files (shim_internal.hpp) include GiNaC.
  *
  * Expressions live in a context (gx_ctx) and are referred to by integer
  * handles (gx_ex, >= 0); they are freed all at once with the context. No C++

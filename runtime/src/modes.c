@@ -184,6 +184,14 @@ void aerolin_modal_free(aerolin_modal *mw)
 
 /* ---- names ------------------------------------------------------------ */
 
+/* Here rather than in axes.c, which builds the subsystems: the printers below name them and
+ * axes.c calls down into this file, never the other way. */
+const char *aerolin_subsystem_name(int which)
+{
+    static const char *const names[MODAL_SLOTS] = {"full", "longitudinal", "lateral"};
+    return which >= 0 && which < MODAL_SLOTS ? names[which] : NULL;
+}
+
 static const char *const kind_names[] = {
     "short period",      "phugoid",          "roll subsidence",         "spiral",
     "Dutch roll",        "longitudinal real", "longitudinal oscillatory", "lateral real",
@@ -298,12 +306,9 @@ static int eig_before(double ra, double ia, double rb, double ib)
     return ra < rb;
 }
 
-int aerolin_modal_compute(aerolin_modal *mw, const aerolin_statespace *ss, aerolin_mode_set *out)
+/* Checks the system (order, names, V0, finite A) and copies A into mw->a for dgeev. */
+static int load_system(aerolin_modal *mw, const aerolin_statespace *ss)
 {
-    if (!mw)
-        return AEROLIN_ERR_ARGUMENT;
-    if (!ss || !out)
-        return modal_fail(mw, AEROLIN_ERR_ARGUMENT, "modes: no system or no result struct");
     int n = ss->n;
     if (n < 1 || n > mw->nmax)
         return modal_fail(mw, AEROLIN_ERR_ARGUMENT,
@@ -333,6 +338,99 @@ int aerolin_modal_compute(aerolin_modal *mw, const aerolin_statespace *ss, aerol
                                   ss->state_names[j], isnan(v) ? "NaN" : "Inf");
             mw->a[i + j * n] = v;
         }
+    return AEROLIN_OK;
+}
+
+/* Mode k of the sorted eigenvalues (mw->order): its numbers, its kind by its own
+ * eigenvector and the eigenvector relative to its reference state, into slot. */
+static void describe_mode(aerolin_modal *mw, const aerolin_statespace *ss, modal_slot *slot, int k)
+{
+    int n = ss->n;
+    double *xr = mw->scaled, *xi = mw->scaled + n;
+    int j = mw->order[k];
+    int osc = mw->wi[j] > 0.0;
+    const double *vre = mw->vr + (size_t)j * n;
+    const double *vim = osc ? mw->vr + (size_t)(j + 1) * n : NULL;
+    profile pr = {{0}, {0}, 0, 0, 0, 0, osc};
+    double total = 0.0;
+    int largest = 0;
+    for (int i = 0; i < n; i++) {
+        int r = role_of(ss->state_names[i]);
+        double scale = (r == R_U || r == R_V || r == R_W) ? 1.0 / ss->V0 : 1.0;
+        xr[i] = vre[i] * scale;
+        xi[i] = osc ? vim[i] * scale : 0.0;
+        double m2 = xr[i] * xr[i] + xi[i] * xi[i];
+        total += m2;
+        if (m2 > xr[largest] * xr[largest] + xi[largest] * xi[largest])
+            largest = i;
+    }
+    double *share = slot->share + (size_t)k * n;
+    for (int i = 0; i < n; i++) {
+        int r = role_of(ss->state_names[i]);
+        double m2 = xr[i] * xr[i] + xi[i] * xi[i];
+        share[i] = total > 0.0 ? m2 / total : 0.0;
+        if (r == R_OTHER) {
+            pr.other += share[i];
+            continue;
+        }
+        pr.mag[r] = sqrt(m2);
+        pr.share[r] += share[i];
+        if (is_longitudinal(r))
+            pr.lon += share[i];
+        else if (is_lateral(r))
+            pr.lat += share[i];
+    }
+    pr.largest = hypot(xr[largest], xi[largest]);
+
+    aerolin_mode *md = &slot->modes[k];
+    int kind = classify(&pr);
+    double re = mw->wr[j], im = mw->wi[j];
+    double wn = hypot(re, im);
+    *md = (aerolin_mode){
+        .kind = kind, .re = re, .im = im, .wn = wn, .zeta = wn > 0.0 ? -re / wn : 1.0,
+        .period = osc ? 2.0 * PI / im : 0.0,
+        .t_half = re < 0.0 ? log(2.0) / -re : 0.0,
+        .t_double = re > 0.0 ? log(2.0) / re : 0.0,
+        .tau = re != 0.0 ? 1.0 / fabs(re) : 0.0,
+        .magnitude = slot->magnitude + (size_t)k * n, .phase_deg = slot->phase + (size_t)k * n,
+        .share = share, .share_longitudinal = pr.lon, .share_lateral = pr.lat,
+        .share_other = pr.other};
+
+    /* Reference state: theta (longitudinal), phi (lateral), else the largest. */
+    int want = R_OTHER;
+    if (pr.lon >= GROUP_SHARE)
+        want = R_THETA;
+    else if (pr.lat >= GROUP_SHARE)
+        want = R_PHI;
+    int ref = largest;
+    for (int i = 0; i < n && want != R_OTHER; i++)
+        if (role_of(ss->state_names[i]) == want &&
+            hypot(xr[i], xi[i]) > REF_NEGLIGIBLE * pr.largest)
+            ref = i;
+    md->ref = ref;
+    /* Normalise the unscaled vector: x_i / x_ref. */
+    double rr = vre[ref], ri = osc ? vim[ref] : 0.0, d = rr * rr + ri * ri;
+    double *mag = slot->magnitude + (size_t)k * n, *ph = slot->phase + (size_t)k * n;
+    for (int i = 0; i < n; i++) {
+        double ar = vre[i], ai = osc ? vim[i] : 0.0;
+        double qr = (ar * rr + ai * ri) / d, qi = (ai * rr - ar * ri) / d;
+        mag[i] = hypot(qr, qi);
+        ph[i] = mag[i] > 0.0 ? atan2(qi, qr) * (180.0 / PI) : 0.0;
+        if (ph[i] <= -180.0)
+            ph[i] += 360.0;
+    }
+}
+
+int aerolin_modal_compute(aerolin_modal *mw, const aerolin_statespace *ss, aerolin_mode_set *out)
+{
+    if (!mw)
+        return AEROLIN_ERR_ARGUMENT;
+    if (!ss || !out)
+        return modal_fail(mw, AEROLIN_ERR_ARGUMENT, "modes: no system or no result struct");
+    int rc = load_system(mw, ss);
+    if (rc != AEROLIN_OK)
+        return rc;
+    int n = ss->n;
 
     double dummy = 0.0;
     lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', n, mw->a, n, mw->wr, mw->wi,
@@ -366,82 +464,8 @@ int aerolin_modal_compute(aerolin_modal *mw, const aerolin_statespace *ss, aerol
     modal_slot *slot = &mw->slot[ss->which];
     for (int i = 0; i < n; i++)
         slot->names[i] = ss->state_names[i];
-    double *xr = mw->scaled, *xi = mw->scaled + n;
-
-    for (int k = 0; k < nmodes; k++) {
-        int j = mw->order[k];
-        int osc = mw->wi[j] > 0.0;
-        const double *vre = mw->vr + (size_t)j * n;
-        const double *vim = osc ? mw->vr + (size_t)(j + 1) * n : NULL;
-        profile pr = {{0}, {0}, 0, 0, 0, 0, osc};
-        double total = 0.0;
-        int largest = 0;
-        for (int i = 0; i < n; i++) {
-            int r = role_of(ss->state_names[i]);
-            double scale = (r == R_U || r == R_V || r == R_W) ? 1.0 / ss->V0 : 1.0;
-            xr[i] = vre[i] * scale;
-            xi[i] = osc ? vim[i] * scale : 0.0;
-            double m2 = xr[i] * xr[i] + xi[i] * xi[i];
-            total += m2;
-            if (m2 > xr[largest] * xr[largest] + xi[largest] * xi[largest])
-                largest = i;
-        }
-        double *share = slot->share + (size_t)k * n;
-        for (int i = 0; i < n; i++) {
-            int r = role_of(ss->state_names[i]);
-            double m2 = xr[i] * xr[i] + xi[i] * xi[i];
-            share[i] = total > 0.0 ? m2 / total : 0.0;
-            if (r == R_OTHER) {
-                pr.other += share[i];
-                continue;
-            }
-            pr.mag[r] = sqrt(m2);
-            pr.share[r] += share[i];
-            if (is_longitudinal(r))
-                pr.lon += share[i];
-            else if (is_lateral(r))
-                pr.lat += share[i];
-        }
-        pr.largest = hypot(xr[largest], xi[largest]);
-
-        aerolin_mode *md = &slot->modes[k];
-        int kind = classify(&pr);
-        double re = mw->wr[j], im = mw->wi[j];
-        double wn = hypot(re, im);
-        *md = (aerolin_mode){
-            .kind = kind, .re = re, .im = im, .wn = wn, .zeta = wn > 0.0 ? -re / wn : 1.0,
-            .period = osc ? 2.0 * PI / im : 0.0,
-            .t_half = re < 0.0 ? log(2.0) / -re : 0.0,
-            .t_double = re > 0.0 ? log(2.0) / re : 0.0,
-            .tau = re != 0.0 ? 1.0 / fabs(re) : 0.0,
-            .magnitude = slot->magnitude + (size_t)k * n, .phase_deg = slot->phase + (size_t)k * n,
-            .share = share, .share_longitudinal = pr.lon, .share_lateral = pr.lat,
-            .share_other = pr.other};
-
-        /* Reference state: theta (longitudinal), phi (lateral), else the largest. */
-        int want = R_OTHER;
-        if (pr.lon >= GROUP_SHARE)
-            want = R_THETA;
-        else if (pr.lat >= GROUP_SHARE)
-            want = R_PHI;
-        int ref = largest;
-        for (int i = 0; i < n && want != R_OTHER; i++)
-            if (role_of(ss->state_names[i]) == want &&
-                hypot(xr[i], xi[i]) > REF_NEGLIGIBLE * pr.largest)
-                ref = i;
-        md->ref = ref;
-        /* Normalise the unscaled vector: x_i / x_ref. */
-        double rr = vre[ref], ri = osc ? vim[ref] : 0.0, d = rr * rr + ri * ri;
-        double *mag = slot->magnitude + (size_t)k * n, *ph = slot->phase + (size_t)k * n;
-        for (int i = 0; i < n; i++) {
-            double ar = vre[i], ai = osc ? vim[i] : 0.0;
-            double qr = (ar * rr + ai * ri) / d, qi = (ai * rr - ar * ri) / d;
-            mag[i] = hypot(qr, qi);
-            ph[i] = mag[i] > 0.0 ? atan2(qi, qr) * (180.0 / PI) : 0.0;
-            if (ph[i] <= -180.0)
-                ph[i] += 360.0;
-        }
-    }
+    for (int k = 0; k < nmodes; k++)
+        describe_mode(mw, ss, slot, k);
 
     /* Uniqueness: a classical name two modes qualify for goes to neither. */
     for (int k = 0; k < nmodes; k++) {

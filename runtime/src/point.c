@@ -54,24 +54,6 @@ int aerolin_derivative_find(const aerolin_model *m, const char *name)
     return -1;
 }
 
-void rt_load_point(const aerolin_model *m, const aerolin_point *pt, double *x, double *u,
-                   double *p)
-{
-    for (int i = 0; i < m->nx; i++)
-        x[i] = 0.0;
-    for (int i = 0; i < m->nu; i++)
-        u[i] = 0.0;
-    for (int i = 0; i < m->np; i++)
-        p[i] = m->param_defaults[i];
-    if (!pt)
-        return;
-    for (int v = 0; v < pt->nvalues; v++) {
-        const aerolin_point_value *pv = &pt->values[v];
-        double *target = pv->kind == AEROLIN_KIND_STATE ? x : pv->kind == AEROLIN_KIND_INPUT ? u : p;
-        target[pv->index] = pv->value;
-    }
-}
-
 void aerolin_ws_reset_point(aerolin_ws *ws)
 {
     rt_load_point(ws->m, NULL, ws->x, ws->u, ws->p);

@@ -2,6 +2,30 @@
 #ifndef AEROLIN_RT_INTERNAL_H
 #define AEROLIN_RT_INTERNAL_H
 
+/* How the runtime's files layer. A file calls only files on the lines above its own (within a
+ * line, the order given), never one below: no two files depend on each other, directly or
+ * round a loop (tests/layout: layout_calls reads the object files and fails on a cycle).
+ *
+ *   status.c         status names (the bottom: it calls nothing)
+ *   rt_util.c        rt_fail, rt_unit, rt_colname, rt_scan, rt_step_scale, rt_load_point
+ *   model_call.c     rt_call_*: the model's f, out, jac, out_jac
+ *   trim_problems.c  the descriptor's named trim problems: their check, aerolin_trim_problem_find
+ *   workspace.c      aerolin_ws_create (validates the descriptor), message, arrays, step scales
+ *   point.c          names, named points and assignments into the workspace's current point
+ *   linearize.c      xdot by Newton; A, B, C, D        then numjac.c, check.c
+ *   trim_*.c         condition, trim (the problem), eval, report, solve, kinds, print:
+ *                    the order and what each holds are in trim_internal.h
+ *   modes.c          eigen-analysis and mode names; knows neither the workspace nor the axes
+ *   axes.c           the flight workspace              then flight_derivs.c, flight_print.c
+ *   report.c         the combined text and JSON reports
+ *   check_main.c     the per-model check program's command line
+ *
+ * When a lower file needs something of a higher one, move that piece down (here: the default
+ * point for workspace creation is rt_load_point in rt_util.c, the trim-problem check that
+ * workspace creation runs is in trim_problems.c, the subsystem names are in modes.c), rather
+ * than calling up. Keep struct layouts with the files that own them: this header (the
+ * workspace), trim_internal.h (aerolin_trim), flight_internal.h (aerolin_flight). */
+
 #include "aerolin.h"
 
 #if defined(__GNUC__)
@@ -16,7 +40,7 @@
 #define RT_NEWTON_MAX_ITER 50
 
 /* Every buffer is carved out of one block allocated by aerolin_ws_create.
- * Later features (trim, sweeps) add their buffers here and in rt_ws_layout. */
+ * Later features (trim, sweeps) add their buffers here and in workspace.c's layout(). */
 struct aerolin_ws {
     const aerolin_model *m;
     aerolin_alloc_fn alloc;
@@ -61,6 +85,9 @@ struct aerolin_ws {
     int ck_nentries;                         /* entries per point */
 };
 
+/* ---- rt_util.c ---- */
+
+/* Formats the message into ws->message (what aerolin_ws_message returns); returns status. */
 RT_HIDDEN int rt_fail(aerolin_ws *ws, int status, const char *fmt, ...) RT_PRINTF(3, 4);
 
 /* Names for messages and labels; "" for a missing unit. */
@@ -78,6 +105,15 @@ RT_HIDDEN void rt_colname(const aerolin_model *m, rt_colkind kind, int j, char *
 RT_HIDDEN int rt_scan(aerolin_ws *ws, const char *block, const double *v, rt_rowkind rk, int rows,
                       rt_colkind ck, int cols, const char *context);
 
+/* The step scale s_j = max(|v|, scale). */
+RT_HIDDEN double rt_step_scale(double v, double scale);
+
+/* Loads named point pt (NULL = none) into x, u, p: zeros and defaults first. */
+RT_HIDDEN void rt_load_point(const aerolin_model *m, const aerolin_point *pt, double *x, double *u,
+                             double *p);
+
+/* ---- model_call.c ---- */
+
 /* Calls to the model, turning a non-zero return into AEROLIN_MODEL_FAILED. */
 RT_HIDDEN int rt_call_f(aerolin_ws *ws, const double *x, const double *xd, const double *u,
                         const double *p, double *f);
@@ -88,9 +124,12 @@ RT_HIDDEN int rt_call_jac(aerolin_ws *ws, const double *x, const double *xd, con
 RT_HIDDEN int rt_call_out_jac(aerolin_ws *ws, const double *x, const double *xd, const double *u,
                               const double *p, double *yx, double *yxd, double *yu);
 
-/* Loads named point pt (NULL = none) into x, u, p: zeros and defaults first. */
-RT_HIDDEN void rt_load_point(const aerolin_model *m, const aerolin_point *pt, double *x, double *u,
-                             double *p);
+/* ---- trim_problems.c ---- */
+
+/* What is wrong with a named trim problem of the descriptor, or NULL. */
+RT_HIDDEN const char *rt_trim_problem_invalid(const aerolin_model *m, const aerolin_trim_problem *tp);
+
+/* ---- linearize.c ---- */
 
 /* Factors I - fxd into ws->lu/ws->ipiv; AEROLIN_SINGULAR if it is singular
  * or its reciprocal 1-norm condition number is below n eps. */
@@ -98,8 +137,5 @@ RT_HIDDEN int rt_factor_implicit(aerolin_ws *ws, const double *fxd, const char *
 
 /* 0 if x, u and p are finite, else AEROLIN_ERR_VALUE naming the variable. */
 RT_HIDDEN int rt_check_args(aerolin_ws *ws, const double *x, const double *u, const double *p);
-
-/* The step scale s_j = max(|v|, scale). */
-RT_HIDDEN double rt_step_scale(double v, double scale);
 
 #endif /* AEROLIN_RT_INTERNAL_H */

@@ -1,89 +1,12 @@
-/* trim_kinds.c - built-in trim kinds (level, turn, pull-up) over the standard names, and trim report printers. */
-#include "rt_internal.h"
+/* trim_kinds.c - the built-in trim kinds (level, turn, pull-up) over the standard names, problems from text and the named problems. */
+#include "trim_internal.h"
 
 #include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-RT_HIDDEN void rt_trim_note_kind(aerolin_trim *t, int kind, const aerolin_trim_condition *c);
-RT_HIDDEN void rt_trim_note_problem(aerolin_trim *t, const char *name);
-RT_HIDDEN const char *rt_trim_problem_invalid(const aerolin_model *m, const aerolin_trim_problem *tp);
-
-static const char *const kind_names[] = {"general", "level", "turn", "pullup"};
-
-const char *aerolin_trim_kind_name(int kind)
-{
-    return kind >= 0 && kind <= AEROLIN_TRIM_PULLUP ? kind_names[kind] : NULL;
-}
-
-int aerolin_trim_kind_from_name(const char *name)
-{
-    if (!name)
-        return -1;
-    for (int k = 0; k <= AEROLIN_TRIM_PULLUP; k++)
-        if (strcmp(name, kind_names[k]) == 0)
-            return k;
-    if (strcmp(name, "climb") == 0)
-        return AEROLIN_TRIM_LEVEL;
-    if (strcmp(name, "pull-up") == 0)
-        return AEROLIN_TRIM_PULLUP;
-    return -1;
-}
-
-/* ---- conditions ------------------------------------------------------------------ */
-
-typedef struct condition_field {
-    const char *name, *alias;
-    size_t offset;
-} condition_field;
-
-static const condition_field fields[] = {
-    {"V", NULL, offsetof(aerolin_trim_condition, V)},
-    {"gamma", NULL, offsetof(aerolin_trim_condition, gamma)},
-    {"bank", "phi", offsetof(aerolin_trim_condition, bank)},
-    {"turn_rate", NULL, offsetof(aerolin_trim_condition, turn_rate)},
-    {"load_factor", "n", offsetof(aerolin_trim_condition, load_factor)},
-    {"pitch_rate", "q", offsetof(aerolin_trim_condition, pitch_rate)},
-    {"rho", NULL, offsetof(aerolin_trim_condition, rho)},
-    {"h", NULL, offsetof(aerolin_trim_condition, h)},
-};
-#define NFIELDS ((int)(sizeof fields / sizeof fields[0]))
-
-static double *field(aerolin_trim_condition *c, int k)
-{
-    return (double *)((char *)c + fields[k].offset);
-}
-
-static double field_value(const aerolin_trim_condition *c, int k)
-{
-    return *(const double *)((const char *)c + fields[k].offset);
-}
-
-void aerolin_trim_condition_init(aerolin_trim_condition *c)
-{
-    for (int k = 0; k < NFIELDS; k++)
-        *field(c, k) = NAN;
-}
-
-int aerolin_trim_condition_set(aerolin_trim_condition *c, const char *name, double value)
-{
-    if (!c || !name)
-        return AEROLIN_ERR_ARGUMENT;
-    for (int k = 0; k < NFIELDS; k++)
-        if (strcmp(name, fields[k].name) == 0 ||
-            (fields[k].alias && strcmp(name, fields[k].alias) == 0)) {
-            if (!isfinite(value))
-                return AEROLIN_ERR_VALUE;
-            *field(c, k) = value;
-            return AEROLIN_OK;
-        }
-    return AEROLIN_ERR_UNKNOWN;
-}
-
 /* ---- kinds ------------------------------------------------------------------------- */
-
-static int given(double v) { return !isnan(v); }
 
 /* Index of a state/input/parameter of the given kind, or -1. */
 static int find_kind(const aerolin_model *m, const char *name, int want)
@@ -109,6 +32,36 @@ static int need(aerolin_ws *ws, const char *kind, const char *what, const char *
                    aerolin_ws_model(ws)->name, what, name);
 }
 
+/* The condition suits the kind: finite, V > 0, exactly one of each alternative pair, nothing
+ * that does not apply. */
+static int check_condition(aerolin_ws *ws, int kind, const char *kn,
+                           const aerolin_trim_condition *c)
+{
+    for (int k = 0; k < RT_TRIM_NFIELDS; k++)
+        if (isinf(rt_trim_field_value(c, k)))
+            return rt_fail(ws, AEROLIN_ERR_VALUE, "trim %s: %s is infinite", kn,
+                           rt_trim_fields[k].name);
+    if (!rt_trim_given(c->V) || !(c->V > 0.0))
+        return rt_fail(ws, AEROLIN_ERR_VALUE, "trim %s: needs an airspeed V > 0", kn);
+    if (kind == AEROLIN_TRIM_TURN && rt_trim_given(c->bank) == rt_trim_given(c->turn_rate))
+        return rt_fail(ws, AEROLIN_ERR_VALUE,
+                       "trim turn: give exactly one of the bank angle and the turn rate");
+    if (kind == AEROLIN_TRIM_PULLUP &&
+        rt_trim_given(c->load_factor) == rt_trim_given(c->pitch_rate))
+        return rt_fail(ws, AEROLIN_ERR_VALUE,
+                       "trim pullup: give exactly one of the load factor and the pitch rate");
+    for (int k = 0; k < RT_TRIM_NFIELDS; k++) {
+        const char *f = rt_trim_fields[k].name;
+        int used = !strcmp(f, "V") || !strcmp(f, "gamma") || !strcmp(f, "rho") || !strcmp(f, "h") ||
+                   (kind == AEROLIN_TRIM_TURN && (!strcmp(f, "bank") || !strcmp(f, "turn_rate"))) ||
+                   (kind == AEROLIN_TRIM_PULLUP &&
+                    (!strcmp(f, "load_factor") || !strcmp(f, "pitch_rate")));
+        if (rt_trim_given(rt_trim_field_value(c, k)) && !used)
+            return rt_fail(ws, AEROLIN_ERR_VALUE, "trim %s: %s does not apply to this kind", kn, f);
+    }
+    return AEROLIN_OK;
+}
+
 int aerolin_trim_setup(aerolin_trim *t, int kind, const aerolin_trim_condition *c)
 {
     if (!t || !c)
@@ -120,27 +73,8 @@ int aerolin_trim_setup(aerolin_trim *t, int kind, const aerolin_trim_condition *
         return rt_fail(ws, AEROLIN_ERR_ARGUMENT, "trim: %d is not a built-in trim kind", kind);
 
     /* the condition */
-    for (int k = 0; k < NFIELDS; k++)
-        if (isinf(field_value(c, k)))
-            return rt_fail(ws, AEROLIN_ERR_VALUE, "trim %s: %s is infinite", kn, fields[k].name);
-    if (!given(c->V) || !(c->V > 0.0))
-        return rt_fail(ws, AEROLIN_ERR_VALUE, "trim %s: needs an airspeed V > 0", kn);
-    double gamma = given(c->gamma) ? c->gamma : 0.0;
-    if (kind == AEROLIN_TRIM_TURN && given(c->bank) == given(c->turn_rate))
-        return rt_fail(ws, AEROLIN_ERR_VALUE,
-                       "trim turn: give exactly one of the bank angle and the turn rate");
-    if (kind == AEROLIN_TRIM_PULLUP && given(c->load_factor) == given(c->pitch_rate))
-        return rt_fail(ws, AEROLIN_ERR_VALUE,
-                       "trim pullup: give exactly one of the load factor and the pitch rate");
-    for (int k = 0; k < NFIELDS; k++) {
-        const char *f = fields[k].name;
-        int used = !strcmp(f, "V") || !strcmp(f, "gamma") || !strcmp(f, "rho") || !strcmp(f, "h") ||
-                   (kind == AEROLIN_TRIM_TURN && (!strcmp(f, "bank") || !strcmp(f, "turn_rate"))) ||
-                   (kind == AEROLIN_TRIM_PULLUP &&
-                    (!strcmp(f, "load_factor") || !strcmp(f, "pitch_rate")));
-        if (given(field_value(c, k)) && !used)
-            return rt_fail(ws, AEROLIN_ERR_VALUE, "trim %s: %s does not apply to this kind", kn, f);
-    }
+    TRY(check_condition(ws, kind, kn, c));
+    double gamma = rt_trim_given(c->gamma) ? c->gamma : 0.0;
 
     /* the names it needs */
     static const char *const longitudinal[] = {"u", "w", "q", "theta"};
@@ -171,21 +105,21 @@ int aerolin_trim_setup(aerolin_trim *t, int kind, const aerolin_trim_condition *
                        "(v p r phi, da dr)",
                        m->name);
     int ig = find_kind(m, "g", AEROLIN_KIND_PARAM);
-    if (kind == AEROLIN_TRIM_PULLUP && given(c->load_factor) && ig < 0)
+    if (kind == AEROLIN_TRIM_PULLUP && rt_trim_given(c->load_factor) && ig < 0)
         return rt_fail(ws, AEROLIN_ERR_UNKNOWN,
                        "trim pullup: a load factor needs the model's gravity parameter 'g' (give "
                        "the pitch rate instead)");
-    if (given(c->rho))
+    if (rt_trim_given(c->rho))
         TRY(need(ws, kn, "parameter", "rho", AEROLIN_KIND_PARAM));
-    if (given(c->h))
+    if (rt_trim_given(c->h))
         TRY(need(ws, kn, "parameter", "h", AEROLIN_KIND_PARAM));
 
     /* the fixed part of the point */
     aerolin_trim_clear(t);
     double *x = aerolin_ws_x(ws), *p = aerolin_ws_p(ws);
-    if (given(c->rho))
+    if (rt_trim_given(c->rho))
         p[find_kind(m, "rho", AEROLIN_KIND_PARAM)] = c->rho;
-    if (given(c->h))
+    if (rt_trim_given(c->h))
         p[find_kind(m, "h", AEROLIN_KIND_PARAM)] = c->h;
     double g = ig >= 0 ? p[ig] : NAN;
     int iu = find_kind(m, "u", AEROLIN_KIND_STATE), iw = find_kind(m, "w", AEROLIN_KIND_STATE);
@@ -198,17 +132,17 @@ int aerolin_trim_setup(aerolin_trim *t, int kind, const aerolin_trim_condition *
         x[iu] = c->V;
     if (kind != AEROLIN_TRIM_TURN) {
         x[iq] = kind == AEROLIN_TRIM_PULLUP
-                    ? (given(c->pitch_rate) ? c->pitch_rate
+                    ? (rt_trim_given(c->pitch_rate) ? c->pitch_rate
                                             : g * (c->load_factor - cos(gamma)) / c->V)
                     : 0.0;
         if (lat)
             x[ip] = x[ir] = 0.0;
     } else {
-        if (given(c->bank))
+        if (rt_trim_given(c->bank))
             x[iphi] = c->bank;
         else if (x[iphi] == 0.0 && isfinite(g) && g != 0.0)
             x[iphi] = atan(c->turn_rate * c->V / g);
-        double omega = given(c->turn_rate) ? c->turn_rate
+        double omega = rt_trim_given(c->turn_rate) ? c->turn_rate
                        : isfinite(g)       ? g * tan(x[iphi]) / c->V
                                            : 0.0;
         if (x[ip] == 0.0 && x[iq] == 0.0 && x[ir] == 0.0) {
@@ -228,7 +162,7 @@ int aerolin_trim_setup(aerolin_trim *t, int kind, const aerolin_trim_condition *
     TRY(aerolin_trim_add_free(t, "de", -HUGE_VAL, HUGE_VAL));
     if (lat) {
         TRY(aerolin_trim_add_free(t, "v", -HUGE_VAL, HUGE_VAL));
-        if (kind != AEROLIN_TRIM_TURN || given(c->turn_rate))
+        if (kind != AEROLIN_TRIM_TURN || rt_trim_given(c->turn_rate))
             TRY(aerolin_trim_add_free(t, "phi", -HUGE_VAL, HUGE_VAL));
         TRY(aerolin_trim_add_free(t, "da", -HUGE_VAL, HUGE_VAL));
         TRY(aerolin_trim_add_free(t, "dr", -HUGE_VAL, HUGE_VAL));
@@ -252,7 +186,7 @@ int aerolin_trim_setup(aerolin_trim *t, int kind, const aerolin_trim_condition *
     if (kind == AEROLIN_TRIM_TURN) {
         TRY(aerolin_trim_add_xdot(t, "phi", 0.0));
         TRY(aerolin_trim_add_xdot(t, "theta", 0.0));
-        if (given(c->turn_rate))
+        if (rt_trim_given(c->turn_rate))
             TRY(aerolin_trim_add_target(t, "turn_rate", c->turn_rate));
     }
     rt_trim_note_kind(t, kind, c);
@@ -350,52 +284,6 @@ int aerolin_trim_add_equation(aerolin_trim *t, const char *text)
 
 /* ---- named problems (ABI 3) ------------------------------------------------------------ */
 
-static int index_ok(const aerolin_model *m, int kind, int index)
-{
-    int lim = kind == AEROLIN_KIND_STATE ? m->nx : kind == AEROLIN_KIND_INPUT ? m->nu
-              : kind == AEROLIN_KIND_PARAM ? m->np : -1;
-    return index >= 0 && index < lim;
-}
-
-const char *rt_trim_problem_invalid(const aerolin_model *m, const aerolin_trim_problem *tp)
-{
-    if (!tp->name || !tp->name[0])
-        return "no name";
-    if (tp->kind < AEROLIN_TRIM_GENERAL || tp->kind > AEROLIN_TRIM_PULLUP)
-        return "unknown kind";
-    if (tp->nconditions < 0 || (tp->nconditions > 0 && !tp->conditions) || tp->nvalues < 0 ||
-        (tp->nvalues > 0 && !tp->values) || tp->nfree < 0 || (tp->nfree > 0 && !tp->free) ||
-        tp->nequations < 0 || (tp->nequations > 0 && !tp->equations))
-        return "bad list";
-    for (int k = 0; k < tp->nconditions; k++)
-        if (!tp->conditions[k].name || !isfinite(tp->conditions[k].value))
-            return "bad condition";
-    for (int k = 0; k < tp->nvalues; k++)
-        if (!index_ok(m, tp->values[k].kind, tp->values[k].index) ||
-            !isfinite(tp->values[k].value))
-            return "bad value";
-    for (int k = 0; k < tp->nfree; k++)
-        if (!index_ok(m, tp->free[k].kind, tp->free[k].index) || isnan(tp->free[k].lower) ||
-            isnan(tp->free[k].upper))
-            return "bad free variable";
-    for (int k = 0; k < tp->nequations; k++) {
-        const aerolin_trim_equation *e = &tp->equations[k];
-        if (!e->name || e->state < -1 || e->state >= m->nx || !isfinite(e->target))
-            return "bad equation";
-    }
-    return NULL;
-}
-
-const aerolin_trim_problem *aerolin_trim_problem_find(const aerolin_model *m, const char *name)
-{
-    if (!m || !name || m->abi_version < 3)
-        return NULL;
-    for (int k = 0; k < m->ntrims; k++)
-        if (strcmp(m->trims[k].name, name) == 0)
-            return &m->trims[k];
-    return NULL;
-}
-
 /* The problem, or NULL after an AEROLIN_ERR_UNKNOWN message listing those there are. */
 static const aerolin_trim_problem *find_problem(aerolin_ws *ws, const char *name)
 {
@@ -453,8 +341,8 @@ int aerolin_trim_setup_named(aerolin_trim *t, const char *problem,
     if (!tp)
         return AEROLIN_ERR_UNKNOWN;
     int any_override = 0;
-    for (int k = 0; overrides && k < NFIELDS; k++)
-        any_override |= given(field_value(overrides, k));
+    for (int k = 0; overrides && k < RT_TRIM_NFIELDS; k++)
+        any_override |= rt_trim_given(rt_trim_field_value(overrides, k));
     if (tp->kind == AEROLIN_TRIM_GENERAL) {
         if (any_override)
             return rt_fail(ws, AEROLIN_ERR_VALUE,
@@ -480,186 +368,11 @@ int aerolin_trim_setup_named(aerolin_trim *t, const char *problem,
                 AEROLIN_OK)
                 return rt_fail(ws, AEROLIN_ERR_ABI, "trim problem %s: unknown condition '%s'",
                                tp->name, tp->conditions[k].name);
-        for (int k = 0; overrides && k < NFIELDS; k++)
-            if (given(field_value(overrides, k)))
-                *field(&c, k) = field_value(overrides, k);
+        for (int k = 0; overrides && k < RT_TRIM_NFIELDS; k++)
+            if (rt_trim_given(rt_trim_field_value(overrides, k)))
+                *rt_trim_field_ptr(&c, k) = rt_trim_field_value(overrides, k);
         TRY(aerolin_trim_setup(t, tp->kind, &c));
     }
     rt_trim_note_problem(t, tp->name);
     return AEROLIN_OK;
-}
-
-/* ---- printers ------------------------------------------------------------------------ */
-
-static const char *unit_of(const aerolin_model *m, int kind, int index)
-{
-    const char *const *units = kind == AEROLIN_KIND_STATE   ? m->state_units
-                               : kind == AEROLIN_KIND_INPUT ? m->input_units
-                                                            : m->param_units;
-    return units && units[index] ? units[index] : "";
-}
-
-static void print_condition_text(const aerolin_trim_report *r, FILE *out)
-{
-    int first = 1;
-    for (int k = 0; k < NFIELDS; k++) {
-        double v = field_value(&r->condition, k);
-        if (!given(v))
-            continue;
-        fprintf(out, "%s%s = %.10g", first ? " (" : ", ", fields[k].name, v);
-        first = 0;
-    }
-    if (!first)
-        fputc(')', out);
-}
-
-int aerolin_print_trim_text(const aerolin_trim_report *r, FILE *out)
-{
-    if (!r || !out)
-        return AEROLIN_ERR_ARGUMENT;
-    fputs("trim ", out);
-    if (r->problem)
-        fprintf(out, "problem %s: ", r->problem);
-    fputs(aerolin_trim_kind_name(r->kind) ? aerolin_trim_kind_name(r->kind) : "?", out);
-    print_condition_text(r, out);
-    fprintf(out, " of model %s: %s (%s)\n", r->model->name, aerolin_status_string(r->status),
-            aerolin_status_name(r->status) ? aerolin_status_name(r->status) : "?");
-    fprintf(out, "  iterations %d, evaluations %d, ", r->iterations, r->evaluations);
-    if (isfinite(r->condition_number))
-        fprintf(out, "condition number %.4g", r->condition_number);
-    else
-        fprintf(out, "condition number inf (singular)");
-    if (r->evaluated)
-        fprintf(out, ", max scaled residual %.3g", r->max_scaled_residual);
-    fputc('\n', out);
-    if (r->message && r->message[0])
-        fprintf(out, "  %s\n", r->message);
-    for (int k = 0; k < r->nwarnings; k++)
-        fprintf(out, "  warning: %s\n", r->warnings[k]);
-    fprintf(out, "  %-14s %22s %22s %12s %12s  %s\n", "free variable", "initial", "final", "lower",
-            "upper", "unit");
-    for (int j = 0; j < r->nfree; j++)
-        fprintf(out, "  %-14s %22.15g %22.15g %12.6g %12.6g  %s%s\n", r->free_names[j],
-                r->free_initial[j], r->free_value[j], r->free_lower[j], r->free_upper[j],
-                unit_of(r->model, r->free_kind[j], r->free_index[j]),
-                r->free_at_bound[j] ? " (at bound)" : "");
-    if (r->evaluated) {
-        fprintf(out, "  %-14s %22s %22s %12s %12s\n", "equation", "target", "value", "residual",
-                "scaled");
-        for (int i = 0; i < r->neq; i++)
-            fprintf(out, "  %-14s %22.15g %22.15g %12.3e %12.3e\n", r->eq_names[i],
-                    r->eq_target[i], r->eq_value[i], r->eq_residual[i],
-                    fabs(r->eq_residual[i]) / r->eq_scale[i]);
-    } else {
-        fprintf(out, "  equations (not evaluated):");
-        for (int i = 0; i < r->neq; i++)
-            fprintf(out, " %s", r->eq_names[i]);
-        fputc('\n', out);
-    }
-    return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;
-}
-
-static void json_string(FILE *out, const char *s)
-{
-    fputc('"', out);
-    for (; s && *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\')
-            fprintf(out, "\\%c", ch);
-        else if (ch < 0x20)
-            fprintf(out, "\\u%04x", ch);
-        else
-            fputc(ch, out);
-    }
-    fputc('"', out);
-}
-
-static void json_number(FILE *out, double v)
-{
-    if (isfinite(v))
-        fprintf(out, "%.17g", v);
-    else
-        fputs("null", out);
-}
-
-/* "key": {names[i]: values[i] ...} with values computed by get. */
-static void json_map(FILE *out, const char *key, const char *const *names, int n,
-                     const aerolin_trim_report *r, double (*get)(const aerolin_trim_report *, int))
-{
-    fprintf(out, ", ");
-    json_string(out, key);
-    fputs(": {", out);
-    for (int i = 0; i < n; i++) {
-        fputs(i ? ", " : "", out);
-        json_string(out, names[i]);
-        fputs(": ", out);
-        json_number(out, get(r, i));
-    }
-    fputc('}', out);
-}
-
-static double get_free(const aerolin_trim_report *r, int i) { return r->free_value[i]; }
-static double get_initial(const aerolin_trim_report *r, int i) { return r->free_initial[i]; }
-static double get_residual(const aerolin_trim_report *r, int i) { return r->eq_residual[i]; }
-static double get_target(const aerolin_trim_report *r, int i) { return r->eq_target[i]; }
-static double get_scaled(const aerolin_trim_report *r, int i)
-{
-    return fabs(r->eq_residual[i]) / r->eq_scale[i];
-}
-
-int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out)
-{
-    if (!r || !out)
-        return AEROLIN_ERR_ARGUMENT;
-    fputs("{\"kind\": ", out);
-    json_string(out, aerolin_trim_kind_name(r->kind));
-    fprintf(out, ", \"status\": %d, \"status_name\": ", r->status);
-    json_string(out, aerolin_status_name(r->status));
-    fputs(", \"message\": ", out);
-    json_string(out, r->message);
-    fputs(", \"condition\": {", out);
-    int first = 1;
-    for (int k = 0; k < NFIELDS; k++) {
-        double v = field_value(&r->condition, k);
-        if (!given(v))
-            continue;
-        fputs(first ? "" : ", ", out);
-        json_string(out, fields[k].name);
-        fputs(": ", out);
-        json_number(out, v);
-        first = 0;
-    }
-    fputc('}', out);
-    json_map(out, "free", r->free_names, r->nfree, r, get_free);
-    json_map(out, "initial", r->free_names, r->nfree, r, get_initial);
-    fputs(", \"at_bound\": [", out);
-    first = 1;
-    for (int j = 0; j < r->nfree; j++)
-        if (r->free_at_bound[j]) {
-            fputs(first ? "" : ", ", out);
-            json_string(out, r->free_names[j]);
-            first = 0;
-        }
-    fputc(']', out);
-    int ne = r->evaluated ? r->neq : 0;
-    json_map(out, "residuals", r->eq_names, ne, r, get_residual);
-    json_map(out, "targets", r->eq_names, r->neq, r, get_target);
-    json_map(out, "scaled_residuals", r->eq_names, ne, r, get_scaled);
-    fputs(", \"max_scaled_residual\": ", out);
-    json_number(out, r->max_scaled_residual);
-    fprintf(out, ", \"iterations\": %d, \"evaluations\": %d, \"condition_number\": ",
-            r->iterations, r->evaluations);
-    json_number(out, r->condition_number);
-    fputs(", \"problem\": ", out);
-    if (r->problem)
-        json_string(out, r->problem);
-    else
-        fputs("null", out);
-    fputs(", \"warnings\": [", out);
-    for (int k = 0; k < r->nwarnings; k++) {
-        fputs(k ? ", " : "", out);
-        json_string(out, r->warnings[k]);
-    }
-    fputs("]}", out);
-    return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;
 }

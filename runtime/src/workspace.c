@@ -1,8 +1,7 @@
-/* workspace.c - workspace creation (one allocation, descriptor validation), messages and model calls. */
+/* workspace.c - workspace creation (one allocation, descriptor validation), its message, point arrays and step scales. */
 #include "rt_internal.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,97 +16,6 @@ static void *default_alloc(void *ud, void *ptr, size_t size)
     return malloc(size);
 }
 
-int rt_fail(aerolin_ws *ws, int status, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(ws->message, sizeof ws->message, fmt, ap);
-    va_end(ap);
-    return status;
-}
-
-const char *rt_unit(const char *const *units, int i)
-{
-    return (units && units[i]) ? units[i] : "";
-}
-
-double rt_step_scale(double v, double scale)
-{
-    double a = fabs(v);
-    return a > scale ? a : scale;
-}
-
-void rt_colname(const aerolin_model *m, rt_colkind kind, int j, char *buf, size_t n)
-{
-    switch (kind) {
-    case RT_COL_STATE: snprintf(buf, n, "%s", m->state_names[j]); break;
-    case RT_COL_XDOT: snprintf(buf, n, "der(%s)", m->state_names[j]); break;
-    case RT_COL_INPUT: snprintf(buf, n, "%s", m->input_names[j]); break;
-    default: snprintf(buf, n, "%d", j); break;
-    }
-}
-
-int rt_scan(aerolin_ws *ws, const char *block, const double *v, rt_rowkind rk, int rows,
-            rt_colkind ck, int cols, const char *context)
-{
-    int n = rows * (ck == RT_COL_NONE ? 1 : cols);
-    for (int k = 0; k < n; k++) {
-        if (isfinite(v[k]))
-            continue;
-        int i = k % rows, j = k / rows;
-        const char *row = rk == RT_ROW_STATE ? ws->m->state_names[i] : ws->m->output_names[i];
-        const char *what = isnan(v[k]) ? "NaN" : "Inf";
-        if (ck == RT_COL_NONE)
-            return rt_fail(ws, AEROLIN_NONFINITE, "%s[%s] is %s (%s)", block, row, what, context);
-        char col[128];
-        rt_colname(ws->m, ck, j, col, sizeof col);
-        return rt_fail(ws, AEROLIN_NONFINITE, "%s[%s][%s] is %s (%s)", block, row, col, what,
-                       context);
-    }
-    return AEROLIN_OK;
-}
-
-int rt_call_f(aerolin_ws *ws, const double *x, const double *xd, const double *u,
-              const double *p, double *f)
-{
-    int rc = ws->m->f(x, xd, u, p, f);
-    if (rc != 0)
-        return rt_fail(ws, AEROLIN_MODEL_FAILED, "model %s: f returned %d", ws->m->name, rc);
-    return AEROLIN_OK;
-}
-
-int rt_call_out(aerolin_ws *ws, const double *x, const double *xd, const double *u,
-                const double *p, double *y)
-{
-    if (ws->ny == 0)
-        return AEROLIN_OK;
-    int rc = ws->m->out(x, xd, u, p, y);
-    if (rc != 0)
-        return rt_fail(ws, AEROLIN_MODEL_FAILED, "model %s: out returned %d", ws->m->name, rc);
-    return AEROLIN_OK;
-}
-
-int rt_call_jac(aerolin_ws *ws, const double *x, const double *xd, const double *u,
-                const double *p, double *fx, double *fxd, double *fu)
-{
-    int rc = ws->m->jac(x, xd, u, p, fx, fxd, fu);
-    if (rc != 0)
-        return rt_fail(ws, AEROLIN_MODEL_FAILED, "model %s: jac returned %d", ws->m->name, rc);
-    return AEROLIN_OK;
-}
-
-int rt_call_out_jac(aerolin_ws *ws, const double *x, const double *xd, const double *u,
-                    const double *p, double *yx, double *yxd, double *yu)
-{
-    if (ws->ny == 0)
-        return AEROLIN_OK;
-    int rc = ws->m->out_jac(x, xd, u, p, yx, yxd, yu);
-    if (rc != 0)
-        return rt_fail(ws, AEROLIN_MODEL_FAILED, "model %s: out_jac returned %d", ws->m->name,
-                       rc);
-    return AEROLIN_OK;
-}
-
 /* ---- descriptor validation ---------------------------------------------- */
 
 static int names_ok(const char *const *names, int n)
@@ -119,9 +27,6 @@ static int names_ok(const char *const *names, int n)
             return 0;
     return 1;
 }
-
-/* trim_kinds.c: what is wrong with a named trim problem of the descriptor, or NULL. */
-RT_HIDDEN const char *rt_trim_problem_invalid(const aerolin_model *m, const aerolin_trim_problem *tp);
 
 static int validate(const aerolin_model *m, char *err, size_t errlen)
 {
@@ -332,7 +237,8 @@ aerolin_ws *aerolin_ws_create_ex(const aerolin_model *m, aerolin_alloc_fn alloc,
                 ws->scale_x[j] = ws->scale_xd[j] = 1.0;
             for (int j = 0; j < ws->nu; j++)
                 ws->scale_u[j] = 1.0;
-            aerolin_ws_reset_point(ws);
+            /* the default point (aerolin_ws_reset_point; point_name is already NULL) */
+            rt_load_point(ws->m, NULL, ws->x, ws->u, ws->p);
         }
     }
     if (status)

@@ -1,4 +1,4 @@
-# tests/daveml: the DAVE-ML importer (generator/daveml.c) and `aerolin verify` (generator/verify.c).
+# tests/daveml: the DAVE-ML importer (generator/front/daveml*.c) and `aerolin verify` (cli/verify.c).
 if(NOT TARGET aerolin_gen)
   return()
 endif()

@@ -1,4 +1,4 @@
-# tests/explain - the derivation report (generator/explain.c): textbook derivations, Navion, determinism.
+# tests/explain - the derivation report (generator/explain/): textbook derivations, Navion, determinism.
 if(NOT TARGET aerolin_gen)
   return()
 endif()

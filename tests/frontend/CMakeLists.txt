@@ -1,4 +1,4 @@
-# tests/frontend: the generator's front end (parse.c, expr.c, symbols.c, diag.c).
+# tests/frontend: the generator's front end (generator/front/*.c, base/diag.c).
 if(NOT TARGET aerolin_gen)
   return()
 endif()

@@ -12,3 +12,4 @@ if(TARGET aerolin_gen)
 endif()
 add_test(NAME layout_calls COMMAND Python3::Interpreter ${check} calls ${PROJECT_SOURCE_DIR} "${objects}"
          COMMAND_EXPAND_LISTS)
+add_test(NAME layout_docs COMMAND Python3::Interpreter ${check} docs ${PROJECT_SOURCE_DIR})

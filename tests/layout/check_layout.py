@@ -5,6 +5,8 @@ stage may use which (by #include and by the symbols each object file takes from 
   check_layout.py sizes    ROOT                 files <= 1000 lines (800 soft), functions <= 150
   check_layout.py includes ROOT                 no #include cycle; includes follow the stage order
   check_layout.py calls    ROOT OBJ...          no cycle of calls between files; calls follow it too
+  check_layout.py docs     ROOT                 README.md and docs/architecture.md list every source
+                                                folder, and every folder they list exists
 """
 import collections
 import os
@@ -187,13 +189,48 @@ def check_calls(root, objects):
     return report(graph, "calls", lambda a, b: via[(a, b)])
 
 
+def source_folders(root):
+    """Every folder under SOURCE_DIRS that holds a source file, as 'generator/front/'."""
+    found = set()
+    for rel in sources(root):
+        found.add(os.path.dirname(rel) + "/")
+    return found
+
+
+def documented_folders(path):
+    """Paths in the first cell of the layout table rows of a Markdown file: | `path/` | ... |."""
+    listed = set()
+    for line in open(path, encoding="utf-8"):
+        m = re.match(r"\|\s*`([^`]+)`\s*\|", line)
+        if m:
+            listed.add(m.group(1))
+    return listed
+
+
+def check_docs(root):
+    bad = 0
+    folders = source_folders(root)
+    for doc in ("README.md", "docs/architecture.md"):
+        listed = documented_folders(os.path.join(root, doc))
+        for f in sorted(folders - listed):
+            print(f"{doc}: the layout table does not list {f}")
+            bad += 1
+        for f in sorted(listed):
+            if "<" in f:  # a pattern such as tests/<area>/
+                continue
+            if not os.path.exists(os.path.join(root, f)):
+                print(f"{doc}: the layout table lists {f}, which does not exist")
+                bad += 1
+    return bad
+
+
 def main(argv):
-    if len(argv) < 3 or argv[1] not in ("sizes", "includes", "calls"):
+    if len(argv) < 3 or argv[1] not in ("sizes", "includes", "calls", "docs"):
         print(__doc__)
         return 2
     root = argv[2]
     bad = {"sizes": lambda: check_sizes(root), "includes": lambda: check_includes(root),
-           "calls": lambda: check_calls(root, argv[3:])}[argv[1]]()
+           "calls": lambda: check_calls(root, argv[3:]), "docs": lambda: check_docs(root)}[argv[1]]()
     print(f"{argv[1]}: {bad} problem(s)")
     return 1 if bad else 0
 

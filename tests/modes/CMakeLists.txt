@@ -1,4 +1,4 @@
-# tests/modes - modal analysis, mode naming, axes and named derivatives (runtime/src/modes.c, axes.c).
+# tests/modes - modal analysis, mode naming, axes and named derivatives (runtime/src: modes, axes).
 add_executable(modes_unit test_modes_unit.c)
 target_link_libraries(modes_unit PRIVATE aerolin_rt aerolin_testkit m)
 # The TSV paths let the test check the published numbers it carries against the tree's copies.

@@ -1,0 +1,321 @@
+/* dag_build.c - a differentiated model's GiNaC expressions -> nodes of the DAG (aero_dag_build).
+ *
+ * Defs and derivative temporaries are inlined as their nodes (memoised by
+ * symbol id), which keeps the model's own structure (V, alpha, qbar...) as
+ * shared nodes, and each node that is a def is labelled with its name. Only
+ * the DAG's constructors (core/dag.h) are used, so every node is canonical;
+ * what cannot be generated is reported where the model defines it.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "core/dag.h"
+
+enum { SYM_UNSEEN = -1, SYM_BUSY = -2, SYM_FAILED = -3 };
+
+typedef struct builder {
+    aero_dag *g;
+    aero_model *m;
+    aero_derived *dv;
+    aero_diag *d;
+    int *sym_node;   /* symbol id -> node, or SYM_* */
+    int nsym;
+    aero_loc loc;    /* where to report */
+    const char *what; /* what is being converted, for messages */
+} builder;
+
+static void report(builder *b, const char *msg)
+{
+    aero_error(b->d, b->loc, "cannot generate C for %s: %s", b->what, msg);
+}
+
+static void report_ex(builder *b, gx_ex e, const char *why)
+{
+    char *txt = gx_to_text(b->m->gx, e);
+    char msg[600];
+    snprintf(msg, sizeof msg, "%s '%.400s'", why, txt ? txt : "?");
+    free(txt);
+    report(b, msg);
+}
+
+static int from_gx(builder *b, gx_ex e);
+
+static int from_symbol(builder *b, gx_ex e)
+{
+    aero_model *m = b->m;
+    int id = gx_symbol_id(m->gx, e);
+    if (id < 0 || id >= b->nsym || id >= m->nsyms) {
+        report_ex(b, e, "unknown symbol");
+        return -1;
+    }
+    int *memo = &b->sym_node[id];
+    if (*memo >= 0) return *memo;
+    if (*memo == SYM_FAILED) return -1; /* already reported */
+    if (*memo == SYM_BUSY) {
+        report_ex(b, e, "definition refers to itself:");
+        return -1;
+    }
+    aero_symref r = m->roles[id];
+    int node = -1;
+    switch (r.role) {
+    case AERO_ROLE_STATE:
+    case AERO_ROLE_XDOT:
+    case AERO_ROLE_INPUT:
+    case AERO_ROLE_PARAM: {
+        aero_nkind k = r.role == AERO_ROLE_STATE   ? AN_X
+                       : r.role == AERO_ROLE_XDOT  ? AN_XD
+                       : r.role == AERO_ROLE_INPUT ? AN_U
+                                                   : AN_P;
+        node = aero_dag_leaf(b->g, k, r.index);
+        if (node < 0) report(b, b->g->err);
+        break;
+    }
+    case AERO_ROLE_DEF:
+    case AERO_ROLE_DTEMP: {
+        gx_ex body;
+        aero_loc saved_loc = b->loc;
+        const char *saved_what = b->what;
+        char what[300];
+        if (r.role == AERO_ROLE_DEF && r.index >= 0 && r.index < m->ndef) {
+            body = m->defs[r.index].ex;
+            b->loc = m->defs[r.index].var.loc;
+            snprintf(what, sizeof what, "'%s'", m->defs[r.index].var.name);
+            b->what = what;
+        } else if (r.role == AERO_ROLE_DTEMP && b->dv && r.index >= 0 &&
+                   r.index < b->dv->ntemp) {
+            body = b->dv->dtemp_ex[r.index];
+        } else {
+            report_ex(b, e, "symbol with a bad index:");
+            break;
+        }
+        *memo = SYM_BUSY;
+        node = from_gx(b, body); /* reports its own failures */
+        b->loc = saved_loc;
+        b->what = saved_what;
+        break;
+    }
+    default:
+        report_ex(b, e, "symbol with an unknown role:");
+        break;
+    }
+    *memo = node >= 0 ? node : SYM_FAILED;
+    return node;
+}
+
+static int from_gx(builder *b, gx_ex e)
+{
+    gx_ctx *gx = b->m->gx;
+    aero_dag *g = b->g;
+    if (e < 0) {
+        report(b, gx_last_error(gx, NULL, NULL));
+        return -1;
+    }
+    gx_kind kind = gx_kind_of(gx, e);
+    switch (kind) {
+    case GX_NUMERIC: {
+        double v;
+        int is_int = 0;
+        long ival = 0, num = 0, den = 0;
+        if (gx_numeric(gx, e, &v, &is_int, &ival, &num, &den) != 0 || !isfinite(v)) {
+            report_ex(b, e, "not a finite real number:");
+            return -1;
+        }
+        int id = is_int ? aero_dag_rational(g, ival, 1)
+                 : den > 0 ? aero_dag_rational(g, num, den)
+                           : aero_dag_number(g, v);
+        if (id < 0) report(b, g->err);
+        return id;
+    }
+    case GX_SYMBOL:
+        return from_symbol(b, e);
+    case GX_ADD:
+    case GX_MUL:
+    case GX_POWER:
+    case GX_FUNCTION: {
+        int n = gx_nops(gx, e), fn = -1, id = -1;
+        int table, partial, nargs, first;
+        if (kind == GX_FUNCTION && gx_table_ref(gx, e, &table, &partial, &nargs, &first) == 0) {
+            if (table >= b->m->ntable || b->m->tables[table].ndims != nargs) {
+                report_ex(b, e, "a lookup of an unknown table:");
+                return -1;
+            }
+            int args[AERO_TABLE_MAX_DIMS];
+            for (int i = 0; i < nargs; i++) {
+                args[i] = from_gx(b, gx_op(gx, e, first + i));
+                if (args[i] < 0) return -1;
+            }
+            g->err[0] = '\0';
+            id = aero_dag_table_result(g, aero_dag_lookup(g, table, nargs, args), partial + 1);
+            if (id < 0) report(b, g->err[0] ? g->err : "internal error");
+            return id;
+        }
+        if (kind == GX_FUNCTION) {
+            const char *name = gx_func_name(gx, e);
+            if (name && !strcmp(name, "sqrt") && n == 1) {
+                fn = -2; /* sqrt(x) = x^(1/2) */
+            } else {
+                fn = aero_fn_lookup(name);
+                if (fn < 0) {
+                    report_ex(b, e, "unknown function in");
+                    return -1;
+                }
+                if (n != aero_fn_arity((aero_fn)fn)) {
+                    report_ex(b, e, "wrong number of arguments in");
+                    return -1;
+                }
+            }
+        }
+        if (n < 0 || (kind == GX_POWER && n != 2)) {
+            report_ex(b, e, "malformed expression");
+            return -1;
+        }
+        int *ops = malloc((size_t)(n ? n : 1) * sizeof *ops);
+        if (!ops) {
+            report(b, "out of memory");
+            return -1;
+        }
+        for (int i = 0; i < n; i++) {
+            ops[i] = from_gx(b, gx_op(gx, e, i));
+            if (ops[i] < 0) {
+                free(ops);
+                return -1;
+            }
+        }
+        g->err[0] = '\0';
+        if (kind == GX_ADD)
+            id = aero_dag_add(g, n, ops);
+        else if (kind == GX_MUL)
+            id = aero_dag_mul(g, n, ops);
+        else if (kind == GX_POWER)
+            id = aero_dag_pow(g, ops[0], ops[1]);
+        else if (fn == -2) {
+            int half = aero_dag_rational(g, 1, 2);
+            id = half < 0 ? -1 : aero_dag_pow(g, ops[0], half);
+        } else
+            id = aero_dag_call(g, (aero_fn)fn, n, ops);
+        free(ops);
+        if (id < 0) report(b, g->err[0] ? g->err : "internal error");
+        return id;
+    }
+    case GX_OTHER:
+    default:
+        report_ex(b, e, "unsupported construct");
+        return -1;
+    }
+}
+
+static int convert_block(builder *b, const gx_ex *src, int *dst, int n, int rows,
+                         const char *block)
+{
+    aero_model *m = b->m;
+    char what[300];
+    int errs = 0;
+    for (int k = 0; k < n; k++) {
+        int row = k % rows;
+        if (block[0] == 'f') {
+            b->loc = m->eqns[row].loc;
+            snprintf(what, sizeof what, "%s of der(%s)", block,
+                     m->states[m->eqns[row].state].name);
+        } else {
+            const aero_def *od = &m->defs[m->outputs[row]];
+            b->loc = od->var.loc;
+            snprintf(what, sizeof what, "%s of output %s", block, od->var.name);
+        }
+        b->what = what;
+        dst[k] = from_gx(b, src[k]);
+        if (dst[k] < 0) errs++;
+    }
+    return errs;
+}
+
+int aero_dag_build(aero_dag *g, aero_model *m, aero_derived *dv,
+                   aero_dag_model *dm, aero_diag *d)
+{
+    memset(dm, 0, sizeof *dm);
+    int nx = m->nx, nu = m->nu, ny = m->ny, errors0 = d->errors;
+    dm->nx = nx;
+    dm->nu = nu;
+    dm->ny = ny;
+    size_t total = (size_t)nx * (1 + 2 * (size_t)nx + (size_t)nu) +
+                   (size_t)ny * (1 + 2 * (size_t)nx + (size_t)nu);
+    int *all = malloc((total ? total : 1) * sizeof *all);
+    builder b;
+    memset(&b, 0, sizeof b);
+    b.g = g;
+    b.m = m;
+    b.dv = dv;
+    b.d = d;
+    b.nsym = gx_symbol_count(m->gx);
+    b.sym_node = malloc((size_t)(b.nsym > 0 ? b.nsym : 1) * sizeof *b.sym_node);
+    if (!all || !b.sym_node) {
+        free(all);
+        free(b.sym_node);
+        aero_error(d, (aero_loc){m->file, 0, 0}, "out of memory");
+        return 1;
+    }
+    for (int i = 0; i < b.nsym; i++) b.sym_node[i] = SYM_UNSEEN;
+    dm->f = all;
+    dm->fx = dm->f + nx;
+    dm->fxd = dm->fx + (size_t)nx * nx;
+    dm->fu = dm->fxd + (size_t)nx * nx;
+    dm->y = dm->fu + (size_t)nx * nu;
+    dm->yx = dm->y + ny;
+    dm->yxd = dm->yx + (size_t)ny * nx;
+    dm->yu = dm->yxd + (size_t)ny * nx;
+
+    convert_block(&b, dv->f, dm->f, nx, nx ? nx : 1, "f");
+    convert_block(&b, dv->fx, dm->fx, nx * nx, nx ? nx : 1, "fx");
+    convert_block(&b, dv->fxd, dm->fxd, nx * nx, nx ? nx : 1, "fxd");
+    convert_block(&b, dv->fu, dm->fu, nx * nu, nx ? nx : 1, "fu");
+    convert_block(&b, dv->y, dm->y, ny, ny ? ny : 1, "y");
+    convert_block(&b, dv->yx, dm->yx, ny * nx, ny ? ny : 1, "yx");
+    convert_block(&b, dv->yxd, dm->yxd, ny * nx, ny ? ny : 1, "yxd");
+    convert_block(&b, dv->yu, dm->yu, ny * nu, ny ? ny : 1, "yu");
+
+    /* Name the nodes that are defs, first def (in dependency order) wins. */
+    dm->nlabel = g->n;
+    dm->label = calloc((size_t)(g->n ? g->n : 1), sizeof *dm->label);
+    if (!dm->label) {
+        aero_error(d, (aero_loc){m->file, 0, 0}, "out of memory");
+    } else {
+        for (int k = 0; k < m->ndef; k++) {
+            int id = gx_symbol_id(m->gx, m->defs[k].var.sym);
+            if (id < 0 || id >= b.nsym) continue;
+            int node = b.sym_node[id];
+            const char *name = m->defs[k].var.name;
+            /* A def kept as -S (sign normal form) is computed as S = -def. */
+            if (node >= 0 && g->nodes[node].kind == AN_MUL && g->nodes[node].nkids == 2 &&
+                g->nodes[aero_kids(g, node)[0]].kind == AN_NUM &&
+                g->nodes[aero_kids(g, node)[0]].v == -1.0) {
+                node = aero_kids(g, node)[1];
+                if (dm->label[node]) continue;
+                char *neg = malloc(strlen(name) + 2);
+                char **no = realloc(dm->owned, (size_t)(dm->nowned + 1) * sizeof *no);
+                if (no) dm->owned = no;
+                if (!neg || !no) {
+                    free(neg);
+                    aero_error(d, (aero_loc){m->file, 0, 0}, "out of memory");
+                    break;
+                }
+                neg[0] = '-';
+                strcpy(neg + 1, name);
+                dm->owned[dm->nowned++] = neg;
+                name = neg;
+            }
+            if (node >= 0 && !AN_IS_LEAF(g->nodes[node].kind) && !dm->label[node])
+                dm->label[node] = name;
+        }
+    }
+    free(b.sym_node);
+    return d->errors - errors0;
+}
+
+void aero_dag_model_free(aero_dag_model *dm)
+{
+    if (!dm) return;
+    free(dm->f); /* one allocation holds every block */
+    free(dm->label);
+    for (int i = 0; i < dm->nowned; i++) free(dm->owned[i]);
+    free(dm->owned);
+    memset(dm, 0, sizeof *dm);
+}

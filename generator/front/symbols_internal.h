@@ -1,0 +1,52 @@
+/* symbols_internal.h - what the symbol pass shares with its helpers: declarations, the pass state. */
+#ifndef AEROLIN_GEN_FRONT_SYMBOLS_INTERNAL_H
+#define AEROLIN_GEN_FRONT_SYMBOLS_INTERNAL_H
+
+#include "base/model.h"
+#include "front/expr.h"
+
+/* symbols.c runs the pass; resolve.c resolves and evaluates one expression for it and for
+ * trim_check.c, which checks the trim problems. */
+
+/* A name the model declares (state, input, parameter, definition), or an
+ * 'output NAME' of a state or input, which becomes a definition of its own. */
+typedef struct decl {
+    const char *name;
+    aero_loc loc;
+    aero_symref ref;
+    int ok;        /* a valid name, not a duplicate: it gets a symbol */
+    int is_export; /* an exported state/input (not in the name table) */
+    int table;     /* a table (its index; it gets no symbol), else -1 */
+} decl;
+
+/* How an expression may use names. */
+typedef enum use { USE_MODEL, USE_DEFAULT, USE_POINT, USE_TRIM } use;
+
+typedef struct pass {
+    aero_model *m;
+    aero_diag *d;
+    decl *decls; /* file order */
+    int ndecl;
+    int **deps;  /* per def: the defs its expression uses */
+    int *ndeps;
+    gx_ex *param_ex; /* exact default of each parameter, -1 if it failed */
+    int silent_failures; /* expressions that failed without a message (parse errors) */
+    expr_tables tabs;    /* the model's tables, for lookups */
+    const char **tab_names;
+    int *tab_ndims;
+} pass;
+
+/* resolve.c */
+char *copy(const char *s);
+char *describe(const char *fmt, const char *a, const char *b);
+int lookup(const pass *P, const char *name, size_t n);
+int name_is_valid(pass *P, const char *name, aero_loc loc);
+const char *role_name(aero_role role);
+gx_ex parse_expr(pass *P, const aero_expr_src *src, use how, int self);
+int constant(pass *P, const aero_expr_src *src, use how, int self, const gx_ex *params,
+             gx_ex *exact, double *value, const char *what);
+
+/* trim_check.c: trim problem index of the model, with the model's outputs (outs, ny). */
+void check_trim(pass *P, aero_trim *tr, int index, const int *outs, int ny);
+
+#endif /* AEROLIN_GEN_FRONT_SYMBOLS_INTERNAL_H */

@@ -1,0 +1,59 @@
+/* flight_internal.h - the flight workspace's layout, shared by axes.c and flight_derivs.c (not installed). */
+#ifndef AEROLIN_FLIGHT_INTERNAL_H
+#define AEROLIN_FLIGHT_INTERNAL_H
+
+#include "rt_internal.h"
+
+/* The flight files, bottom up: modes.c (eigen-analysis, knows nothing of axes) <- axes.c (the
+ * flight workspace, rotation, subsystems and their modes) <- flight_derivs.c (the named
+ * derivatives) <- flight_print.c (their printers, which read only the public result). */
+
+#define FLIGHT_MESSAGE_SIZE 512
+#define FLIGHT_MAX_ITEMS 128
+#define SUB_SLOTS 3
+
+/* The states, inputs, outputs and parameters the flight-mechanics names refer to. */
+enum { S_U, S_V, S_W, S_P, S_Q, S_R, S_PHI, S_THETA, S_COUNT };
+enum { I_DE, I_DA, I_DR, I_THRUST, I_COUNT };
+enum { O_CL, O_CD, O_CM, O_CY, O_CLROLL, O_CN, O_COUNT };
+enum { P_IX, P_IZ, P_IXZ, P_CBAR, P_B, P_COUNT };
+
+
+/* One linearisation's worth of arrays. */
+typedef struct linbuf {
+    double *x, *xd, *f, *u, *p, *y;
+    double *A, *B, *C, *D, *fx, *fxd, *fu, *yx, *yxd, *yu, *deriv;
+} linbuf;
+
+typedef struct subslot {
+    int *states;
+    const char **names;
+    const char **inputs;
+    double *A, *B;
+} subslot;
+
+struct aerolin_flight {
+    const aerolin_model *m;
+    aerolin_alloc_fn alloc;
+    void *alloc_ud;
+    int nx, nu, ny, np, nd;
+    int state[S_COUNT], input[I_COUNT], output[O_COUNT], param[P_COUNT];
+    char message[FLIGHT_MESSAGE_SIZE];
+    linbuf rot; /* aerolin_axes_rotate results */
+    linbuf drv; /* private rotation for the derivative tables */
+    aerolin_flight_derivative *items[2]; /* one table per axes */
+    subslot sub[SUB_SLOTS];
+    aerolin_modal *modal;
+};
+
+/* Formats the message into fl->message; returns status. */
+RT_HIDDEN int rt_flight_fail(aerolin_flight *fl, int status, const char *fmt, ...) RT_PRINTF(3, 4);
+
+/* 0 if in is a complete, finite linearisation of fl's model, else the failure. */
+RT_HIDDEN int rt_flight_check_linear(aerolin_flight *fl, const aerolin_linear *in);
+
+/* in rotated by angle about the body y axis into the arrays of b, described by out. */
+RT_HIDDEN void rt_flight_rotate_into(aerolin_flight *fl, const aerolin_linear *in, double angle,
+                                     linbuf *b, aerolin_linear *out);
+
+#endif /* AEROLIN_FLIGHT_INTERNAL_H */

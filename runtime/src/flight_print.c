@@ -1,0 +1,49 @@
+/* flight_print.c - text and JSON printers of the named flight derivatives. */
+#include "aerolin.h"
+
+#include <math.h>
+#include <stdio.h>
+
+static int derivs_ok(const aerolin_flight_derivs *d, FILE *out)
+{
+    if (!d || !out || d->n < 0 || (d->n > 0 && !d->items))
+        return AEROLIN_ERR_ARGUMENT;
+    for (int k = 0; k < d->n; k++)
+        if (!isfinite(d->items[k].value))
+            return AEROLIN_NONFINITE;
+    return AEROLIN_OK;
+}
+
+int aerolin_print_flight_derivatives_text(const aerolin_flight_derivs *d, FILE *out)
+{
+    int rc = derivs_ok(d, out);
+    if (rc != AEROLIN_OK)
+        return rc;
+    static const char *const kinds[] = {"dimensional", "primed", "unprimed", "nondimensional"};
+    fprintf(out, "Derivatives in %s axes (alpha0 = %.6g deg, V = %.6g)\n",
+            aerolin_axes_name(d->axes) ? aerolin_axes_name(d->axes) : "?",
+            d->alpha0 * (180.0 / 3.14159265358979323846), d->V);
+    int last = -1;
+    for (int k = 0; k < d->n; k++) {
+        const aerolin_flight_derivative *it = &d->items[k];
+        if (it->kind != last && it->kind >= 0 && it->kind < 4)
+            fprintf(out, "  %s:\n", kinds[it->kind]);
+        last = it->kind;
+        /* no "-0" in a table meant for people */
+        fprintf(out, "    %-12s %15.6g   %s\n", it->name, it->value == 0.0 ? 0.0 : it->value,
+                it->definition);
+    }
+    return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;
+}
+
+int aerolin_print_flight_derivatives_json(const aerolin_flight_derivs *d, FILE *out)
+{
+    int rc = derivs_ok(d, out);
+    if (rc != AEROLIN_OK)
+        return rc;
+    fputc('{', out);
+    for (int k = 0; k < d->n; k++)
+        fprintf(out, "%s\"%s\": %.17g", k ? ", " : "", d->items[k].name, d->items[k].value);
+    fputc('}', out);
+    return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;
+}

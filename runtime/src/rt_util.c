@@ -1,0 +1,74 @@
+/* rt_util.c - the helpers every runtime module shares: the workspace message, names for messages, NaN scans, step scales and loading a point. */
+#include "rt_internal.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+
+int rt_fail(aerolin_ws *ws, int status, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(ws->message, sizeof ws->message, fmt, ap);
+    va_end(ap);
+    return status;
+}
+
+const char *rt_unit(const char *const *units, int i)
+{
+    return (units && units[i]) ? units[i] : "";
+}
+
+double rt_step_scale(double v, double scale)
+{
+    double a = fabs(v);
+    return a > scale ? a : scale;
+}
+
+void rt_colname(const aerolin_model *m, rt_colkind kind, int j, char *buf, size_t n)
+{
+    switch (kind) {
+    case RT_COL_STATE: snprintf(buf, n, "%s", m->state_names[j]); break;
+    case RT_COL_XDOT: snprintf(buf, n, "der(%s)", m->state_names[j]); break;
+    case RT_COL_INPUT: snprintf(buf, n, "%s", m->input_names[j]); break;
+    default: snprintf(buf, n, "%d", j); break;
+    }
+}
+
+int rt_scan(aerolin_ws *ws, const char *block, const double *v, rt_rowkind rk, int rows,
+            rt_colkind ck, int cols, const char *context)
+{
+    int n = rows * (ck == RT_COL_NONE ? 1 : cols);
+    for (int k = 0; k < n; k++) {
+        if (isfinite(v[k]))
+            continue;
+        int i = k % rows, j = k / rows;
+        const char *row = rk == RT_ROW_STATE ? ws->m->state_names[i] : ws->m->output_names[i];
+        const char *what = isnan(v[k]) ? "NaN" : "Inf";
+        if (ck == RT_COL_NONE)
+            return rt_fail(ws, AEROLIN_NONFINITE, "%s[%s] is %s (%s)", block, row, what, context);
+        char col[128];
+        rt_colname(ws->m, ck, j, col, sizeof col);
+        return rt_fail(ws, AEROLIN_NONFINITE, "%s[%s][%s] is %s (%s)", block, row, col, what,
+                       context);
+    }
+    return AEROLIN_OK;
+}
+
+void rt_load_point(const aerolin_model *m, const aerolin_point *pt, double *x, double *u,
+                   double *p)
+{
+    for (int i = 0; i < m->nx; i++)
+        x[i] = 0.0;
+    for (int i = 0; i < m->nu; i++)
+        u[i] = 0.0;
+    for (int i = 0; i < m->np; i++)
+        p[i] = m->param_defaults[i];
+    if (!pt)
+        return;
+    for (int v = 0; v < pt->nvalues; v++) {
+        const aerolin_point_value *pv = &pt->values[v];
+        double *target = pv->kind == AEROLIN_KIND_STATE ? x : pv->kind == AEROLIN_KIND_INPUT ? u : p;
+        target[pv->index] = pv->value;
+    }
+}

@@ -1,0 +1,109 @@
+/* trim_internal.h - the trim problem's layout and what the trim files share (not installed). */
+#ifndef AEROLIN_TRIM_INTERNAL_H
+#define AEROLIN_TRIM_INTERNAL_H
+
+#include "rt_internal.h"
+
+/* The trim files, bottom up (each may call only those above it in this list):
+ *   trim_condition.c  kind names and the condition (V, gamma, bank, ...) by field
+ *   trim.c            the problem: creation, free variables, equations, bounds, scales
+ *   trim_eval.c       residuals and their Jacobian at a point (through linearize.c)
+ *   trim_report.c     condition number, failure message, the report, breakpoint warnings
+ *   trim_solve.c      the damped Newton / Levenberg-Marquardt solver (aerolin_trim_solve)
+ *   trim_kinds.c      level, turn and pull-up set-ups, problems from text and named problems
+ *   trim_print.c      text and JSON printers of a report
+ * trim_problems.c (checking and finding the descriptor's named problems) reads the
+ * descriptor only and sits below the workspace, which checks them at creation. */
+
+enum { EQ_XDOT, EQ_OUTPUT, EQ_QUANTITY };
+enum { Q_V, Q_ALPHA, Q_BETA, Q_GAMMA, Q_TURN_RATE, Q_COUNT };
+/* The standard states the built-in quantities read, in this order. */
+enum { S_U, S_V, S_W, S_P, S_Q, S_R, S_PHI, S_THETA, S_COUNT };
+
+#define MAX_WARNINGS 16    /* breakpoint warnings kept in a report (the last may say "N more") */
+#define WARNING_SIZE 192
+
+struct aerolin_trim {
+    aerolin_ws *ws;
+    const aerolin_model *m;
+    int nx, nu, ny, np;
+    int cap_free, cap_eq;
+    void *block;
+    int kind;
+    aerolin_trim_condition cond;
+    int std_index[S_COUNT]; /* -1 if the model lacks the state */
+
+    int nfree;
+    const char **fname;
+    int *fkind, *findex, *fat, *active;
+    double *flo, *fhi, *fscale_user, *fscale, *finit, *fval, *ftrial;
+
+    int neq;
+    int *ekind, *eindex;
+    const char **ename;
+    char *elabels;
+    size_t label_size;
+    double *etarget, *escale_user, *escale, *evalue, *eres;
+
+    double *x, *u, *p;             /* the point being evaluated */
+    double *r, *rtrial, *rplus, *rminus, *rs;
+    double *J, *Js, *M, *lu, *step, *grad, *qgrad;
+    double *sv, *svd_a, *svd_u, *svd_vt, *svd_work, *gecon_work;
+    int svd_lwork;
+    int *ipiv, *iwork;
+    char message[RT_MESSAGE_SIZE];
+    char eval_message[RT_MESSAGE_SIZE];
+    const char *problem; /* the named problem set up, or NULL */
+    int nwarnings;
+    const char *warning_ptr[MAX_WARNINGS];
+    char warning_text[MAX_WARNINGS][WARNING_SIZE];
+};
+
+/* ---- trim_condition.c: the fields of aerolin_trim_condition by name ---- */
+
+typedef struct rt_trim_field {
+    const char *name, *alias;
+    size_t offset;
+} rt_trim_field;
+
+#define RT_TRIM_NFIELDS 8
+RT_HIDDEN extern const rt_trim_field rt_trim_fields[RT_TRIM_NFIELDS];
+RT_HIDDEN double *rt_trim_field_ptr(aerolin_trim_condition *c, int k);
+RT_HIDDEN double rt_trim_field_value(const aerolin_trim_condition *c, int k);
+/* A condition value is given unless it is NaN (what aerolin_trim_condition_init sets). */
+RT_HIDDEN int rt_trim_given(double v);
+
+/* ---- trim.c: the problem ---- */
+
+/* The names of the built-in quantities, by Q_*. */
+RT_HIDDEN extern const char *const rt_trim_quantity_names[Q_COUNT];
+
+/* Formats the message into t->message and the workspace's; returns status. */
+RT_HIDDEN int rt_trim_fail(aerolin_trim *t, int status, const char *fmt, ...) RT_PRINTF(3, 4);
+
+/* For trim_kinds.c, which builds problems through the public API: what the report names. */
+RT_HIDDEN void rt_trim_note_kind(aerolin_trim *t, int kind, const aerolin_trim_condition *c);
+RT_HIDDEN void rt_trim_note_problem(aerolin_trim *t, const char *name);
+
+/* ---- trim_eval.c: residuals and the Jacobian ---- */
+
+RT_HIDDEN void rt_trim_copy_ws_point(aerolin_trim *t);
+RT_HIDDEN int rt_trim_eval_residual(aerolin_trim *t, const double *z, double *r,
+                                    aerolin_linear *lin);
+RT_HIDDEN int rt_trim_eval_jacobian(aerolin_trim *t, const double *z, const aerolin_linear *lin,
+                                    double *J);
+/* The largest |r_i| / s_i (0 if there is no equation) and, if worst, its index. */
+RT_HIDDEN double rt_trim_max_scaled(const aerolin_trim *t, const double *r, int *worst);
+
+/* ---- trim_report.c: what a solve reports ---- */
+
+RT_HIDDEN double rt_trim_condition_number(aerolin_trim *t);
+RT_HIDDEN void rt_trim_append_names(char *buf, size_t size, const double *weight, int n,
+                                    int stride, const char *const *names, double frac);
+RT_HIDDEN void rt_trim_describe_failure(aerolin_trim *t, int status, double cond, double tol,
+                                        int iterations);
+RT_HIDDEN void rt_trim_fill_report(aerolin_trim *t, int status, int evaluated, int iterations,
+                                   int evaluations, double cond, aerolin_trim_report *out);
+RT_HIDDEN void rt_trim_breakpoint_warnings(aerolin_trim *t, const aerolin_linear *lin);
+
+#endif /* AEROLIN_TRIM_INTERNAL_H */
