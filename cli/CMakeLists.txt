@@ -10,3 +10,5 @@ target_link_libraries(aerolin_cli PUBLIC aerolin_gen aerolin_rt ${CMAKE_DL_LIBS}
 
 add_executable(aerolin main.c)
 target_link_libraries(aerolin PRIVATE aerolin_cli)
+# The command sits at the top of the build tree (build/aerolin), where the README and scripts call it.
+set_target_properties(aerolin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
