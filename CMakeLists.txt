@@ -20,6 +20,17 @@ if(AEROLIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer harnesses (tests/fuzz): clang only. tests/fuzz/CMakeLists.txt instruments aerolin_gen with
+# AEROLIN_FUZZ_COMPILE_FLAGS and links each harness with AEROLIN_FUZZ_LINK_FLAGS; pair with
+# AEROLIN_SANITIZE=ON (scripts/run-fuzz.sh does) so a finding is a crash, not silent corruption.
+option(AEROLIN_FUZZ "Build the libFuzzer harnesses of tests/fuzz (needs clang and libclang-rt-14-dev)" OFF)
+if(AEROLIN_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang" OR NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "AEROLIN_FUZZ needs clang: configure with CC=clang CXX=clang++ (scripts/run-fuzz.sh)")
+  endif()
+  set(AEROLIN_FUZZ_COMPILE_FLAGS -fsanitize=fuzzer-no-link -fno-omit-frame-pointer)
+  set(AEROLIN_FUZZ_LINK_FLAGS -fsanitize=fuzzer)
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)

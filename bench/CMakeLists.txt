@@ -1,4 +1,5 @@
 # bench - aerolin_bench: generated f / jac / eval of the Navion against central differences (see README.md).
+# gen_scale.py (how generation time grows with the model) is run by hand, not built or run by ctest: see README.md.
 add_executable(aerolin_bench bench.c)
 target_link_libraries(aerolin_bench PRIVATE navion_model m)
 target_compile_options(aerolin_bench PRIVATE -O2)

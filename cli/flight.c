@@ -14,6 +14,8 @@ static const char *const command_names[] = {"linearize", "trim", "modes"};
     "bank or turn_rate (turn: exactly one); n (load factor) or pitch_rate (pullup:\n"         \
     "exactly one); rho density and h altitude, which set the model's parameter of\n"          \
     "that name. Model units; angles in rad or with a deg suffix (bank=30deg).\n"              \
+    "Refused up front (exit 2): V <= 0, |gamma| or |bank| >= 90 deg, rho <= 0.\n"          \
+    "Numbers are decimal ([sign]digits[.digits][e[sign]digits]; no hex/inf/nan).\n"        \
     "When a trim is asked for, --set NAME=VALUE is a trim condition if NAME is a\n"           \
     "condition name and not a state, input or parameter of the model (rho and h are\n"        \
     "conditions either way); otherwise it sets that variable of the starting point\n"         \
@@ -42,8 +44,8 @@ const char cli_usage_linearize[] =
     "                    (also spelt --problem; --set and --cond override its values\n"
     "                    and conditions, --free/--xdot/--target add to it)\n"
     "  --trim KIND       trim first: level, turn, pullup or general; the trim\n"
-    "                    options --cond, --free, --xdot, --target, --max-iter and\n"
-    "                    --verbose are those of `aerolin trim --help`\n"
+    "                    options --cond, --free, --xdot, --target, --tolerance,\n"
+    "                    --max-iter and --verbose are those of `aerolin trim --help`\n"
     "  --axes AXES       body (default) or stability: the axes of A, B, C, of the\n"
     "                    point's u v w and p q r, and of the derivatives\n"
     "  --subsystem SYS   whose modes the JSON lists: full (default), longitudinal\n"
@@ -51,14 +53,17 @@ const char cli_usage_linearize[] =
     "  --format FORMAT   text (default) or json (schema 2, docs/json.md)\n"
     "\n" TRIM_CONDITIONS_HELP
     "\n"
-    "Exit status: 0; 1 if generation, the trim or the linearisation failed; 2 for a\n"
-    "bad command line (unknown option, kind or name, malformed value).\n";
+    "Exit status: 0; 1 if generation, the trim or the linearisation failed (a failed\n"
+    "trim is never linearised: nothing on stdout, not even JSON); 2 for a bad\n"
+    "command line (unknown option, kind or name, malformed value, a condition\n"
+    "outside its domain).\n";
 
 const char cli_usage_trim[] =
     "usage: aerolin trim MODEL --kind level|turn|pullup [--set NAME=VALUE ...]\n"
     "                    [--cond NAME=VALUE ...] [--free NAME[LO,HI] ...]\n"
     "                    [--xdot STATE[=VALUE] ...] [--target NAME=VALUE ...]\n"
-    "                    [--point NAME] [--max-iter N] [--verbose] [--format text|json]\n"
+    "                    [--tolerance EQ=TOL ...] [--point NAME] [--max-iter N]\n"
+    "                    [--verbose] [--format text|json]\n"
     "       aerolin trim MODEL --free NAME[LO,HI] ... --xdot STATE ... [--target ...]\n"
     "       aerolin trim MODEL --problem NAME [--set ...] [--cond ...] [...]\n"
     "\n"
@@ -88,14 +93,16 @@ const char cli_usage_trim[] =
     "  --target NAME=VALUE   the equation NAME = VALUE: an output of the model, or V,\n"
     "                      alpha, beta, gamma, turn_rate computed from the states\n"
     "  --point NAME        starting point (default: the model's first named point)\n"
+    "  --tolerance EQ=TOL  absolute tolerance of EQ's residual, in its unit\n"
     "  --max-iter N        iteration limit (default 100)\n"
     "  --verbose           one line per iteration on stderr\n"
     "  --format FORMAT     text (default) or json: {\"schema\", \"model\", \"point_name\",\n"
     "                      \"point\", \"trim\"} as in docs/json.md\n"
     "\n" TRIM_CONDITIONS_HELP
     "\n"
-    "Exit status: 0 converged; 1 the trim failed (the report is printed and the\n"
-    "message names the equation that did not vanish and the variables involved);\n"
+    "Exit status: 0 converged (every residual within its tolerance, e.g. 1e-6\n"
+    "ft/s^2 for der(u), and small relative to its scale); 1 the trim failed (the\n"
+    "report is printed; the message names the equation that did not vanish);\n"
     "2 bad command line (unknown option, kind or name, more equations than free\n"
     "variables).\n";
 
@@ -126,7 +133,7 @@ const char cli_usage_modes[] =
 
 /* ---- the command line ------------------------------------------------------------- */
 
-enum { ITEM_SET, ITEM_COND, ITEM_FREE, ITEM_XDOT, ITEM_TARGET };
+enum { ITEM_SET, ITEM_COND, ITEM_FREE, ITEM_XDOT, ITEM_TARGET, ITEM_TOL };
 
 typedef struct item {
     int what; /* ITEM_* */
@@ -182,6 +189,8 @@ static int parse_args(int cmd, int argc, char **argv, flight_args *a)
             what = ITEM_XDOT;
         else if (!strcmp(opt, "--target"))
             what = ITEM_TARGET;
+        else if (!strcmp(opt, "--tolerance"))
+            what = ITEM_TOL;
         if (what >= 0) {
             if (!val)
                 return usage_error(a, "option %s needs a value", opt);
@@ -282,21 +291,28 @@ static const char *split_assignment(const char *text, char *name, size_t size)
     return eq + 1;
 }
 
-/* A condition value: a finite number, optionally with "deg" (converted to rad). */
+/* A condition value: a decimal number (aerolin_parse_number), optionally followed by "deg"
+ * (converted to rad). 1, 0 if malformed, -1 if out of range. */
 static int parse_condition_value(const char *text, double *value)
 {
-    char *end;
-    double v = strtod(text, &end);
-    if (end == text)
+    size_t n = strlen(text);
+    while (n > 0 && (text[n - 1] == ' ' || text[n - 1] == '\t'))
+        n--;
+    int deg = n >= 3 && !strncmp(text + n - 3, "deg", 3);
+    char *num = malloc(n + 1);
+    if (!num)
         return 0;
-    while (*end == ' ')
-        end++;
-    if (!strcmp(end, "deg"))
+    memcpy(num, text, n - (deg ? 3 : 0));
+    num[n - (deg ? 3 : 0)] = '\0';
+    double v;
+    int st = aerolin_parse_number(num, &v);
+    free(num);
+    if (st != AEROLIN_OK)
+        return isinf(v) ? -1 : 0;
+    if (deg)
         v *= 3.14159265358979323846 / 180.0;
-    else if (*end)
-        return 0;
     *value = v;
-    return isfinite(v);
+    return 1;
 }
 
 static int set_condition(const flight_args *a, aerolin_trim_condition *c, const char *text)
@@ -304,8 +320,13 @@ static int set_condition(const flight_args *a, aerolin_trim_condition *c, const 
     char name[64];
     const char *value_text = split_assignment(text, name, sizeof name);
     double v;
-    if (!value_text || !parse_condition_value(value_text, &v))
-        return usage_error(a, "bad trim condition '%s' (expected NAME=VALUE)", text);
+    int ok = value_text ? parse_condition_value(value_text, &v) : 0;
+    if (ok < 0)
+        return usage_error(a, "trim condition '%.80s': the value is out of range (beyond "
+                              "+-1.8e308)", text);
+    if (!ok)
+        return usage_error(a, "bad trim condition '%.80s' (expected NAME=VALUE, VALUE a decimal "
+                              "number, angles in rad or with a deg suffix)", text);
     if (a->kind == AEROLIN_TRIM_GENERAL)
         return usage_error(a, "the trim condition '%s' needs --trim level, turn or pullup (the "
                               "general form takes --target NAME=VALUE)", text);
@@ -405,10 +426,9 @@ static int add_free(aerolin_trim *t, const char *spec)
     memcpy(hi_text, comma + 1, nh);
     hi_text[nh] = '\0';
     double lo = -HUGE_VAL, hi = HUGE_VAL;
-    char *end;
-    if (strspn(lo_text, " ") != nl && ((lo = strtod(lo_text, &end)), end[strspn(end, " ")]))
+    if (strspn(lo_text, " ") != nl && aerolin_parse_number(lo_text, &lo) != AEROLIN_OK)
         return aerolin_trim_add_free_spec(t, spec);
-    if (strspn(hi_text, " ") != nh && ((hi = strtod(hi_text, &end)), end[strspn(end, " ")]))
+    if (strspn(hi_text, " ") != nh && aerolin_parse_number(hi_text, &hi) != AEROLIN_OK)
         return aerolin_trim_add_free_spec(t, spec);
     int st = aerolin_trim_set_bounds(t, name, lo, hi);
     return st == AEROLIN_ERR_UNKNOWN ? aerolin_trim_add_free_spec(t, spec) : st;
@@ -425,9 +445,7 @@ static int parse_xdot(const char *text, char *name, size_t size, double *target)
         strcpy(name, text);
         return 0;
     }
-    char *end;
-    *target = strtod(value, &end);
-    return end == value || end[strspn(end, " ")] || !isfinite(*target) ? -1 : 0;
+    return aerolin_parse_number(value, target) == AEROLIN_OK ? 0 : -1;
 }
 
 /* Sets up and solves the trim. 0 with *report filled (status 0), or an exit status. */
@@ -449,11 +467,26 @@ static int run_trim(const flight_args *a, aerolin_trim *t, const aerolin_trim_co
             char name[128];
             double target;
             if (parse_xdot(it->text, name, sizeof name, &target) != 0)
-                return usage_error(a, "bad --xdot '%s' (expected STATE or STATE=VALUE)", it->text);
+                return usage_error(a, "bad --xdot '%.80s' (expected STATE or STATE=VALUE, VALUE "
+                                      "a decimal number)", it->text);
             st = aerolin_trim_add_xdot(t, name, target);
         }
         else if (it->what == ITEM_TARGET)
             st = aerolin_trim_add_equation(t, it->text);
+    }
+    /* After every equation exists (those of the kind and of --xdot/--target). */
+    for (int k = 0; st == AEROLIN_OK && k < a->nitems; k++) {
+        const item *it = &a->items[k];
+        char name[128];
+        const char *value = it->what == ITEM_TOL ? split_assignment(it->text, name, sizeof name)
+                                                  : NULL;
+        double tol;
+        if (it->what != ITEM_TOL)
+            continue;
+        if (!value || aerolin_parse_number(value, &tol) != AEROLIN_OK)
+            return usage_error(a, "bad --tolerance '%.80s' (expected EQUATION=TOLERANCE, e.g. "
+                                  "der(u)=1e-4)", it->text);
+        st = aerolin_trim_set_tolerance(t, name, tol);
     }
     if (st != AEROLIN_OK)
         return report_status(a, st, aerolin_ws_message(ws));
@@ -638,10 +671,21 @@ static int run(int cmd, int argc, char **argv)
             if (pst != AEROLIN_OK && rc == 0)
                 rc = report_status(&a, pst, "cannot print the trim report");
         }
+        /* A failed trim is never analysed: nothing goes to stdout (not even JSON), the
+         * message went to stderr, and the exit status is non-zero. */
         if (rc || cmd == CMD_TRIM)
             goto out;
+        if (report.status != AEROLIN_OK) {
+            rc = report_status(&a, report.status, report.message);
+            goto out;
+        }
         trim = &report;
         lin = report.linear;
+        /* The trim point may still not linearise (I - df/dxdot singular there). */
+        if (!report.have_linear && (st = aerolin_linearize(ws, &lin)) != AEROLIN_OK) {
+            rc = report_status(&a, st, aerolin_ws_message(ws));
+            goto out;
+        }
     } else if ((st = aerolin_linearize(ws, &lin)) != AEROLIN_OK) {
         rc = report_status(&a, st, aerolin_ws_message(ws));
         goto out;

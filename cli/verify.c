@@ -1,5 +1,5 @@
 /* verify.c - `aerolin verify FILE.dml`: runs a DAVE-ML file's check cases through the generated C. */
-#define _POSIX_C_SOURCE 200809L
+#define _POSIX_C_SOURCE 200809L /* open_memstream */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -141,8 +141,15 @@ static int make_plan(const aero_daveml_info *info, plan *p)
     return 0;
 }
 
+/* The verification model's text; *map (may be NULL) receives where its lines come from. */
+typedef struct line_map {
+    int *lines;     /* per line of the translated body, its line in the .dml file (0: a binding) */
+    int nlines;
+    int body_line;  /* the model line the body starts on */
+} line_map;
+
 static int build_text(const char *path, aero_diag *d, const aero_daveml_info *info, const plan *p,
-                      char **text)
+                      char **text, line_map *map)
 {
     int nbind = 0;
     const char **names = calloc((size_t)info->nvar + 1, sizeof *names);
@@ -191,6 +198,9 @@ static int build_text(const char *path, aero_diag *d, const aero_daveml_info *in
         sb_printf(&b, "\n");
     }
     /* A DAVE-ML file is a static function: the model has no states. */
+    int body_line = 2;
+    for (size_t k = 0; k < b.len; k++)
+        body_line += b.s[k] == '\n';
     sb_printf(&b, "\n%s\n", body);
     for (int k = 0; k < info->nvar; k++)
         if (p->out_index[k] >= 0)
@@ -218,6 +228,12 @@ static int build_text(const char *path, aero_diag *d, const aero_daveml_info *in
         goto out;
     *text = b.s;
     b.s = NULL;
+    if (map) {
+        map->lines = lines;
+        map->nlines = nlines;
+        map->body_line = body_line;
+        lines = NULL;
+    }
     rc = 0;
 out:
     free(b.s);
@@ -237,7 +253,7 @@ int aero_verify_model_text(const char *dml_path, aero_diag *d, char **text, aero
     if (aero_daveml_read_info(dml_path, d, info) != 0)
         return -1;
     plan p = {0};
-    int rc = make_plan(info, &p) == 0 ? build_text(dml_path, d, info, &p, text) : -1;
+    int rc = make_plan(info, &p) == 0 ? build_text(dml_path, d, info, &p, text, NULL) : -1;
     plan_free(&p);
     if (rc != 0)
         aero_daveml_info_free(info);
@@ -296,6 +312,80 @@ static void compare(worst *w, double got, double want, double tol, const char *w
     }
 }
 
+/* Copies the generator's messages about the verification model (label) to errf, each one at a
+ * line translated from the .dml file moved to that file and line, with the place in the
+ * verification model after it. Other lines are copied as they are. */
+static void relocate(FILE *errf, const char *msgs, const char *label, const char *dml_path,
+                     const line_map *map, int model_out)
+{
+    size_t ll = strlen(label);
+    for (const char *s = msgs; *s;) {
+        const char *nl = strchr(s, '\n');
+        size_t n = nl ? (size_t)(nl - s) : strlen(s);
+        const char *rest = NULL;
+        long line = 0, col = 0;
+        if (n > ll && !strncmp(s, label, ll) && s[ll] == ':' && isdigit((unsigned char)s[ll + 1])) {
+            char *e;
+            line = strtol(s + ll + 1, &e, 10);
+            if (*e == ':' && isdigit((unsigned char)e[1]))
+                col = strtol(e + 1, &e, 10);
+            if (*e == ':' && e[1] == ' ')
+                rest = e + 2;
+        }
+        long k = line - map->body_line;
+        if (rest && k >= 0 && k < map->nlines && map->lines && map->lines[k] > 0) {
+            fprintf(errf, "%s:%d: %.*s (at ", dml_path, map->lines[k], (int)(n - (size_t)(rest - s)),
+                    rest);
+            if (model_out)
+                fprintf(errf, "%s:%ld", label, line);
+            else
+                fprintf(errf, "line %ld", line);
+            if (col)
+                fprintf(errf, ":%ld", col);
+            fprintf(errf, "%s)\n", model_out ? "" : " of the verification model");
+        } else {
+            fprintf(errf, "%.*s\n", (int)n, s);
+        }
+        s += n + (nl != NULL);
+    }
+}
+
+/* Generates the verification model (text) into dir; returns its name (malloc'd), or NULL after
+ * saying so. The verification model exists as a file only with --model-out: messages about its
+ * lines name the .dml line they were translated from where there is one (relocate), and
+ * otherwise the verification model by a label that cannot be taken for a file name. */
+static char *generate_verification(const char *dml_path, const aero_verify_options *opt,
+                                   const char *text, const char *dir, const line_map *map,
+                                   aero_diag *d, FILE *errf)
+{
+    char label[1024];
+    const char *base = strrchr(dml_path, '/');
+    if (opt->model_out)
+        snprintf(label, sizeof label, "%s", opt->model_out);
+    else
+        snprintf(label, sizeof label, "%s (verification model)", base ? base + 1 : dml_path);
+    char *msgs = NULL;
+    size_t msglen = 0;
+    FILE *mem = open_memstream(&msgs, &msglen);
+    aero_diag d2;
+    aero_diag_init(&d2, mem ? mem : errf);
+    char *name = generate(label, text, dir,
+                          opt->template_dir ? opt->template_dir : default_templates(), &d2);
+    d->errors += d2.errors;
+    d->warnings += d2.warnings;
+    if (mem && fclose(mem) == 0 && msgs)
+        relocate(errf, msgs, label, dml_path, map, opt->model_out != NULL);
+    free(msgs);
+    if (!name && opt->model_out)
+        fprintf(errf, "aerolin verify: the verification model made from %s (written to %s) does "
+                "not generate\n", dml_path, opt->model_out);
+    else if (!name)
+        fprintf(errf, "aerolin verify: the verification model made from %s does not generate; "
+                "'%s:LINE:COL' is a place in that model, which --model-out FILE writes\n",
+                dml_path, label);
+    return name;
+}
+
 static const char *var_label(const aero_daveml_var *v) { return v->name[0] ? v->name : v->varid; }
 
 int aero_verify_file(const char *dml_path, const aero_verify_options *opt, int *npass, int *nfail)
@@ -315,9 +405,10 @@ int aero_verify_file(const char *dml_path, const aero_verify_options *opt, int *
     aero_cmodule cm = {0};
     int rc = 1, pass = 0, fail = 0;
     plan p = {0};
+    line_map map = {0};
 
     if (aero_daveml_read_info(dml_path, &d, &info) != 0 || make_plan(&info, &p) != 0 ||
-        build_text(dml_path, &d, &info, &p, &text) != 0)
+        build_text(dml_path, &d, &info, &p, &text, &map) != 0)
         goto out;
     if (opt->model_out) {
         FILE *f = fopen(opt->model_out, "w");
@@ -329,19 +420,9 @@ int aero_verify_file(const char *dml_path, const aero_verify_options *opt, int *
 
     if (aero_cmodule_open(&cm, "verify", "aerolin verify", errf) != 0)
         goto out;
-    /* Messages about the verification model name it after the .dml file (FILE.dml.aero); its text is
-     * what --model-out writes. */
-    char label[1024];
-    if (opt->model_out)
-        snprintf(label, sizeof label, "%s", opt->model_out);
-    else
-        snprintf(label, sizeof label, "%s.aero", dml_path);
-    name = generate(label, text, cm.dir, opt->template_dir ? opt->template_dir : default_templates(), &d);
-    if (!name) {
-        fprintf(errf, "aerolin verify: the model made from %s does not generate%s\n", dml_path,
-                opt->model_out ? "" : " (--model-out FILE writes it for inspection)");
+    name = generate_verification(dml_path, opt, text, cm.dir, &map, &d, errf);
+    if (!name)
         goto out;
-    }
     if (aero_cmodule_load(&cm, name, opt->cc, "aerolin verify", errf) != 0)
         goto out;
     const aerolin_model *m = (const aerolin_model *)cm.descriptor;
@@ -432,6 +513,7 @@ out:
     free(name);
     free(text);
     plan_free(&p);
+    free(map.lines);
     aero_daveml_info_free(&info);
     if (npass)
         *npass = pass;

@@ -4,7 +4,8 @@
  * already applied, and the lowered assignment list of every function the plan names. Guarantees
  * C99 that compiles warning-free, output that depends only on the model text, the templates and
  * the options (no dates, no absolute paths, nothing from memory addresses), and all-or-nothing
- * writing: a file is replaced only when its content changes, by a temporary renamed over it.
+ * writing: a file is replaced only when its content changes, all of a model's files together
+ * (a temporary directory in the output directory, a journal, renames; see aero_write_files).
  * Never changes the DAG or the model, never lowers (core/ does) and never runs a pass itself:
  * each function here takes its input and returns its output, in the order the driver runs them:
  *
@@ -85,7 +86,8 @@ typedef struct aero_gen_options {
 
 /* ---- before any work: the output directory and the templates (write.c) -- */
 /* Errors (reported to d) unless outdir is an existing directory and the model's name leaves
- * NAME.h distinct from aerolin_model.h. Returns 0 or -1. */
+ * NAME.h distinct from aerolin_model.h. Then, with outdir locked, finishes what an interrupted
+ * aerolin gen left there (see aero_write_files). Returns 0 or -1. */
 int aero_check_output(const aero_model *m, const char *outdir, aero_diag *d);
 
 /* The three templates, read whole: model.h.in, model.c.in and aerolin_model.h (copied as is). */
@@ -181,10 +183,14 @@ int aero_print_files(const aero_print_in *in, aero_gen_files *out, aero_diag *d)
 void aero_gen_files_free(aero_gen_files *f); /* NULL-safe */
 
 /* ---- writing (write.c) -------------------------------------------------- */
-/* Writes the files into outdir (errors at loc): each one that changes to a temporary first, then
- * every temporary renamed over its file; on any error every temporary is removed, so either
- * every changed file is replaced or none. *unchanged: how many were left untouched (same
- * content, same mtime). Returns 0 or -1. */
+/* Writes the files into outdir (errors at loc), all or none: with outdir locked (flock, so runs
+ * take turns), the changed ones are written and fsync'd into a temporary directory
+ * outdir/.aerolin-gen.XXXXXX, a journal naming them is written there, then each is renamed into
+ * place. Nothing is written when a target exists but is not a regular file; a failed rename is
+ * undone. A run killed during the renames is completed (from the journal) by the next run into
+ * outdir, which also removes stale temporaries. *unchanged: how many were left untouched (same
+ * content, same mtime). Test hook: AEROLIN_TEST_FAIL_AFTER_RENAMES=N exits (status 86) right
+ * after the N-th rename. Returns 0 or -1. */
 int aero_write_files(const char *outdir, const aero_gen_files *f, aero_loc loc, int *unchanged,
                      aero_diag *d);
 

@@ -46,7 +46,13 @@ typedef struct pctx {
     char *err;
     size_t errsz;
     int failed;
+    int depth;             /* print_node calls under way */
 } pctx;
+
+/* print_node recurses once per level of an inline expression; lowering keeps
+ * those at most AERO_INLINE_DEPTH_MAX deep (a few calls per level), so this
+ * guard only stops a caller that passes no such lowering (aero_print_expr). */
+enum { PRINT_DEPTH_MAX = 8 * AERO_INLINE_DEPTH_MAX };
 
 static void refuse(pctx *c, const char *msg)
 {
@@ -479,14 +485,26 @@ static void print_lookup(pctx *c, int n, int temp)
     aero_buf_putn(c->b, ")", 1);
 }
 
+static void print_node_kind(pctx *c, int n, int negated);
+
 static void print_node(pctx *c, int n, int root, int negated)
 {
-    const aero_node *nd = &c->g->nodes[n];
     if (c->failed) return;
     if (!root && aero_is_temp(c->temp_of, n)) {
         aero_buf_printf(c->b, "t%d", c->temp_of[n]);
         return;
     }
+    if (++c->depth > PRINT_DEPTH_MAX) {
+        refuse(c, "expression nested too deeply to print inline");
+        return;
+    }
+    print_node_kind(c, n, negated);
+    c->depth--;
+}
+
+static void print_node_kind(pctx *c, int n, int negated)
+{
+    const aero_node *nd = &c->g->nodes[n];
     switch (nd->kind) {
     case AN_NUM: print_number(c, negated ? -nd->v : nd->v); return;
     case AN_P: aero_buf_printf(c->b, "p[%d]", nd->leaf); return;
@@ -506,7 +524,7 @@ static void print_node(pctx *c, int n, int root, int negated)
 int aero_print_expr(aero_buf *b, const aero_dag *g, int node, const int *temp_of,
                     char *err, size_t errsz)
 {
-    pctx c = {b, g, temp_of, NULL, err, errsz, 0};
+    pctx c = {b, g, temp_of, NULL, err, errsz, 0, 0};
     if (node < 0 || node >= g->n) {
         refuse(&c, "bad node");
         return -1;
@@ -520,7 +538,7 @@ int aero_print_body(aero_buf *b, const aero_dag *g, const aero_lowered *L,
                     const aero_output *outs, const char *const *labels,
                     char *err, size_t errsz)
 {
-    pctx c = {b, g, L->temp_of, L, err, errsz, 0};
+    pctx c = {b, g, L->temp_of, L, err, errsz, 0, 0};
     for (int i = 0; i < L->nstmt && !c.failed; i++) {
         const aero_stmt *s = &L->stmt[i];
         const char *note = NULL;

@@ -1,13 +1,15 @@
 /* write.c - what makes the output reproducible: the banner and hash, template reading, all-or-nothing writing.
  *
  * Output is a function of the model text, the templates and the options only:
- * no dates, no absolute paths, nothing that depends on memory addresses. A
- * file is written to a temporary in the output directory and renamed over
- * the old one, and left untouched (same mtime) when its content would not
- * change. Either every changed file is replaced or none: temporaries are
- * written first and removed on any error.
+ * no dates, no absolute paths, nothing that depends on memory addresses. The
+ * files of a model are written into a temporary directory inside the output
+ * directory and renamed into place together (see "writing" below); a file
+ * whose content would not change is left untouched (same mtime).
  */
+#define _DEFAULT_SOURCE /* flock, beside POSIX.1-2008 */
 #define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <nettle/sha2.h>
@@ -15,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include "back/back_internal.h"
@@ -131,13 +134,48 @@ void be_banner(emitter *E, aero_buf *b, const char *file, const char *sha)
     aero_buf_puts(b, "\n */\n");
 }
 
-/* ---- writing ---------------------------------------------------------------- */
+/* ---- writing ----------------------------------------------------------------
+ * The files of a model reach the output directory D all together or not at all:
+ *  1. D is locked (flock on its descriptor) so that aerolin runs on D take turns; holding the lock,
+ *     whatever a run that died left in D is recovered (recover(), below);
+ *  2. each file is compared with D/NAME: unchanged ones are left alone (same mtime), and a D/NAME
+ *     that exists but is not a regular file (a directory) is an error before anything is written;
+ *  3. the changed ones are written into a fresh temporary directory D/.aerolin-gen.XXXXXX (same
+ *     filesystem) as new.NAME and fsync'd; each existing D/NAME gets a hard link old.NAME there;
+ *  4. the journal (the NAMEs, and whether each existed) is written, fsync'd and renamed into
+ *     place: from then on the new set is complete once every new.NAME is renamed to D/NAME;
+ *  5. the renames, D fsync'd, the temporary directory removed.
+ * A run killed before 4 leaves a temporary directory without a journal: the next run removes it
+ * (the old set was never touched). One killed during 5 leaves the journal: the next run finishes
+ * the renames first. A rename that fails in 5 is undone from the old.NAME links (a "rollback"
+ * marker first, so that a kill during the undoing is finished the same way by the next run). */
+
+#define TMP_PREFIX ".aerolin-gen."
+#define JOURNAL "journal"
+#define JOURNAL_PART "journal.part"
+#define ROLLBACK "rollback"
+#define JOURNAL_HEAD "aerolin gen journal 1\n"
+/* Tests only: exit (status 86, nothing cleaned up, as a kill would) after this many renames. */
+#define FAIL_HOOK "AEROLIN_TEST_FAIL_AFTER_RENAMES"
+
+typedef struct out_dir {
+    const char *path;  /* D as given */
+    int plen;          /* its length without trailing slashes, for messages */
+    int fd;            /* D, open */
+    int locked;        /* the flock is held: every temporary directory found is stale */
+    aero_diag *d;
+    aero_loc loc;
+} out_dir;
+
+/* Per file: a journal line's first character. */
+enum { J_BACKED = '=', J_NOBACKUP = '!', J_NEW = '+' };
 
 typedef struct out_file {
-    char *path, *tmp;
+    const char *name;  /* NAME, in D */
     const char *data;
     size_t len;
     int unchanged;
+    int state;         /* J_*: D/NAME existed (with or without a link old.NAME), or not */
 } out_file;
 
 static int write_all(int fd, const char *data, size_t len)
@@ -154,61 +192,354 @@ static int write_all(int fd, const char *data, size_t len)
     return 0;
 }
 
-static int write_files(aero_diag *d, aero_loc loc, out_file *files, int n)
+/* fsync, where the filesystem does not support it (EINVAL) taken as done. */
+static int sync_fd(int fd)
 {
+    return fsync(fd) < 0 && errno != EINVAL && errno != EROFS ? -1 : 0;
+}
+
+/* "new.NAME" and the like. */
+static void tmp_name(char *out, size_t n, const char *prefix, const char *name)
+{
+    snprintf(out, n, "%s%s", prefix, name);
+}
+
+static int outdir_open(out_dir *od, const char *path, aero_loc loc, aero_diag *d)
+{
+    od->path = path;
+    size_t n = strlen(path);
+    while (n > 1 && path[n - 1] == '/') n--;
+    od->plen = (int)n;
+    od->d = d;
+    od->loc = loc;
+    od->locked = 0;
+    od->fd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (od->fd < 0) {
+        aero_error(d, loc, "cannot open the output directory '%s': %s", path, strerror(errno));
+        return -1;
+    }
+    int r;
+    while ((r = flock(od->fd, LOCK_EX)) < 0 && errno == EINTR) continue;
+    /* Without a lock (a filesystem without flock) nothing is recovered: a temporary directory
+     * found could belong to a run still going. */
+    od->locked = r == 0;
+    return 0;
+}
+
+static void outdir_close(out_dir *od)
+{
+    if (od->fd >= 0) close(od->fd); /* releases the lock */
+    od->fd = -1;
+}
+
+/* Removes what a run puts into its temporary directory tname, then the directory; anything
+ * else found in it is left, and the directory with it. */
+static void remove_tmpdir(out_dir *od, const char *tname)
+{
+    int tfd = openat(od->fd, tname, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    DIR *dp = tfd >= 0 ? fdopendir(tfd) : NULL;
+    if (tfd >= 0 && !dp) close(tfd);
+    if (dp) {
+        struct dirent *e;
+        while ((e = readdir(dp)) != NULL) {
+            const char *n = e->d_name;
+            if (!strncmp(n, "new.", 4) || !strncmp(n, "old.", 4) || !strcmp(n, JOURNAL) ||
+                !strcmp(n, JOURNAL_PART) || !strcmp(n, ROLLBACK))
+                unlinkat(tfd, n, 0); /* never a directory */
+        }
+        closedir(dp);
+    }
+    unlinkat(od->fd, tname, AT_REMOVEDIR);
+}
+
+/* A journal's entries: state character and name per line after the head. Returns the count, or
+ * -1 when the journal is not one of ours (then the directory is left as it is). */
+static int read_journal(int tfd, char *buf, size_t cap, char **names, int *states, int max)
+{
+    int fd = openat(tfd, JOURNAL, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0) return errno == ENOENT ? 0 : -1;
+    size_t len = 0;
+    ssize_t r;
+    while (len + 1 < cap && (r = read(fd, buf + len, cap - 1 - len)) != 0) {
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) break;
+        len += (size_t)r;
+    }
+    close(fd);
+    buf[len] = '\0';
+    size_t hl = strlen(JOURNAL_HEAD);
+    if (len < hl || memcmp(buf, JOURNAL_HEAD, hl) || buf[len - 1] != '\n') return -1;
+    int n = 0;
+    for (char *p = buf + hl; *p; n++) {
+        char *nl = strchr(p, '\n');
+        *nl = '\0';
+        if (n == max || (p[0] != J_BACKED && p[0] != J_NOBACKUP && p[0] != J_NEW) || !p[1] ||
+            strchr(p + 1, '/') || !strcmp(p + 1, ".") || !strcmp(p + 1, ".."))
+            return -1;
+        states[n] = p[0];
+        names[n] = p + 1;
+        p = nl + 1;
+    }
+    return n;
+}
+
+static int exists_at(int fd, const char *name)
+{
+    struct stat st;
+    return fstatat(fd, name, &st, AT_SYMLINK_NOFOLLOW) == 0;
+}
+
+/* Finishes the set of the temporary directory tname (a run that died): forward when its
+ * renames had begun (journal, no rollback marker), back to the old set when a failed rename was
+ * being undone (rollback marker); then removes it. Returns 0, or -1 after an error. */
+static int recover_one(out_dir *od, const char *tname)
+{
+    int tfd = openat(od->fd, tname, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    if (tfd < 0) return 0; /* not a directory: not ours */
+    char buf[4096], *names[16];
+    int states[16], rc = 0;
+    int n = read_journal(tfd, buf, sizeof buf, names, states, 16);
+    if (n < 0) {
+        aero_warning(od->d, od->loc, "'%.*s/%s' has an unreadable journal; left as it is",
+                     od->plen, od->path, tname);
+        close(tfd);
+        return 0;
+    }
+    int back = n > 0 && exists_at(tfd, ROLLBACK);
+    for (int i = 0; i < n && !rc; i++) {
+        char nw[300], ol[300];
+        tmp_name(nw, sizeof nw, "new.", names[i]);
+        tmp_name(ol, sizeof ol, "old.", names[i]);
+        if (!back) {
+            if (exists_at(tfd, nw) && renameat(tfd, nw, od->fd, names[i]) < 0) rc = -1;
+        } else if (exists_at(tfd, ol)) {
+            if (renameat(tfd, ol, od->fd, names[i]) < 0) rc = -1;
+        } else if (states[i] == J_NEW && !exists_at(tfd, nw)) {
+            /* did not exist before and had been moved in: removed again */
+            if (unlinkat(od->fd, names[i], 0) < 0 && errno != ENOENT) rc = -1;
+        }
+        if (rc)
+            aero_error(od->d, od->loc, "cannot finish the interrupted write of '%.*s/%s' (from "
+                       "'%s'): %s", od->plen, od->path, names[i], tname, strerror(errno));
+    }
+    close(tfd);
+    if (rc) return -1;
+    if (n > 0) sync_fd(od->fd);
+    remove_tmpdir(od, tname);
+    return 0;
+}
+
+/* Temporaries of older aerolin versions: .NAME.c.tmpPID.N and .NAME.h.tmpPID.N. */
+static int old_style_temporary(const char *n)
+{
+    const char *t = strstr(n, ".tmp");
+    if (n[0] != '.' || !t || t - n < 3 || t[-2] != '.' || (t[-1] != 'c' && t[-1] != 'h'))
+        return 0;
+    const char *p = t + 4;
+    if (!isdigit((unsigned char)*p)) return 0;
+    while (isdigit((unsigned char)*p)) p++;
+    if (*p++ != '.' || !isdigit((unsigned char)*p)) return 0;
+    while (isdigit((unsigned char)*p)) p++;
+    return *p == '\0';
+}
+
+/* With the lock held: every temporary directory in D is stale; finish or remove each, and
+ * remove the temporaries of older versions. Only names of aerolin's own are looked at. */
+static int recover(out_dir *od)
+{
+    if (!od->locked) return 0;
+    int dfd = dup(od->fd);
+    DIR *dp = dfd >= 0 ? fdopendir(dfd) : NULL;
+    if (!dp) {
+        if (dfd >= 0) close(dfd);
+        return 0;
+    }
+    aero_buf stale = {0}; /* NUL-separated names: not changed while reading the directory */
+    struct dirent *e;
+    while ((e = readdir(dp)) != NULL)
+        if (!strncmp(e->d_name, TMP_PREFIX, strlen(TMP_PREFIX)) || old_style_temporary(e->d_name))
+            aero_buf_putn(&stale, e->d_name, strlen(e->d_name) + 1);
+    closedir(dp);
     int rc = 0;
-    for (int i = 0; i < n && !rc; i++) {
-        out_file *f = &files[i];
-        char *old;
-        size_t oldlen;
-        if (read_whole(f->path, &old, &oldlen) == 0) {
-            f->unchanged = oldlen == f->len && !memcmp(old, f->data, f->len);
-            free(old);
+    for (size_t off = 0; off < stale.len && !rc; off += strlen(stale.s + off) + 1) {
+        const char *n = stale.s + off;
+        struct stat st;
+        if (fstatat(od->fd, n, &st, AT_SYMLINK_NOFOLLOW) < 0) continue;
+        if (!strncmp(n, TMP_PREFIX, strlen(TMP_PREFIX))) {
+            if (S_ISDIR(st.st_mode)) rc = recover_one(od, n);
+        } else if (S_ISREG(st.st_mode)) {
+            unlinkat(od->fd, n, 0);
         }
-        if (f->unchanged) continue;
-        aero_buf t = {0};
-        const char *slash = strrchr(f->path, '/');
-        for (int attempt = 0; attempt < 100; attempt++) {
-            t.len = 0;
-            aero_buf_printf(&t, "%.*s.%s.tmp%ld.%d", (int)(slash ? slash - f->path + 1 : 0),
-                            f->path, slash ? slash + 1 : f->path, (long)getpid(), attempt);
-            if (t.failed) break;
-            int fd = open(t.s, O_WRONLY | O_CREAT | O_EXCL, 0666);
-            if (fd < 0 && errno == EEXIST) continue;
-            if (fd < 0) break;
-            f->tmp = t.s;
-            t.s = NULL;
-            int bad = write_all(fd, f->data, f->len) < 0;
-            if (close(fd) < 0) bad = 1;
-            if (bad) {
-                aero_error(d, loc, "cannot write %s: %s", f->tmp, strerror(errno));
-                rc = -1;
-            }
-            break;
-        }
-        if (!f->tmp && !rc) {
-            aero_error(d, loc, "cannot create a temporary file for %s: %s", f->path,
-                       strerror(errno));
-            rc = -1;
-        }
-        aero_buf_free(&t);
     }
-    for (int i = 0; i < n && !rc; i++) {
-        if (files[i].unchanged || !files[i].tmp) continue;
-        if (rename(files[i].tmp, files[i].path) < 0) {
-            aero_error(d, loc, "cannot rename %s to %s: %s", files[i].tmp, files[i].path,
-                       strerror(errno));
-            rc = -1;
-            break;
-        }
-        free(files[i].tmp);
-        files[i].tmp = NULL;
+    aero_buf_free(&stale);
+    return rc;
+}
+
+/* Compares file f with D/NAME: sets f->unchanged and f->state. Returns 0, or -1 after an error
+ * (D/NAME is not a regular file, or cannot be read). Opened without blocking: a FIFO named like
+ * an output must not hang the run. */
+static int compare_existing(out_dir *od, out_file *f)
+{
+    int fd = openat(od->fd, f->name, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    struct stat st;
+    if (fd < 0 && errno == ENOENT && fstatat(od->fd, f->name, &st, AT_SYMLINK_NOFOLLOW) < 0) {
+        f->state = J_NEW;
+        return 0;
     }
+    if (fd < 0 && errno == ENOENT) { /* a dangling symbolic link: replaced like a file */
+        f->state = J_NOBACKUP;
+        return 0;
+    }
+    if (fd < 0 || fstat(fd, &st) < 0) {
+        aero_error(od->d, od->loc, "cannot read '%.*s/%s': %s", od->plen, od->path, f->name,
+                   strerror(errno));
+        if (fd >= 0) close(fd);
+        return -1;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        aero_error(od->d, od->loc, "cannot write '%.*s/%s': it is %s, not a regular file; "
+                   "nothing was written", od->plen, od->path, f->name,
+                   S_ISDIR(st.st_mode) ? "a directory" : "a special file");
+        close(fd);
+        return -1;
+    }
+    f->state = J_NOBACKUP;
+    if ((size_t)st.st_size != f->len) {
+        close(fd);
+        return 0;
+    }
+    char *old = malloc(f->len + 1);
+    size_t got = 0;
+    ssize_t r = 0;
+    while (old && got < f->len && (r = read(fd, old + got, f->len - got)) != 0) {
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) break;
+        got += (size_t)r;
+    }
+    f->unchanged = old && got == f->len && !memcmp(old, f->data, f->len);
+    free(old);
+    close(fd);
+    return 0;
+}
+
+/* Writes new.NAME of every changed file into the temporary directory (tfd) and fsyncs it, links
+ * the old D/NAME as old.NAME, then writes the journal. Returns 0 or -1 after an error. */
+static int stage_files(out_dir *od, int tfd, const char *tname, out_file *files, int n)
+{
+    char nn[300];
+    aero_buf j = {0};
+    aero_buf_puts(&j, JOURNAL_HEAD);
     for (int i = 0; i < n; i++) {
-        if (files[i].tmp) unlink(files[i].tmp);
-        free(files[i].tmp);
-        files[i].tmp = NULL;
+        out_file *f = &files[i];
+        if (f->unchanged) continue;
+        tmp_name(nn, sizeof nn, "new.", f->name);
+        int fd = openat(tfd, nn, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        int bad = fd < 0 || write_all(fd, f->data, f->len) < 0 || sync_fd(fd) < 0;
+        int err = errno;
+        if (fd >= 0 && close(fd) < 0 && !bad) bad = 1, err = errno;
+        if (bad) {
+            aero_error(od->d, od->loc, "cannot write '%.*s/%s/%s': %s", od->plen, od->path, tname,
+                       nn, strerror(err));
+            aero_buf_free(&j);
+            return -1;
+        }
+        /* The old file stays reachable, to undo a rename that fails; where the filesystem has
+         * no hard links the undo cannot restore that one file. */
+        if (f->state == J_NOBACKUP) {
+            tmp_name(nn, sizeof nn, "old.", f->name);
+            if (linkat(od->fd, f->name, tfd, nn, 0) == 0) f->state = J_BACKED;
+        }
+        aero_buf_printf(&j, "%c%s\n", f->state, f->name);
     }
+    int fd = j.failed ? -1 : openat(tfd, JOURNAL_PART, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC,
+                                    0666);
+    int bad = fd < 0 || write_all(fd, j.s, j.len) < 0 || sync_fd(fd) < 0;
+    int err = j.failed ? ENOMEM : errno;
+    if (fd >= 0 && close(fd) < 0 && !bad) bad = 1, err = errno;
+    if (!bad && renameat(tfd, JOURNAL_PART, tfd, JOURNAL) < 0) bad = 1, err = errno;
+    if (!bad && sync_fd(tfd) < 0) bad = 1, err = errno;
+    aero_buf_free(&j);
+    if (bad)
+        aero_error(od->d, od->loc, "cannot write the journal in '%.*s/%s': %s", od->plen,
+                   od->path, tname, strerror(err));
+    return bad ? -1 : 0;
+}
+
+/* Undoes the first k renames after rename k failed: the rollback marker first (a kill now is
+ * finished backwards by the next run), then each old file back, each new one removed. */
+static void roll_back(out_dir *od, int tfd, out_file *files, int k)
+{
+    char nn[300];
+    int fd = openat(tfd, ROLLBACK, O_WRONLY | O_CREAT | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+        sync_fd(fd);
+        close(fd);
+        sync_fd(tfd);
+    }
+    for (int i = 0; i < k; i++) {
+        out_file *f = &files[i];
+        if (f->unchanged) continue;
+        tmp_name(nn, sizeof nn, "old.", f->name);
+        if (f->state == J_BACKED ? renameat(tfd, nn, od->fd, f->name) < 0
+                                 : f->state == J_NEW && unlinkat(od->fd, f->name, 0) < 0)
+            aero_error(od->d, od->loc, "cannot restore '%.*s/%s': %s", od->plen, od->path,
+                       f->name, strerror(errno));
+        else if (f->state == J_NOBACKUP)
+            aero_error(od->d, od->loc, "'%.*s/%s' is already the new version (no hard link to "
+                       "keep the old one)", od->plen, od->path, f->name);
+    }
+    sync_fd(od->fd);
+}
+
+/* The renames, in file order (test hook: FAIL_HOOK). Returns 0, or -1 after undoing them. */
+static int move_files(out_dir *od, int tfd, const char *tname, out_file *files, int n)
+{
+    const char *hook = getenv(FAIL_HOOK);
+    int stop = hook && *hook ? atoi(hook) : 0, done = 0;
+    char nn[300];
+    for (int i = 0; i < n; i++) {
+        if (files[i].unchanged) continue;
+        tmp_name(nn, sizeof nn, "new.", files[i].name);
+        if (renameat(tfd, nn, od->fd, files[i].name) < 0) {
+            aero_error(od->d, od->loc, "cannot rename '%.*s/%s/%s' to '%.*s/%s': %s; the old "
+                       "files are restored", od->plen, od->path, tname, nn, od->plen, od->path,
+                       files[i].name, strerror(errno));
+            roll_back(od, tfd, files, i);
+            return -1;
+        }
+        if (++done == stop) _exit(86);
+    }
+    sync_fd(od->fd);
+    return 0;
+}
+
+/* Steps 2-5 above with D locked and recovered. Returns 0 or -1 after an error. */
+static int write_set(out_dir *od, out_file *files, int n)
+{
+    int changed = 0;
+    for (int i = 0; i < n; i++) {
+        if (compare_existing(od, &files[i]) < 0) return -1;
+        changed += !files[i].unchanged;
+    }
+    if (!changed) return 0;
+    aero_buf t = {0};
+    aero_buf_printf(&t, "%.*s/%sXXXXXX", od->plen, od->path, TMP_PREFIX);
+    if (t.failed || !mkdtemp(t.s)) {
+        aero_error(od->d, od->loc, "cannot create a temporary directory in '%s': %s", od->path,
+                   t.failed ? "out of memory" : strerror(errno));
+        aero_buf_free(&t);
+        return -1;
+    }
+    const char *tname = strrchr(t.s, '/') + 1;
+    int tfd = openat(od->fd, tname, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    int rc = -1;
+    if (tfd < 0)
+        aero_error(od->d, od->loc, "cannot open '%s': %s", t.s, strerror(errno));
+    else if (stage_files(od, tfd, tname, files, n) == 0)
+        rc = move_files(od, tfd, tname, files, n);
+    if (tfd >= 0) close(tfd);
+    remove_tmpdir(od, tname);
+    aero_buf_free(&t);
     return rc;
 }
 
@@ -233,8 +564,15 @@ int aero_check_output(const aero_model *m, const char *outdir, aero_diag *d)
 {
     aero_loc loc = {m->file, 0, 0};
     struct stat st;
-    if (stat(outdir, &st) < 0 || !S_ISDIR(st.st_mode)) {
-        aero_error(d, loc, "output directory '%s' does not exist", outdir);
+    if (stat(outdir, &st) < 0) {
+        if (errno == ENOENT)
+            aero_error(d, loc, "output directory '%s' does not exist", outdir);
+        else
+            aero_error(d, loc, "output directory '%s': %s", outdir, strerror(errno));
+        return -1;
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        aero_error(d, loc, "output directory '%s' is not a directory", outdir);
         return -1;
     }
     if (!strcmp(m->name, "aerolin_model")) {
@@ -242,7 +580,12 @@ int aero_check_output(const aero_model *m, const char *outdir, aero_diag *d)
                            "aerolin_model.h)");
         return -1;
     }
-    return 0;
+    /* Before any work, so that even a run that fails later leaves no interrupted set behind. */
+    out_dir od;
+    if (outdir_open(&od, outdir, loc, d) < 0) return -1;
+    int rc = recover(&od);
+    outdir_close(&od);
+    return rc;
 }
 
 int aero_read_templates(const char *dir, aero_loc loc, aero_templates *t, aero_diag *d)
@@ -271,24 +614,16 @@ int aero_write_files(const char *outdir, const aero_gen_files *f, aero_loc loc, 
 {
     out_file files[AERO_NFILE];
     memset(files, 0, sizeof files);
-    int rc = 0;
     *unchanged = 0;
-    for (int i = 0; i < AERO_NFILE && !rc; i++) {
-        aero_buf p = {0};
-        aero_buf_printf(&p, "%s/%s", outdir, f->name[i]);
-        if (p.failed) {
-            aero_buf_free(&p);
-            aero_error(d, loc, "out of memory");
-            rc = -1;
-        }
-        files[i].path = p.s;
+    for (int i = 0; i < AERO_NFILE; i++) {
+        files[i].name = f->name[i];
         files[i].data = f->text[i].s ? f->text[i].s : "";
         files[i].len = f->text[i].len;
     }
-    if (!rc && write_files(d, loc, files, AERO_NFILE) < 0) rc = -1;
-    for (int i = 0; i < AERO_NFILE; i++) {
-        *unchanged += files[i].unchanged;
-        free(files[i].path);
-    }
+    out_dir od;
+    if (outdir_open(&od, outdir, loc, d) < 0) return -1;
+    int rc = recover(&od) == 0 && write_set(&od, files, AERO_NFILE) == 0 ? 0 : -1;
+    outdir_close(&od);
+    for (int i = 0; i < AERO_NFILE; i++) *unchanged += files[i].unchanged;
     return rc;
 }

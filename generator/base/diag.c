@@ -1,5 +1,7 @@
 /* diag.c - compiler-style diagnostics ("file:line:col: error: message"), counted, never fatal. */
+#include <ctype.h>
 #include <stdarg.h>
+#include <stdlib.h>
 #include "base/model.h"
 
 void aero_diag_init(aero_diag *d, FILE *out)
@@ -7,6 +9,54 @@ void aero_diag_init(aero_diag *d, FILE *out)
     d->out = out ? out : stderr;
     d->errors = 0;
     d->warnings = 0;
+}
+
+/* Names and quoted text come from the input, which may hold a 10 MB name: in a message, a quoted
+ * piece ('...') or a run without blanks longer than DIAG_LONG bytes keeps its first DIAG_KEEP bytes
+ * and says how long it was. Every message goes through here, so no caller has to remember it. */
+enum { DIAG_LONG = 128, DIAG_KEEP = 64 };
+
+static void put_short(FILE *out, const char *s, size_t n, int quoted)
+{
+    size_t keep = DIAG_KEEP;
+    while (keep > 0 && ((unsigned char)s[keep] & 0xC0) == 0x80)
+        keep--; /* not inside a UTF-8 sequence */
+    fprintf(out, "%s%.*s...%s (%zu bytes)", quoted ? "'" : "", (int)keep, s, quoted ? "'" : "", n);
+}
+
+static int word_char(char c) { return isalnum((unsigned char)c) || c == '_'; }
+
+static void put_message(FILE *out, const char *msg, size_t n)
+{
+    size_t i = 0;
+    while (i < n) {
+        size_t j = i;
+        if (msg[i] == '\'' && (i == 0 || !word_char(msg[i - 1]))) {
+            /* A quoted piece ends at a quote not followed by a letter ("pilot's" does not end it). */
+            for (j = i + 1; j < n && !(msg[j] == '\'' && (j + 1 == n || !word_char(msg[j + 1]))); j++)
+                ;
+            if (j < n) {
+                if (j - i - 1 > DIAG_LONG)
+                    put_short(out, msg + i + 1, j - i - 1, 1);
+                else
+                    fwrite(msg + i, 1, j - i + 1, out);
+                i = j + 1;
+                continue;
+            }
+            j = i;
+        }
+        while (j < n && !isspace((unsigned char)msg[j]))
+            j++;
+        if (j == i) {
+            fputc(msg[i++], out);
+        } else if (j - i > DIAG_LONG) {
+            put_short(out, msg + i, j - i, 0);
+            i = j;
+        } else {
+            fwrite(msg + i, 1, j - i, out);
+            i = j;
+        }
+    }
 }
 
 static void report(aero_diag *d, aero_loc loc, const char *kind,
@@ -25,7 +75,18 @@ static void report(aero_diag *d, aero_loc loc, const char *kind,
     else
         fprintf(out, "%s: ", loc.file);
     fprintf(out, "%s: ", kind);
-    vfprintf(out, fmt, ap);
+    va_list again;
+    va_copy(again, ap);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    char *msg = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (msg) {
+        vsnprintf(msg, (size_t)n + 1, fmt, again);
+        put_message(out, msg, (size_t)n);
+        free(msg);
+    } else {
+        vfprintf(out, fmt, again);
+    }
+    va_end(again);
     fputc('\n', out);
 }
 

@@ -29,7 +29,13 @@ void aero_derived_free(aero_derived *dv); /* NULL-safe */
  * or parameter symbol, with every def and temp substituted away (for reports
  * and tests; slow, exact). */
 gx_ex aero_total_derivative(aero_model *m, gx_ex e, gx_ex var);
-/* e with every def (recursively) substituted by its expression. */
+/* e with every def (recursively) substituted by its expression; -1 (and no
+ * GiNaC call) when that nests more than AERO_EXPAND_DEPTH_MAX definitions,
+ * since GiNaC recurses on the depth of what it would build. */
 gx_ex aero_expand_defs(aero_model *m, gx_ex e);
+#define AERO_EXPAND_DEPTH_MAX 256
+/* How many definitions (defs and derivative temporaries) nest in e: 0 if it
+ * uses none, 1 + the deepest of theirs otherwise; -1 on failure. */
+int aero_def_depth(aero_model *m, gx_ex e);
 
 #endif /* AEROLIN_GEN_CORE_H */

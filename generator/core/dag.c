@@ -244,10 +244,12 @@ void aero_dag_free(aero_dag *g)
 
 /* ---- canonical order ----------------------------------------------------- */
 
-int aero_dag_compare(const aero_dag *g, int a, int b)
+/* The order of two nodes by their own content, or 0 when only their kids
+ * can tell (same kind, fn and leaf; numbers and leaves always decide). */
+static int compare_head(const aero_dag *g, int a, int b, int *decided)
 {
-    if (a == b) return 0;
     const aero_node *x = &g->nodes[a], *y = &g->nodes[b];
+    *decided = 1;
     if (x->kind != y->kind) return x->kind < y->kind ? -1 : 1;
     if (x->kind == AN_NUM) {
         if (x->v != y->v) return x->v < y->v ? -1 : 1;
@@ -257,17 +259,60 @@ int aero_dag_compare(const aero_dag *g, int a, int b)
     if (AN_IS_LEAF(x->kind)) return x->leaf < y->leaf ? -1 : x->leaf > y->leaf;
     if (x->fn != y->fn) return x->fn < y->fn ? -1 : 1;
     if (x->leaf != y->leaf) return x->leaf < y->leaf ? -1 : 1; /* lookups: the table */
-    /* Lexicographic on the (sorted) kids, then shorter first: readable
-     * (x[0] before x[1], p-terms before x-terms) and, the kids being
-     * canonical nodes, a total order. Equal kids are the same node and cost
-     * nothing, so a comparison follows one path down the DAG. */
-    const int *xk = aero_kids(g, a), *yk = aero_kids(g, b);
-    int n = x->nkids < y->nkids ? x->nkids : y->nkids;
-    for (int i = 0; i < n; i++) {
-        int c = aero_dag_compare(g, xk[i], yk[i]);
-        if (c) return c;
+    *decided = 0;
+    return 0;
+}
+
+/* Lexicographic on the (sorted) kids, then shorter first: readable (x[0]
+ * before x[1], p-terms before x-terms) and, the kids being canonical nodes, a
+ * total order. Equal kids are the same node and cost nothing, so a comparison
+ * follows one path down the DAG - as deep as the DAG, which the model
+ * controls, so the path is an explicit stack (on the C stack while short). */
+typedef struct cmp_frame {
+    int a, b, i;
+} cmp_frame;
+
+int aero_dag_compare(const aero_dag *g, int a, int b)
+{
+    cmp_frame local[64], *st = local, *heap = NULL;
+    int sp = 0, cap = 64, result = 0, decided;
+    if (a == b) return 0;
+    result = compare_head(g, a, b, &decided);
+    if (decided) return result;
+    st[sp++] = (cmp_frame){a, b, 0};
+    while (sp) {
+        cmp_frame *f = &st[sp - 1];
+        const aero_node *x = &g->nodes[f->a], *y = &g->nodes[f->b];
+        int n = x->nkids < y->nkids ? x->nkids : y->nkids;
+        /* skip the equal kids (the same node) */
+        const int *xk = aero_kids(g, f->a), *yk = aero_kids(g, f->b);
+        while (f->i < n && xk[f->i] == yk[f->i]) f->i++;
+        if (f->i == n) {
+            result = x->nkids < y->nkids ? -1 : x->nkids > y->nkids;
+            if (result) break;
+            sp--; /* equal content: cannot happen for distinct interned nodes */
+            if (sp) st[sp - 1].i++;
+            continue;
+        }
+        int ka = xk[f->i], kb = yk[f->i];
+        result = compare_head(g, ka, kb, &decided);
+        if (decided) {
+            if (result) break;
+            f->i++;
+            continue;
+        }
+        if (sp == cap) {
+            cmp_frame *nst = malloc((size_t)cap * 2 * sizeof *nst);
+            if (!nst) abort(); /* a total order has no failure value */
+            memcpy(nst, st, (size_t)sp * sizeof *nst);
+            free(heap);
+            st = heap = nst;
+            cap *= 2;
+        }
+        st[sp++] = (cmp_frame){ka, kb, 0};
     }
-    return x->nkids < y->nkids ? -1 : x->nkids > y->nkids;
+    free(heap);
+    return result;
 }
 
 /* Stable merge sort by aero_dag_compare (qsort has no context argument). */

@@ -184,6 +184,10 @@ typedef struct aero_lowered {
     double ops_after;    /* the same in the printed code */
 } aero_lowered;
 
+/* The deepest an expression is printed inline: a node nested deeper becomes
+ * a temporary, so neither the printer nor a C compiler recurses further. */
+#define AERO_INLINE_DEPTH_MAX 32
+
 /* Builds the assignment list of one generated function. Returns 0, or -1
  * on allocation failure. */
 int aero_lower(const aero_dag *g, const aero_output *outs, int nout,

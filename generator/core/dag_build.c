@@ -21,12 +21,16 @@ typedef struct builder {
     int *sym_node;   /* symbol id -> node, or SYM_* */
     int nsym;
     aero_loc loc;    /* where to report */
-    const char *what; /* what is being converted, for messages */
+    const char *what; /* what is being converted, for messages (when def < 0) */
+    int def;         /* the def being converted (messages name it), or -1 */
 } builder;
 
 static void report(builder *b, const char *msg)
 {
-    aero_error(b->d, b->loc, "cannot generate C for %s: %s", b->what, msg);
+    char what[300];
+    if (b->def >= 0)
+        snprintf(what, sizeof what, "'%s'", b->m->defs[b->def].var.name);
+    aero_error(b->d, b->loc, "cannot generate C for %s: %s", b->def >= 0 ? what : b->what, msg);
 }
 
 static void report_ex(builder *b, gx_ex e, const char *why)
@@ -38,12 +42,65 @@ static void report_ex(builder *b, gx_ex e, const char *why)
     report(b, msg);
 }
 
-static int from_gx(builder *b, gx_ex e);
+/* The conversion walks the expressions and, through the symbols, the defs
+ * they use: a chain of lets is as deep as it is long, so the walk keeps its
+ * own stack (frames on the heap) instead of recursing. It visits exactly as
+ * the recursive definition would - kids in order, a def's body at its first
+ * use - so nodes are created in the same order. */
+typedef struct frame {
+    gx_ex e;
+    int kind;       /* gx_kind, or -1: a def's body is being converted */
+    int n, next;    /* kids to convert, the next one */
+    int base;       /* where this frame's kid results start on the ops stack */
+    int fn;         /* GX_FUNCTION: aero_fn, -2 sqrt, -3 a table lookup */
+    int table, partial, first;
+    int sym;        /* kind -1: the symbol id */
+    aero_loc saved_loc;
+    int saved_def;
+} frame;
 
-static int from_symbol(builder *b, gx_ex e)
+typedef struct walk {
+    frame *f;
+    int nf, cf;
+    int *ops;
+    int nops, cops;
+} walk;
+
+static int push_op(walk *w, int v)
+{
+    if (w->nops == w->cops) {
+        int nc = w->cops ? 2 * w->cops : 64;
+        int *p = realloc(w->ops, (size_t)nc * sizeof *p);
+        if (!p) return -1;
+        w->ops = p;
+        w->cops = nc;
+    }
+    w->ops[w->nops++] = v;
+    return 0;
+}
+
+static frame *push_frame(walk *w)
+{
+    if (w->nf == w->cf) {
+        int nc = w->cf ? 2 * w->cf : 64;
+        frame *p = realloc(w->f, (size_t)nc * sizeof *p);
+        if (!p) return NULL;
+        w->f = p;
+        w->cf = nc;
+    }
+    frame *f = &w->f[w->nf++];
+    memset(f, 0, sizeof *f);
+    f->base = w->nops;
+    return f;
+}
+
+/* A symbol: a leaf, a memoised def, or a def whose body must be converted
+ * now (then a frame is pushed and *pending set). Returns the node, or -1. */
+static int visit_symbol(builder *b, walk *w, gx_ex e, int *pending)
 {
     aero_model *m = b->m;
     int id = gx_symbol_id(m->gx, e);
+    *pending = 0;
     if (id < 0 || id >= b->nsym || id >= m->nsyms) {
         report_ex(b, e, "unknown symbol");
         return -1;
@@ -73,14 +130,10 @@ static int from_symbol(builder *b, gx_ex e)
     case AERO_ROLE_DEF:
     case AERO_ROLE_DTEMP: {
         gx_ex body;
-        aero_loc saved_loc = b->loc;
-        const char *saved_what = b->what;
-        char what[300];
+        int def = b->def;
         if (r.role == AERO_ROLE_DEF && r.index >= 0 && r.index < m->ndef) {
             body = m->defs[r.index].ex;
-            b->loc = m->defs[r.index].var.loc;
-            snprintf(what, sizeof what, "'%s'", m->defs[r.index].var.name);
-            b->what = what;
+            def = r.index;
         } else if (r.role == AERO_ROLE_DTEMP && b->dv && r.index >= 0 &&
                    r.index < b->dv->ntemp) {
             body = b->dv->dtemp_ex[r.index];
@@ -88,11 +141,21 @@ static int from_symbol(builder *b, gx_ex e)
             report_ex(b, e, "symbol with a bad index:");
             break;
         }
+        frame *f = push_frame(w);
+        if (!f) {
+            report(b, "out of memory");
+            break;
+        }
+        f->kind = -1;
+        f->sym = id;
+        f->saved_loc = b->loc;
+        f->saved_def = b->def;
+        f->e = body;
+        if (r.role == AERO_ROLE_DEF) b->loc = m->defs[def].var.loc;
+        b->def = def;
         *memo = SYM_BUSY;
-        node = from_gx(b, body); /* reports its own failures */
-        b->loc = saved_loc;
-        b->what = saved_what;
-        break;
+        *pending = 1;
+        return -1;
     }
     default:
         report_ex(b, e, "symbol with an unknown role:");
@@ -102,10 +165,13 @@ static int from_symbol(builder *b, gx_ex e)
     return node;
 }
 
-static int from_gx(builder *b, gx_ex e)
+/* Starts converting e: a number or a known symbol is done at once (its node,
+ * or -1 on failure); else a frame is pushed and *pending set. */
+static int visit(builder *b, walk *w, gx_ex e, int *pending)
 {
     gx_ctx *gx = b->m->gx;
     aero_dag *g = b->g;
+    *pending = 0;
     if (e < 0) {
         report(b, gx_last_error(gx, NULL, NULL));
         return -1;
@@ -127,29 +193,21 @@ static int from_gx(builder *b, gx_ex e)
         return id;
     }
     case GX_SYMBOL:
-        return from_symbol(b, e);
+        return visit_symbol(b, w, e, pending);
     case GX_ADD:
     case GX_MUL:
     case GX_POWER:
     case GX_FUNCTION: {
-        int n = gx_nops(gx, e), fn = -1, id = -1;
-        int table, partial, nargs, first;
+        int n = gx_nops(gx, e), fn = -1;
+        int table, partial, nargs, first = 0;
         if (kind == GX_FUNCTION && gx_table_ref(gx, e, &table, &partial, &nargs, &first) == 0) {
             if (table >= b->m->ntable || b->m->tables[table].ndims != nargs) {
                 report_ex(b, e, "a lookup of an unknown table:");
                 return -1;
             }
-            int args[AERO_TABLE_MAX_DIMS];
-            for (int i = 0; i < nargs; i++) {
-                args[i] = from_gx(b, gx_op(gx, e, first + i));
-                if (args[i] < 0) return -1;
-            }
-            g->err[0] = '\0';
-            id = aero_dag_table_result(g, aero_dag_lookup(g, table, nargs, args), partial + 1);
-            if (id < 0) report(b, g->err[0] ? g->err : "internal error");
-            return id;
-        }
-        if (kind == GX_FUNCTION) {
+            fn = -3;
+            n = nargs;
+        } else if (kind == GX_FUNCTION) {
             const char *name = gx_func_name(gx, e);
             if (name && !strcmp(name, "sqrt") && n == 1) {
                 fn = -2; /* sqrt(x) = x^(1/2) */
@@ -165,37 +223,26 @@ static int from_gx(builder *b, gx_ex e)
                 }
             }
         }
-        if (n < 0 || (kind == GX_POWER && n != 2)) {
+        if (fn != -3 && (n < 0 || (kind == GX_POWER && n != 2))) {
             report_ex(b, e, "malformed expression");
             return -1;
         }
-        int *ops = malloc((size_t)(n ? n : 1) * sizeof *ops);
-        if (!ops) {
+        frame *f = push_frame(w);
+        if (!f) {
             report(b, "out of memory");
             return -1;
         }
-        for (int i = 0; i < n; i++) {
-            ops[i] = from_gx(b, gx_op(gx, e, i));
-            if (ops[i] < 0) {
-                free(ops);
-                return -1;
-            }
+        f->e = e;
+        f->kind = kind;
+        f->n = n;
+        f->fn = fn;
+        if (fn == -3) {
+            f->table = table;
+            f->partial = partial;
+            f->first = first;
         }
-        g->err[0] = '\0';
-        if (kind == GX_ADD)
-            id = aero_dag_add(g, n, ops);
-        else if (kind == GX_MUL)
-            id = aero_dag_mul(g, n, ops);
-        else if (kind == GX_POWER)
-            id = aero_dag_pow(g, ops[0], ops[1]);
-        else if (fn == -2) {
-            int half = aero_dag_rational(g, 1, 2);
-            id = half < 0 ? -1 : aero_dag_pow(g, ops[0], half);
-        } else
-            id = aero_dag_call(g, (aero_fn)fn, n, ops);
-        free(ops);
-        if (id < 0) report(b, g->err[0] ? g->err : "internal error");
-        return id;
+        *pending = 1;
+        return -1;
     }
     case GX_OTHER:
     default:
@@ -204,8 +251,82 @@ static int from_gx(builder *b, gx_ex e)
     }
 }
 
+/* The node of a compound frame whose kids are all converted (ops). */
+static int build_node(builder *b, const frame *f, const int *ops)
+{
+    aero_dag *g = b->g;
+    int id, n = f->n;
+    g->err[0] = '\0';
+    if (f->fn == -3)
+        id = aero_dag_table_result(g, aero_dag_lookup(g, f->table, n, ops), f->partial + 1);
+    else if (f->kind == GX_ADD)
+        id = aero_dag_add(g, n, ops);
+    else if (f->kind == GX_MUL)
+        id = aero_dag_mul(g, n, ops);
+    else if (f->kind == GX_POWER)
+        id = aero_dag_pow(g, ops[0], ops[1]);
+    else if (f->fn == -2) {
+        int half = aero_dag_rational(g, 1, 2);
+        id = half < 0 ? -1 : aero_dag_pow(g, ops[0], half);
+    } else
+        id = aero_dag_call(g, (aero_fn)f->fn, n, ops);
+    if (id < 0) report(b, g->err[0] ? g->err : "internal error");
+    return id;
+}
+
+/* Ends the top frame with result r (-1: failed, already reported); a def
+ * frame memoises it and restores where messages point. */
+static int finish_frame(builder *b, walk *w, int r)
+{
+    frame *f = &w->f[--w->nf];
+    if (f->kind == -1) {
+        b->loc = f->saved_loc;
+        b->def = f->saved_def;
+        b->sym_node[f->sym] = r >= 0 ? r : SYM_FAILED;
+    }
+    w->nops = f->base;
+    return r;
+}
+
+static int from_gx(builder *b, walk *w, gx_ex e)
+{
+    gx_ctx *gx = b->m->gx;
+    int pending, r = visit(b, w, e, &pending);
+    int bottom = w->nf - pending;
+    while (w->nf > bottom) {
+        frame *f = &w->f[w->nf - 1];
+        if (pending) {
+            pending = 0; /* a new frame: nothing returned to it yet */
+        } else if (r < 0) {
+            r = finish_frame(b, w, -1); /* a kid failed: so does its parent */
+            continue;
+        } else if (f->kind != -1) {
+            if (push_op(w, r) < 0) {
+                report(b, "out of memory");
+                r = finish_frame(b, w, -1);
+                continue;
+            }
+            f->next++;
+        } else {
+            r = finish_frame(b, w, r); /* a def's body is its node */
+            continue;
+        }
+        if (f->kind == -1) {
+            r = visit(b, w, f->e, &pending);
+            continue;
+        }
+        if (f->next < f->n) {
+            int i = f->fn == -3 ? f->first + f->next : f->next;
+            r = visit(b, w, gx_op(gx, f->e, i), &pending);
+            continue;
+        }
+        r = finish_frame(b, w, build_node(b, f, w->ops + f->base));
+    }
+    return r;
+}
+
 static int convert_block(builder *b, const gx_ex *src, int *dst, int n, int rows,
-                         const char *block)
+                         const char *block, walk *w)
 {
     aero_model *m = b->m;
     char what[300];
@@ -222,7 +343,8 @@ static int convert_block(builder *b, const gx_ex *src, int *dst, int n, int rows
             snprintf(what, sizeof what, "%s of output %s", block, od->var.name);
         }
         b->what = what;
-        dst[k] = from_gx(b, src[k]);
+        b->def = -1;
+        dst[k] = from_gx(b, w, src[k]);
         if (dst[k] < 0) errs++;
     }
     return errs;
@@ -254,6 +376,9 @@ int aero_dag_build(aero_dag *g, aero_model *m, aero_derived *dv,
         return 1;
     }
     for (int i = 0; i < b.nsym; i++) b.sym_node[i] = SYM_UNSEEN;
+    b.def = -1;
+    walk w;
+    memset(&w, 0, sizeof w);
     dm->f = all;
     dm->fx = dm->f + nx;
     dm->fxd = dm->fx + (size_t)nx * nx;
@@ -263,14 +388,14 @@ int aero_dag_build(aero_dag *g, aero_model *m, aero_derived *dv,
     dm->yxd = dm->yx + (size_t)ny * nx;
     dm->yu = dm->yxd + (size_t)ny * nx;
 
-    convert_block(&b, dv->f, dm->f, nx, nx ? nx : 1, "f");
-    convert_block(&b, dv->fx, dm->fx, nx * nx, nx ? nx : 1, "fx");
-    convert_block(&b, dv->fxd, dm->fxd, nx * nx, nx ? nx : 1, "fxd");
-    convert_block(&b, dv->fu, dm->fu, nx * nu, nx ? nx : 1, "fu");
-    convert_block(&b, dv->y, dm->y, ny, ny ? ny : 1, "y");
-    convert_block(&b, dv->yx, dm->yx, ny * nx, ny ? ny : 1, "yx");
-    convert_block(&b, dv->yxd, dm->yxd, ny * nx, ny ? ny : 1, "yxd");
-    convert_block(&b, dv->yu, dm->yu, ny * nu, ny ? ny : 1, "yu");
+    convert_block(&b, dv->f, dm->f, nx, nx ? nx : 1, "f", &w);
+    convert_block(&b, dv->fx, dm->fx, nx * nx, nx ? nx : 1, "fx", &w);
+    convert_block(&b, dv->fxd, dm->fxd, nx * nx, nx ? nx : 1, "fxd", &w);
+    convert_block(&b, dv->fu, dm->fu, nx * nu, nx ? nx : 1, "fu", &w);
+    convert_block(&b, dv->y, dm->y, ny, ny ? ny : 1, "y", &w);
+    convert_block(&b, dv->yx, dm->yx, ny * nx, ny ? ny : 1, "yx", &w);
+    convert_block(&b, dv->yxd, dm->yxd, ny * nx, ny ? ny : 1, "yxd", &w);
+    convert_block(&b, dv->yu, dm->yu, ny * nu, ny ? ny : 1, "yu", &w);
 
     /* Name the nodes that are defs, first def (in dependency order) wins. */
     dm->nlabel = g->n;
@@ -307,6 +432,8 @@ int aero_dag_build(aero_dag *g, aero_model *m, aero_derived *dv,
         }
     }
     free(b.sym_node);
+    free(w.f);
+    free(w.ops);
     return d->errors - errors0;
 }
 

@@ -5,6 +5,13 @@
  * outermost and a sum is kept in a sign normal form, because the sign GiNaC
  * gives a sum varies from run to run; factors common to every term of a sum
  * are taken out. Nodes are made by dag.c's interning (dag_internal.h).
+ *
+ * The constructors call one another, but only a bounded number of levels
+ * deep whatever the model: they look at their operands' own kids (already
+ * normal), never further down. A sum's common factors are all taken out at
+ * once, so the inner sum factor_sum builds has none left (one more level);
+ * a power of a negated or a power base recurses once on a base that is
+ * neither (normal form); negate_term only interns.
  */
 #include <math.h>
 #include <stdlib.h>

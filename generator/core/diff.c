@@ -37,6 +37,7 @@ typedef struct diff_state {
     int *touched;       /* columns with an accumulator, in first-touch order */
     int ntouched;
     gx_ex zero;
+    int roles_cap;      /* room in m->roles (grown geometrically: one temp at a time) */
 } diff_state;
 
 static int gx_failed(diff_state *s, aero_loc loc, const char *what)
@@ -203,12 +204,16 @@ static gx_ex new_temp(diff_state *s, int def, int col, gx_ex ex)
         }
         dv->cap_temp = cap;
     }
-    aero_symref *roles = realloc(m->roles, (size_t)(m->nsyms + 1) * sizeof *roles);
-    if (!roles) {
-        aero_error(s->d, df->var.loc, "out of memory");
-        return -1;
+    if (m->nsyms + 1 > s->roles_cap) {
+        int cap = 2 * m->nsyms + 16;
+        aero_symref *roles = realloc(m->roles, (size_t)cap * sizeof *roles);
+        if (!roles) {
+            aero_error(s->d, df->var.loc, "out of memory");
+            return -1;
+        }
+        m->roles = roles;
+        s->roles_cap = cap;
     }
-    m->roles = roles;
     m->roles[m->nsyms].role = AERO_ROLE_DTEMP;
     m->roles[m->nsyms].index = dv->pub.ntemp;
     m->nsyms++;
@@ -280,6 +285,7 @@ aero_derived *aero_differentiate(aero_model *m, aero_diag *d)
     }
     diff_state s = {0};
     s.m = m;
+    s.roles_cap = m->nsyms;
     s.d = d;
     s.nv = 2 * m->nx + m->nu;
     s.dv = calloc(1, sizeof *s.dv);
@@ -447,10 +453,104 @@ static gx_ex expand_symbol(aero_model *m, const aero_derived *dv, gx_ex *memo, i
     return memo[id] >= 0 ? memo[id] : -1;
 }
 
+/* The defs and temps that e uses directly, as symbol ids (*ids malloc'd). */
+static int defs_in(aero_model *m, gx_ex e, int **ids)
+{
+    int n = gx_symbols_in(m->gx, e, NULL, 0), k = 0;
+    *ids = n < 0 ? NULL : malloc((size_t)(n ? n : 1) * sizeof **ids);
+    if (!*ids)
+        return -1;
+    gx_symbols_in(m->gx, e, *ids, n);
+    for (int i = 0; i < n; i++) {
+        int id = (*ids)[i];
+        if (id >= 0 && id < m->nsyms && (m->roles[id].role == AERO_ROLE_DEF ||
+                                         m->roles[id].role == AERO_ROLE_DTEMP))
+            (*ids)[k++] = id;
+    }
+    return k;
+}
+
+/* The body of def or temp symbol id, or -1. */
+static gx_ex body_of(const aero_model *m, const aero_derived *dv, int id)
+{
+    aero_symref r = m->roles[id];
+    if (r.role == AERO_ROLE_DEF && r.index >= 0 && r.index < m->ndef)
+        return m->defs[r.index].ex;
+    if (r.role == AERO_ROLE_DTEMP && dv && r.index >= 0 && r.index < dv->ntemp)
+        return dv->dtemp_ex[r.index];
+    return -1;
+}
+
+/* Depth-first with an explicit stack (a chain of lets is as deep as it is
+ * long): depth[id] once all the definitions id uses have theirs. */
+typedef struct depth_frame {
+    int id, nk, next;
+    int *kids;
+} depth_frame;
+
+int aero_def_depth(aero_model *m, gx_ex e)
+{
+    if (!m || !m->gx)
+        return -1;
+    const aero_derived *dv = derived_of(m);
+    int *depth = malloc((size_t)(m->nsyms ? m->nsyms : 1) * sizeof *depth);
+    depth_frame *st = malloc((size_t)(m->nsyms + 1) * sizeof *st);
+    int sp = 0, result = -1;
+    if (!depth || !st)
+        goto out;
+    for (int k = 0; k < m->nsyms; k++)
+        depth[k] = -1; /* -1 unseen, -2 on the stack */
+    st[0].id = -1;
+    st[0].next = 0;
+    st[0].nk = defs_in(m, e, &st[0].kids);
+    if (st[0].nk < 0)
+        goto out;
+    sp = 1;
+    while (sp) {
+        depth_frame *f = &st[sp - 1];
+        if (f->next < f->nk) {
+            int id = f->kids[f->next++];
+            gx_ex body = depth[id] == -1 ? body_of(m, dv, id) : -1;
+            if (depth[id] != -1 || body < 0) {
+                if (depth[id] == -1)
+                    depth[id] = 1; /* a temp whose set is gone: itself only */
+                continue;
+            }
+            depth[id] = -2; /* a cycle (refused by symbols.c) counts as nothing */
+            st[sp].id = id;
+            st[sp].next = 0;
+            st[sp].nk = defs_in(m, body, &st[sp].kids);
+            if (st[sp].nk < 0)
+                goto out;
+            sp++;
+            continue;
+        }
+        int d = 0;
+        for (int i = 0; i < f->nk; i++)
+            if (depth[f->kids[i]] > d)
+                d = depth[f->kids[i]];
+        free(f->kids);
+        sp--;
+        if (f->id < 0)
+            result = d;
+        else
+            depth[f->id] = d + 1;
+    }
+out:
+    while (sp > 0)
+        free(st[--sp].kids);
+    free(depth);
+    free(st);
+    return result;
+}
+
 gx_ex aero_expand_defs(aero_model *m, gx_ex e)
 {
     if (!m || !m->gx)
         return -1;
+    int depth = aero_def_depth(m, e);
+    if (depth < 0 || depth > AERO_EXPAND_DEPTH_MAX)
+        return -1; /* bounds expand_in/expand_symbol's recursion too */
     gx_ex *memo = malloc((size_t)(m->nsyms ? m->nsyms : 1) * sizeof *memo);
     if (!memo)
         return -1;

@@ -302,47 +302,90 @@ static void add_stmt(aero_lowered *L, int kind, int node, int id)
     s->id = id;
 }
 
-static void emit_temp(aero_lowered *L, char *hoist, const int *exact_of, int w);
-
 /* Emits pair k (after the pairs it is made of) unless already done; a pair
- * that is a hoisted product's value is emitted as that product. */
-static void emit_pair(aero_lowered *L, char *hoist, const int *exact_of, int k)
+ * that is a hoisted product's value is emitted as that product. Pairs nest
+ * as deep as a product has factors, so the post-order walk keeps its own
+ * stack (st: room for every pair; a pair refers only to earlier ones). */
+static void emit_pair(aero_lowered *L, char *hoist, int *st, int k)
 {
-    aero_pair *px = &L->pair[k];
-    if (px->temp >= 0) return;
-    if (px->a < 0) emit_pair(L, hoist, exact_of, -1 - px->a);
-    if (px->b < 0) emit_pair(L, hoist, exact_of, -1 - px->b);
-    px->temp = L->ntemp++;
-    if (px->exact >= 0) {
-        L->temp_of[px->exact] = px->temp;
-        hoist[px->exact] = EMITTED;
-        add_stmt(L, AERO_STMT_TEMP, px->exact, px->temp);
-    } else {
-        add_stmt(L, AERO_STMT_PAIR, -1, k);
+    int sp = 0;
+    if (L->pair[k].temp >= 0) return;
+    st[sp++] = k;
+    while (sp) {
+        aero_pair *px = &L->pair[st[sp - 1]];
+        if (px->temp >= 0) {
+            sp--;
+            continue;
+        }
+        if (px->a < 0 && L->pair[-1 - px->a].temp < 0) {
+            st[sp++] = -1 - px->a;
+            continue;
+        }
+        if (px->b < 0 && L->pair[-1 - px->b].temp < 0) {
+            st[sp++] = -1 - px->b;
+            continue;
+        }
+        px->temp = L->ntemp++;
+        if (px->exact >= 0) {
+            L->temp_of[px->exact] = px->temp;
+            hoist[px->exact] = EMITTED;
+            add_stmt(L, AERO_STMT_TEMP, px->exact, px->temp);
+        } else {
+            add_stmt(L, AERO_STMT_PAIR, -1, st[sp - 1]);
+        }
+        sp--;
     }
 }
 
 /* The pairs product w prints, before w. */
-static void emit_items(aero_lowered *L, char *hoist, const int *exact_of, int w)
+static void emit_items(aero_lowered *L, char *hoist, int *st, int w)
 {
     if (L->items_of[w] < 0) return;
     const int *it = L->items + L->items_of[w];
     for (int i = 0; i < L->nitems[w]; i++)
-        if (it[i] < 0) emit_pair(L, hoist, exact_of, -1 - it[i]);
+        if (it[i] < 0) emit_pair(L, hoist, st, -1 - it[i]);
 }
 
 /* Emits hoisted node w unless done; a product that is a pair's value is
  * emitted as that pair, whichever of the two is needed first. */
-static void emit_temp(aero_lowered *L, char *hoist, const int *exact_of, int w)
+static void emit_temp(aero_lowered *L, char *hoist, const int *exact_of, int *st, int w)
 {
     if (hoist[w] != 1) return;
     if (exact_of[w] >= 0) {
-        emit_pair(L, hoist, exact_of, exact_of[w]);
+        emit_pair(L, hoist, st, exact_of[w]);
         return;
     }
     L->temp_of[w] = L->ntemp++;
     hoist[w] = EMITTED;
     add_stmt(L, AERO_STMT_TEMP, w, L->temp_of[w]);
+}
+
+/* Makes a temporary of every reachable node whose inline expression would
+ * nest deeper than AERO_INLINE_DEPTH_MAX (a chain of lets used once each is
+ * one expression as deep as the chain is long): so the printer's recursion,
+ * and the compiler's, is bounded by that constant. Kids have smaller ids than
+ * their parents (a node is interned after its kids), so one pass in id order
+ * sees every kid first. depth[] is scratch (g->n entries). */
+static void limit_depth(const aero_dag *g, const char *seen, char *hoist, int *temp_of,
+                        double *depth)
+{
+    for (int v = 0; v < g->n; v++) {
+        const aero_node *nd = &g->nodes[v];
+        depth[v] = 0;
+        if (!seen[v] || AN_IS_LEAF(nd->kind)) continue;
+        const int *k = aero_kids(g, v);
+        double d = 0;
+        for (int i = 0; i < nd->nkids; i++)
+            if (!hoist[k[i]] && depth[k[i]] > d) d = depth[k[i]];
+        /* the shared sqrt(b) of b^(k/2) prints inline one level below b */
+        if (nd->aux >= 0 && nd->kind == AN_POW && !hoist[nd->aux] && depth[k[0]] + 1 > d)
+            d = depth[k[0]] + 1;
+        depth[v] = d + 1;
+        if (depth[v] > AERO_INLINE_DEPTH_MAX && nd->kind != AN_TABV) {
+            hoist[v] = 1;
+            temp_of[v] = 0; /* numbered when emitted */
+        }
+    }
 }
 
 /* Counts the uses of every node reachable from the outputs (a power's shared
@@ -437,7 +480,7 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
     L->stmt = malloc(((size_t)n + g->nkids + (size_t)nout + 1) * sizeof *L->stmt);
     L->lookup_grad = calloc((size_t)n + 1, 1);
     L->lookup_value = malloc(((size_t)n + 1) * sizeof *L->lookup_value);
-    int norder = 0;
+    int norder = 0, *pst = NULL;
     if (!uses || !hoist || !seen || !order || !pnode || !stack || !tree || !inl ||
         !L->temp_of || !L->stmt || !L->lookup_grad || !L->lookup_value)
         goto out;
@@ -460,6 +503,9 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
         if (hoist[v]) L->temp_of[v] = 0; /* numbered when emitted */
     }
 
+    /* Nesting: no printed expression may be deeper than AERO_INLINE_DEPTH_MAX. */
+    limit_depth(g, seen, hoist, L->temp_of, tree);
+
     /* 2. Shared pairs of factors (needs to know which nodes are
      * temporaries: a hoisted power is a factor, not a denominator). pnode:
      * a hoisted product -> the pair it is the value of. */
@@ -467,6 +513,8 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
     for (int v = 0; v < n; v++) pnode[v] = -1;
     for (int i = 0; i < L->npair; i++)
         if (L->pair[i].exact >= 0) pnode[L->pair[i].exact] = i;
+    pst = malloc(((size_t)L->npair + 1) * sizeof *pst);
+    if (!pst) goto out;
 
     /* 3. Statements in output order; the zero writes come last. */
     memset(seen, 0, (size_t)n);
@@ -501,8 +549,8 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
                     int w = f->node;
                     sp--;
                     order[norder++] = w;
-                    emit_items(L, hoist, pnode, w);
-                    emit_temp(L, hoist, pnode, w);
+                    emit_items(L, hoist, pst, w);
+                    emit_temp(L, hoist, pnode, pst, w);
                 }
             }
             add_stmt(L, AERO_STMT_OUT, root, o);
@@ -521,6 +569,7 @@ out:
     free(stack);
     free(tree);
     free(inl);
+    free(pst);
     if (rc < 0) aero_lowered_free(L);
     return rc;
 }

@@ -136,7 +136,8 @@ int xp_setup_point(xctx *X, const aero_point *pt, aero_diag *d)
         expr_info info;
         gx_ex v = -1;
         if (expr_check(&en->src, d, &info) == 0) {
-            v = gx_parse(g, info.gx_text);
+            int off;
+            v = expr_to_gx_by_name(g, &en->src, &info, &off);
             expr_info_free(&info);
         }
         if (v < 0) {

@@ -3,6 +3,7 @@
 #include <string.h>
 #include "explain/explain_internal.h"
 #include "front/expr.h"
+#include "core/core.h"
 
 typedef struct report {
     xctx *X;
@@ -91,26 +92,37 @@ static int emit_formula(report *R, const char *label, const char *lhs_text, cons
 }
 
 /* The temporaries e uses, transitively, marked in used[]. */
+/* Marks the temporaries e uses, and the ones those use: a worklist, since a
+ * chain of lets makes a chain of temporaries as long. */
 static int mark_temps(xctx *X, gx_ex e, char *used)
 {
-    int n = gx_symbols_in(X->g, e, NULL, 0);
-    if (n < 0)
+    int *work = malloc((size_t)(X->ntemp ? X->ntemp : 1) * sizeof *work);
+    int nwork = 0, rc = 0;
+    if (!work)
         return -1;
-    int *ids = malloc((size_t)(n ? n : 1) * sizeof *ids);
-    if (!ids)
-        return -1;
-    gx_symbols_in(X->g, e, ids, n);
-    int rc = 0;
-    for (int k = 0; k < n && rc == 0; k++) {
-        if (ids[k] >= X->m->nsyms || X->m->roles[ids[k]].role != AERO_ROLE_DTEMP)
-            continue;
-        int t = X->m->roles[ids[k]].index;
-        if (t < 0 || t >= X->ntemp || used[t])
-            continue;
-        used[t] = 1;
-        rc = mark_temps(X, X->dv->dtemp_ex[t], used);
+    for (;;) {
+        int n = gx_symbols_in(X->g, e, NULL, 0);
+        int *ids = n < 0 ? NULL : malloc((size_t)(n ? n : 1) * sizeof *ids);
+        if (!ids) {
+            rc = -1;
+            break;
+        }
+        gx_symbols_in(X->g, e, ids, n);
+        for (int k = 0; k < n; k++) {
+            if (ids[k] >= X->m->nsyms || X->m->roles[ids[k]].role != AERO_ROLE_DTEMP)
+                continue;
+            int t = X->m->roles[ids[k]].index;
+            if (t < 0 || t >= X->ntemp || used[t])
+                continue;
+            used[t] = 1; /* each temp enters the worklist once: ntemp is room enough */
+            work[nwork++] = t;
+        }
+        free(ids);
+        if (!nwork)
+            break;
+        e = X->dv->dtemp_ex[work[--nwork]];
     }
-    free(ids);
+    free(work);
     return rc;
 }
 
@@ -219,6 +231,21 @@ static int emit_entry(report *R, row_cache *rc, const dentry *en)
     }
     if (!R->opt->omit_chain && emit_chain(R, lhs, lhs_tex, chain) != 0)
         status = -1;
+    /* The general form substitutes every definition away: GiNaC recurses on
+     * its depth, so past a limit it is left out (and the point value with it). */
+    int depth = status == 0 ? aero_def_depth(m, en->block <= B_FU ? X->dv->f[en->row] : X->dv->y[en->row]) : 0;
+    if (depth > AERO_EXPAND_DEPTH_MAX) {
+        aero_buf_printf(&R->out,
+                        R->md ? "General form omitted: it nests %d definitions, more than the %d "
+                                "that explain expands.\n\n"
+                              : "  general form omitted: it nests %d definitions, more than the %d "
+                                "that explain expands\n",
+                        depth, AERO_EXPAND_DEPTH_MAX);
+        if (!R->md)
+            aero_buf_puts(&R->out, "\n");
+        free(lhs_tex);
+        return 0;
+    }
     gx_ex general = status == 0 ? xp_entry_general(m, X->dv, rc, en) : -1;
     if (general < 0)
         status = -1;
@@ -283,7 +310,8 @@ static void emit_header(report *R)
             expr_info info;
             gx_ex v = -1;
             if (expr_check(&en->src, NULL, &info) == 0) {
-                v = gx_parse(X->g, info.gx_text);
+                int off;
+                v = expr_to_gx_by_name(X->g, &en->src, &info, &off);
                 expr_info_free(&info);
             }
             if (v >= 0) {

@@ -14,6 +14,7 @@
 #include <libxml/xmlerror.h>
 
 #include "front/daveml_internal.h"
+#include "front/readfile.h"
 
 /* The translation works in three steps: collect every definition of the file (variables, breakpoint
  * sets, tables, functions) with its checks, then write the model text (breakpoints, tables, one `let`
@@ -321,10 +322,18 @@ static void collect_checks(translator *t, xmlNode *cd, aero_daveml_info *info)
 }
 
 /* ---- libxml2 messages as diagnostics ------------------------------------------------------------------ */
+/* A message from inside an entity's replacement text (libxml2 gives it no file) has a line that
+ * counts within that text, not the file: it is held back, and said (once, at the file) only if the
+ * document itself reports nothing, which it does where the entity is used. Warnings from there are
+ * dropped: an element in an entity is parsed apart from the document's namespace declarations, and
+ * libxml2 warns about that for every such element. */
 static void xml_error(void *ctx, xmlErrorPtr e)
 {
     translator *t = ctx;
     if (!e || e->level == XML_ERR_NONE)
+        return;
+    int in_entity = e->file == NULL;
+    if (in_entity && e->level == XML_ERR_WARNING)
         return;
     char msg[512];
     snprintf(msg, sizeof msg, "%s", e->message ? e->message : "XML error");
@@ -334,10 +343,20 @@ static void xml_error(void *ctx, xmlErrorPtr e)
     aero_loc loc = {t->path, e->line > 0 ? e->line : 0, e->int2 > 0 ? e->int2 : 0};
     if (e->level == XML_ERR_WARNING) {
         aero_warning(t->d, loc, "%s", msg);
-    } else {
-        aero_error(t->d, loc, "%s", msg);
-        t->errors++;
+        return;
     }
+    t->errors++;
+    if (in_entity) {
+        if (!t->xml_held[0])
+            snprintf(t->xml_held, sizeof t->xml_held, "%s", msg);
+        return;
+    }
+    if (strcmp(msg, t->xml_last) == 0 && loc.line == t->xml_last_line)
+        return; /* libxml2 says some things twice */
+    snprintf(t->xml_last, sizeof t->xml_last, "%s", msg);
+    t->xml_last_line = loc.line;
+    aero_error(t->d, loc, "%s", msg);
+    t->xml_said = 1;
 }
 
 /* ---- the entry point ---------------------------------------------------------------------------------- */
@@ -422,52 +441,64 @@ static void fill_info(translator *t, xmlNode *root, aero_daveml_info *info)
     }
 }
 
-/* The file's bytes, with old-Mac line ends (a CR alone) made LF: XML reads them as line ends, but
- * libxml2 counts lines by LF only, and messages need the right line. */
-static char *read_file(const char *path, size_t *len)
+/* External entities and external parameter entities are never read: a DAVE-ML file is read as the
+ * bytes that were checked and hashed, and entity substitution (XML_PARSE_NOENT, for the internal
+ * entities a file may declare) must not turn into reading other files (XXE). */
+static xmlParserInputPtr refuse_external(const char *url, const char *id, xmlParserCtxtPtr ctxt)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 65536, n = 0;
-    char *buf = xalloc(cap);
-    size_t got;
-    while ((got = fread(buf + n, 1, cap - n, f)) > 0) {
-        n += got;
-        if (n == cap)
-            buf = xgrow(buf, cap *= 2);
+    translator *t = ctxt ? ctxt->_private : NULL;
+    if (t) {
+        /* An entity is loaded through a context of its own: the document's says where. */
+        xmlParserCtxtPtr doc = t->xml_ctxt;
+        aero_loc loc = {t->path, doc && doc->input ? doc->input->line : 0, 0};
+        aero_error(t->d, loc, "external entity '%s' is not read: a DAVE-ML file must be "
+                   "self-contained (internal entities are substituted)", url ? url : id ? id : "");
+        t->errors++;
     }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(buf);
-        errno = EIO;
-        return NULL;
-    }
-    for (size_t k = 0; k < n; k++)
-        if (buf[k] == '\r' && (k + 1 == n || buf[k + 1] != '\n'))
-            buf[k] = '\n';
-    *len = n;
-    return buf;
+    return NULL;
 }
 
-/* The parsed document, or NULL after a reported error (libxml2's own messages go to t->d). */
-static xmlDoc *read_document(translator *t, aero_loc file_loc)
+/* The parsed document, or NULL after a reported error (libxml2's own messages go to t->d). The
+ * bytes are copied with old-Mac line ends (a CR alone) made LF: XML reads them as line ends, but
+ * libxml2 counts lines by LF only, and messages need the right line. */
+static xmlDoc *read_document(translator *t, aero_loc file_loc, const char *data, size_t len)
 {
     aero_diag *d = t->d;
-    const char *path = t->path;
-    xmlDoc *doc = NULL;
-    size_t len = 0;
-    char *buf = read_file(path, &len);
-    if (!buf) {
-        aero_error(d, file_loc, "cannot read the DAVE-ML file: %s", strerror(errno));
+    if (len > INT32_MAX) {
+        aero_error(d, (aero_loc){NULL, 0, 0}, "%s: %s", t->path, fe_read_problem(FE_READ_TOO_LARGE));
         t->errors++;
         return NULL;
     }
-    xmlSetStructuredErrorFunc(t, xml_error);
-    doc = len > INT32_MAX ? NULL : xmlReadMemory(buf, (int)len, path, NULL, XML_PARSE_NONET | XML_PARSE_BIG_LINES);
-    xmlSetStructuredErrorFunc(NULL, NULL);
+    char *buf = xalloc(len + 1);
+    memcpy(buf, data, len);
+    for (size_t k = 0; k < len; k++)
+        if (buf[k] == '\r' && (k + 1 == len || buf[k + 1] != '\n'))
+            buf[k] = '\n';
+    xmlDoc *doc = NULL;
+    xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
+    if (ctxt) {
+        ctxt->_private = t;
+        t->xml_ctxt = ctxt;
+        xmlExternalEntityLoader saved = xmlGetExternalEntityLoader();
+        xmlSetExternalEntityLoader(refuse_external);
+        xmlSetStructuredErrorFunc(t, xml_error);
+        /* NOENT substitutes internal entities; libxml2's entity-amplification checks stay on (no
+         * XML_PARSE_HUGE), so a "billion laughs" file is refused; no DTD is loaded (no DTDLOAD),
+         * and NONET keeps the network out whatever happens. */
+        doc = xmlCtxtReadMemory(ctxt, buf, (int)len, t->path, NULL,
+                                XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOENT);
+        xmlSetStructuredErrorFunc(NULL, NULL);
+        xmlSetExternalEntityLoader(saved);
+        xmlFreeParserCtxt(ctxt);
+        t->xml_ctxt = NULL;
+    }
     free(buf);
+    if (t->xml_held[0] && !t->xml_said)
+        aero_error(d, file_loc, "%s (in the replacement text of an entity)", t->xml_held);
+    if (doc && t->errors) { /* an external entity was refused: the document is not whole */
+        xmlFreeDoc(doc);
+        doc = NULL;
+    }
     if (!doc) {
         if (!t->errors) {
             aero_error(d, file_loc, "cannot parse the DAVE-ML file");
@@ -600,9 +631,10 @@ static void free_translator(translator *t)
 }
 
 /* info_only: collect and check the definitions and read the check cases, but write no text. */
-static int run(const char *path, const char *prefix, int nbind, const char *const *bind_names,
-               const char *const *bind_exprs, const aero_loc *bind_loc, aero_diag *d, char **text,
-               int **lines, int *nlines, aero_daveml_info *info, int info_only)
+static int run(const char *path, const char *data, size_t len, const char *prefix, int nbind,
+               const char *const *bind_names, const char *const *bind_exprs,
+               const aero_loc *bind_loc, aero_diag *d, char **text, int **lines, int *nlines,
+               aero_daveml_info *info, int info_only)
 {
     translator tr = {0}, *t = &tr;
     t->info_only = info_only;
@@ -623,7 +655,22 @@ static int run(const char *path, const char *prefix, int nbind, const char *cons
         return -1;
     }
 
-    xmlDoc *doc = read_document(t, file_loc);
+    char *own = NULL;
+    xmlDoc *doc = NULL;
+    if (!data) {
+        fe_read_status st = fe_read_input(path, &own, &len);
+        if (st == FE_READ_OPEN || st == FE_READ_IO)
+            aero_error(d, file_loc, "cannot read the DAVE-ML file: %s", strerror(errno));
+        else if (st != FE_READ_OK)
+            aero_error(d, (aero_loc){NULL, 0, 0}, "%s: %s", path, fe_read_problem(st));
+        if (st != FE_READ_OK) {
+            t->errors++;
+            goto done;
+        }
+        data = own;
+    }
+    doc = read_document(t, file_loc, data, len);
+    free(own);
     if (!doc)
         goto done;
     xmlNode *root = xmlDocGetRootElement(doc);
@@ -674,12 +721,22 @@ int aero_daveml_translate(const char *path, const char *prefix, int nbind,
                           const aero_loc *bind_loc, aero_diag *d, char **text, int **lines,
                           int *nlines, aero_daveml_info *info)
 {
-    return run(path, prefix, nbind, bind_names, bind_exprs, bind_loc, d, text, lines, nlines, info, 0);
+    return run(path, NULL, 0, prefix, nbind, bind_names, bind_exprs, bind_loc, d, text, lines, nlines,
+               info, 0);
+}
+
+int aero_daveml_translate_data(const char *path, const char *data, size_t len, const char *prefix,
+                               int nbind, const char *const *bind_names,
+                               const char *const *bind_exprs, const aero_loc *bind_loc,
+                               aero_diag *d, char **text, int **lines, int *nlines)
+{
+    return run(path, data, len, prefix, nbind, bind_names, bind_exprs, bind_loc, d, text, lines,
+               nlines, NULL, 0);
 }
 
 int aero_daveml_read_info(const char *path, aero_diag *d, aero_daveml_info *info)
 {
     char *text = NULL;
     int *lines = NULL, nlines = 0;
-    return run(path, "dml", 0, NULL, NULL, NULL, d, &text, &lines, &nlines, info, 1);
+    return run(path, NULL, 0, "dml", 0, NULL, NULL, NULL, d, &text, &lines, &nlines, info, 1);
 }

@@ -86,6 +86,13 @@ int aero_daveml_translate(const char *path, const char *prefix, int nbind,
                           const aero_loc *bind_loc, aero_diag *d, char **text, int **lines,
                           int *nlines, aero_daveml_info *info);
 
+/* As aero_daveml_translate (without info), on the file's bytes already read: data, len (path only
+ * names the file in messages). The importer reads a file once, for its hash and its translation. */
+int aero_daveml_translate_data(const char *path, const char *data, size_t len, const char *prefix,
+                               int nbind, const char *const *bind_names,
+                               const char *const *bind_exprs, const aero_loc *bind_loc,
+                               aero_diag *d, char **text, int **lines, int *nlines);
+
 /* Reads only what the file declares and its check cases (no text is made, so inputs need no
  * bindings, and expressions are not looked at). Returns 0, or reports errors to d and returns -1
  * (info is then zeroed); warnings are left to aero_daveml_translate. */

@@ -107,6 +107,12 @@ typedef struct translator {
     int info_only;            /* read declarations and check cases only */
     int nungridded;
     xmlNode **ungridded;      /* the ungriddedTableDefs, refused, for better messages about references */
+    /* libxml2's messages (daveml.c, xml_error) */
+    char xml_held[512];       /* the first error inside an entity's text, said only if nothing else is */
+    char xml_last[512];       /* the last error said, and its line: repeats are dropped */
+    int xml_last_line;
+    int xml_said;
+    void *xml_ctxt;           /* the document's parser context while it is read */
 } translator;
 
 #define GROW(arr, n, cap)                                                   \

@@ -1,4 +1,4 @@
-/* expr.c - checks one model expression and rewrites it into unambiguous text for gx_parse. */
+/* expr.c - checks one model expression and builds its syntax tree, with explicit stacks (no recursion). */
 #include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
@@ -7,33 +7,32 @@
 #include "front/alloc.h"
 #include "front/expr.h"
 
-/* printf into a new string. */
-static char *format(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-static char *format(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(NULL, 0, fmt, ap);
-    va_end(ap);
-    char *s = fe_alloc((size_t)n + 1);
-    va_start(ap, fmt);
-    vsnprintf(s, (size_t)n + 1, fmt, ap);
-    va_end(ap);
-    return s;
-}
-
 /* ---- names ----------------------------------------------------------------- */
 
 typedef struct function {
     const char *name;
     int arity;
+    int fn; /* expr_fn; -1 for der */
 } function;
 
 static const function functions[] = {
-    {"sqrt", 1}, {"exp", 1},   {"log", 1},  {"sin", 1},  {"cos", 1},
-    {"tan", 1},  {"asin", 1},  {"acos", 1}, {"atan", 1}, {"atan2", 2},
-    {"abs", 1},  {"sign", 1},  {"min", 2},  {"max", 2},  {"if", 3},
-    {"floor", 1}, {"ceil", 1}, {"der", 1},  {NULL, 0}};
+    {"sqrt", 1, EXPR_FN_SQRT},   {"exp", 1, EXPR_FN_EXP},     {"log", 1, EXPR_FN_LOG},
+    {"sin", 1, EXPR_FN_SIN},     {"cos", 1, EXPR_FN_COS},     {"tan", 1, EXPR_FN_TAN},
+    {"asin", 1, EXPR_FN_ASIN},   {"acos", 1, EXPR_FN_ACOS},   {"atan", 1, EXPR_FN_ATAN},
+    {"atan2", 2, EXPR_FN_ATAN2}, {"abs", 1, EXPR_FN_ABS},     {"sign", 1, EXPR_FN_SIGN},
+    {"min", 2, EXPR_FN_MIN},     {"max", 2, EXPR_FN_MAX},     {"if", 3, EXPR_FN_IFPOS},
+    {"floor", 1, EXPR_FN_FLOOR}, {"ceil", 1, EXPR_FN_CEIL},   {"der", 1, -1},
+    {NULL, 0, 0}};
+
+/* GiNaC's names of the functions (shim.h), by expr_fn. */
+static const char *const gx_names[] = {
+    "sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan", "atan2",
+    "abs", "sign", "min", "max", "ifpos", "ifnonneg", "floor", "ceil", "unknown"};
+
+const char *expr_fn_name(int fn)
+{
+    return fn >= 0 && fn <= EXPR_FN_UNKNOWN ? gx_names[fn] : "unknown";
+}
 
 static const char *const keywords[] = {"pi",    "model", "states",      "inputs", "param",
                                        "let",   "output", "point",      "breakpoints",
@@ -73,10 +72,27 @@ typedef struct token {
     int or_equal; /* TK_CMP: <= or >= */
 } token;
 
+/* A value on the parse's value stack: its root node, levels and where its text starts. */
+typedef struct value {
+    int root, depth, start;
+} value;
+
+/* A pending grammar rule on the explicit stack (see the grammar below). */
+typedef struct frame {
+    unsigned char kind, state;
+    char ops[3];     /* FR_CHAIN: its operators, "+-" (a sum) or "*\/" (a term) */
+    char inv;        /* FR_CHAIN: the operator before the operand being parsed is - or / */
+    int count;       /* FR_CHAIN: operands so far; FR_CALL: arguments; FR_VALUE: 1 while skipping */
+    int start, open; /* where it starts; FR_CALL, FR_PAREN: the '(' */
+    int fn, table;   /* FR_CALL: the function (-1: none) or the table (-1: none) */
+    int strict;      /* FR_CALL of if(): its comparison is strict */
+    token tok;       /* FR_CALL: the name; FR_COND: the comparison */
+} frame;
+
 typedef struct parser {
     const aero_expr_src *src;
     const char *s;
-    int n, pos, depth;
+    int n, pos;
     token tok;
     aero_diag *d;
     int errors;
@@ -86,6 +102,14 @@ typedef struct parser {
     const expr_tables *tables;
     expr_ident *calls;
     int ncalls;
+    expr_node *nodes; /* the tree, post-order */
+    int nnodes;
+    value *vals;      /* completed subtrees not yet taken by their operator */
+    int nvals;
+    frame *frames;    /* the rules being parsed */
+    int nframes;
+    int cond_strict;  /* set by a finished FR_COND for its FR_CALL */
+    int max_depth, deep_off; /* the deepest level; where the limit was first passed (-1) */
 } parser;
 
 static void vproblem(parser *p, int off, const char *fmt, va_list ap)
@@ -236,117 +260,55 @@ static int at_op(const parser *p, char op) { return p->tok.kind == TK_OP && p->t
 
 /* ---- grammar --------------------------------------------------------------- *
  * value   = sum                       (a comparison here is an error)
- * sum     = term { (+|-) term }
- * term    = unary { (*|/) unary }
+ * sum     = term { (+|-) term }       (one n-ary node)
+ * term    = unary { (*|/) unary }     (one n-ary node)
  * unary   = - unary | power            (-x^2 is -(x^2))
  * power   = primary [ ^ unary ]        (right-associative; x^-2 allowed)
  * primary = number | name | name ( args ) | ( value )
- * Each function returns the rewritten text (NULL after a syntax error) and
- * sets *atom when the text needs no parentheses as an operand. */
+ * Each rule is a frame on an explicit stack with the point it resumes at, so the nesting of the
+ * input never reaches the C stack; tokens are read, and problems reported, in the order a
+ * recursive descent would. Completed subtrees wait on the value stack for their operator. */
 
-static char *parse_sum(parser *p, int *atom);
+enum { FR_VALUE, FR_COND, FR_CALL, FR_PAREN, FR_POWER, FR_UNARY, FR_CHAIN };
 
-static char *wrap(char *s, int atom)
+static void push_frame(parser *p, int kind, const char *ops)
 {
-    if (atom)
-        return s;
-    char *r = format("(%s)", s);
-    free(s);
-    return r;
+    frame f;
+    memset(&f, 0, sizeof f);
+    f.kind = (unsigned char)kind;
+    f.fn = f.table = -1;
+    if (ops)
+        memcpy(f.ops, ops, 2);
+    FE_PUSH(p->frames, p->nframes, f);
 }
 
-static char *binary(char *a, int a_atom, const char *op, char *b, int b_atom)
+/* A node over the nargs values on top of the stack (0: a leaf); start -1: the first operand's. */
+static void emit(parser *p, int op, int nargs, int off, int len, int aux, int start)
 {
-    a = wrap(a, a_atom);
-    b = wrap(b, b_atom);
-    char *r = format("%s%s%s", a, op, b);
-    free(a);
-    free(b);
-    return r;
+    int depth = 0;
+    if (nargs > p->nvals) /* only after an error, when the tree is thrown away */
+        nargs = p->nvals;
+    value *args = nargs ? p->vals + p->nvals - nargs : NULL; /* no offset on a NULL array (UBSan) */
+    for (int k = 0; k < nargs; k++)
+        if (args[k].depth > depth)
+            depth = args[k].depth;
+    if (start < 0)
+        start = nargs > 0 ? args[0].start : off;
+    expr_node node = {(unsigned char)op, 0, nargs, off < 0 ? start : off, len, aux};
+    FE_PUSH(p->nodes, p->nnodes, node);
+    p->nvals -= nargs;
+    value v = {p->nnodes - 1, depth + 1, start};
+    FE_PUSH(p->vals, p->nvals, v);
+    if (v.depth > p->max_depth)
+        p->max_depth = v.depth;
+    if (v.depth > EXPR_MAX_DEPTH && p->deep_off < 0)
+        p->deep_off = start;
 }
 
 static void add_ident(parser *p, int off, int len, int in_der)
 {
     expr_ident id = {off, len, in_der};
     FE_PUSH(p->ids, p->nids, id);
-}
-
-static void skip_comparisons(parser *p)
-{
-    while (!p->failed && p->tok.kind == TK_CMP) {
-        problem(p, p->tok.off, "a comparison is only allowed as the first argument of if()");
-        next(p);
-        int atom;
-        free(parse_sum(p, &atom));
-    }
-}
-
-static char *parse_value(parser *p, int *atom)
-{
-    char *s = parse_sum(p, atom);
-    skip_comparisons(p);
-    if (p->failed) {
-        free(s);
-        return NULL;
-    }
-    return s;
-}
-
-/* der(name): the time derivative of a state, the symbol der__name. */
-static char *parse_der(parser *p, int *atom)
-{
-    token name = p->tok;
-    if (name.kind != TK_NAME || expr_is_reserved(p->s + name.off, (size_t)name.len)) {
-        syntax_error(p, name.off, "der() takes the name of a state");
-        return NULL;
-    }
-    next(p);
-    if (!at_op(p, ')')) {
-        syntax_error(p, name.off, "der() takes the name of a state");
-        return NULL;
-    }
-    next(p);
-    add_ident(p, name.off, name.len, 1);
-    *atom = 1;
-    return format("der__%.*s", name.len, p->s + name.off);
-}
-
-/* The first argument of if(): a < b, a <= b, a > b or a >= b, rewritten as
- * the difference that ifpos/ifnonneg test. */
-static char *parse_condition(parser *p, int *is_strict)
-{
-    int start = p->tok.off, a_atom, b_atom;
-    char *a = parse_sum(p, &a_atom);
-    if (!a)
-        return NULL;
-    if (p->tok.kind != TK_CMP) {
-        problem(p, start, "the first argument of if() must be a comparison (<, <=, > or >=)");
-        *is_strict = 1;
-        return a;
-    }
-    token cmp = p->tok;
-    next(p);
-    char *b = parse_sum(p, &b_atom);
-    if (!b) {
-        free(a);
-        return NULL;
-    }
-    if (p->tok.kind == TK_CMP) {
-        problem(p, p->tok.off, "if() takes a single comparison, not a chain");
-        int ignored;
-        while (!p->failed && p->tok.kind == TK_CMP) {
-            next(p);
-            free(parse_sum(p, &ignored));
-        }
-    }
-    if (p->failed) {
-        free(a);
-        free(b);
-        return NULL;
-    }
-    *is_strict = !cmp.or_equal;
-    /* a < b  <=>  b - a > 0;   a > b  <=>  a - b > 0 */
-    return cmp.op == '<' ? binary(b, b_atom, "-", a, a_atom) : binary(a, a_atom, "-", b, b_atom);
 }
 
 /* The index of the table named s (n bytes), or -1. */
@@ -358,199 +320,317 @@ static int find_table(const parser *p, const char *s, size_t n)
     return -1;
 }
 
-/* table: the index of the table being looked up, or -1 (a function, or an
- * unknown name already reported or accepted). */
-static char *parse_call(parser *p, const function *f, const token *name, int table, int *atom)
+/* der(name), after its '(': the time derivative of a state, a leaf. */
+static void parse_der(parser *p)
 {
-    int open = p->tok.off;
-    next(p); /* '(' */
-    if (f && strcmp(f->name, "der") == 0)
-        return parse_der(p, atom);
-    int nargs = 0, is_strict = 1, arg_atom;
-    char *text = NULL;
-    if (at_op(p, ')')) {
-        next(p);
-    } else {
-        for (;;) {
-            char *arg = nargs == 0 && f && strcmp(f->name, "if") == 0
-                            ? parse_condition(p, &is_strict)
-                            : parse_value(p, &arg_atom);
-            if (!arg) {
-                free(text);
-                return NULL;
-            }
-            char *joined = text ? format("%s,%s", text, arg) : format("%s", arg);
-            free(text);
-            free(arg);
-            text = joined;
-            nargs++;
-            if (at_op(p, ',')) {
-                next(p);
-                continue;
-            }
-            if (at_op(p, ')')) {
-                next(p);
-                break;
-            }
-            char buf[64];
-            if (p->tok.kind == TK_END)
-                syntax_error(p, open, "missing ')' for this '('");
-            else
-                syntax_error(p, p->tok.off, "expected ',' or ')', found %s",
-                             describe(p, &p->tok, buf, sizeof buf));
-            free(text);
-            return NULL;
-        }
+    token name = p->tok;
+    if (name.kind != TK_NAME || expr_is_reserved(p->s + name.off, (size_t)name.len)) {
+        syntax_error(p, name.off, "der() takes the name of a state");
+        return;
     }
-    if (f && nargs != f->arity)
-        problem(p, name->off, "%s() takes %d argument%s, %d given", f->name, f->arity,
-                f->arity == 1 ? "" : "s", nargs);
-    if (table >= 0) {
-        int want = p->tables->ndims[table];
+    next(p);
+    if (!at_op(p, ')')) {
+        syntax_error(p, name.off, "der() takes the name of a state");
+        return;
+    }
+    next(p);
+    add_ident(p, name.off, name.len, 1);
+    emit(p, EXPR_DER, 0, name.off, name.len, p->nids - 1, -1);
+}
+
+/* A call's arguments are parsed; check the count and make its node. */
+static void finish_call(parser *p, const frame *f)
+{
+    const token *name = &f->tok;
+    const function *fn = f->fn >= 0 ? &functions[f->fn] : NULL;
+    int nargs = f->count;
+    if (fn && nargs != fn->arity)
+        problem(p, name->off, "%s() takes %d argument%s, %d given", fn->name, fn->arity,
+                fn->arity == 1 ? "" : "s", nargs);
+    if (f->table >= 0) {
+        int want = p->tables->ndims[f->table];
         if (nargs != want)
             problem(p, name->off, "table '%.*s' takes %d argument%s, %d given", name->len,
                     p->s + name->off, want, want == 1 ? "" : "s", nargs);
-        expr_ident call = {name->off, name->len, table};
+        expr_ident call = {name->off, name->len, f->table};
         FE_PUSH(p->calls, p->ncalls, call);
-        char *r = format("tab__%d(%d,%s)", want, p->tables->tags ? p->tables->tags[table] : 0,
-                         text ? text : "");
-        free(text);
-        *atom = 1;
-        return r;
+        emit(p, EXPR_TABLE, nargs, name->off, name->len, f->table, name->off);
+        return;
     }
-    const char *gx_name = f ? f->name : "unknown";
-    if (f && strcmp(f->name, "if") == 0)
-        gx_name = is_strict ? "ifpos" : "ifnonneg";
-    char *r = format("%s(%s)", gx_name, text ? text : "");
-    free(text);
-    *atom = 1;
-    return r;
+    int code = fn ? fn->fn : EXPR_FN_UNKNOWN;
+    if (code == EXPR_FN_IFPOS && !f->strict)
+        code = EXPR_FN_IFNONNEG;
+    emit(p, EXPR_CALL, nargs, name->off, name->len, code, name->off);
 }
 
-static char *parse_primary(parser *p, int *atom)
+/* primary, at a token that starts one: a leaf, or a frame for a call or parentheses. */
+static void parse_primary(parser *p)
 {
     token t = p->tok;
     const char *s = p->s + t.off;
     char buf[64];
-    *atom = 1;
     if (t.kind == TK_NUM) {
         next(p);
-        return fe_strndup(s, (size_t)t.len);
+        emit(p, EXPR_NUM, 0, t.off, t.len, 0, -1);
+        return;
     }
     if (t.kind == TK_NAME) {
         next(p);
         const function *f = find_function(s, (size_t)t.len);
         if (same("pi", s, (size_t)t.len)) {
-            if (at_op(p, '(')) {
+            if (at_op(p, '('))
                 syntax_error(p, t.off, "'pi' is a constant, not a function");
-                return NULL;
-            }
-            return format("pi");
+            else
+                emit(p, EXPR_PI, 0, t.off, t.len, 0, -1);
+            return;
         }
         if (f && !at_op(p, '(')) {
             syntax_error(p, t.off, "'%s' is a function: expected '(' after it", f->name);
-            return NULL;
+            return;
         }
         int table = f ? -1 : find_table(p, s, (size_t)t.len);
         if (!f && table < 0 && at_op(p, '(') && !(p->tables && p->tables->any_call))
             problem(p, t.off, "unknown function '%.*s'", t.len, s);
-        if (at_op(p, '('))
-            return parse_call(p, f, &t, table, atom);
+        if (at_op(p, '(')) {
+            push_frame(p, FR_CALL, NULL);
+            frame *c = &p->frames[p->nframes - 1];
+            c->tok = t;
+            c->fn = f ? (int)(f - functions) : -1;
+            c->table = table;
+            c->strict = 1;
+            return;
+        }
         add_ident(p, t.off, t.len, 0);
-        return fe_strndup(s, (size_t)t.len);
+        emit(p, EXPR_NAME, 0, t.off, t.len, p->nids - 1, -1);
+        return;
     }
     if (at_op(p, '(')) {
+        push_frame(p, FR_PAREN, NULL);
+        return;
+    }
+    syntax_error(p, t.off, "expected an operand, found %s", describe(p, &t, buf, sizeof buf));
+}
+
+/* FR_CALL: state 0 at the '(', 1 after an argument. */
+static void step_call(parser *p, frame *f)
+{
+    if (f->state == 0) {
+        f->open = p->tok.off;
+        next(p); /* '(' */
+        if (f->fn >= 0 && functions[f->fn].fn < 0) {
+            p->nframes--;
+            parse_der(p);
+            return;
+        }
+        if (at_op(p, ')')) {
+            next(p);
+            frame done = *f;
+            p->nframes--;
+            finish_call(p, &done);
+            return;
+        }
+        f->state = 1;
+        push_frame(p, f->fn >= 0 && functions[f->fn].fn == EXPR_FN_IFPOS ? FR_COND : FR_VALUE, NULL);
+        return;
+    }
+    if (p->failed) {
+        p->nframes--;
+        return;
+    }
+    if (f->count++ == 0 && f->fn >= 0 && functions[f->fn].fn == EXPR_FN_IFPOS)
+        f->strict = p->cond_strict;
+    if (at_op(p, ',')) {
         next(p);
-        char *inner = parse_value(p, atom);
-        if (!inner)
-            return NULL;
-        if (!at_op(p, ')')) {
+        push_frame(p, FR_VALUE, NULL);
+        return;
+    }
+    if (at_op(p, ')')) {
+        next(p);
+        frame done = *f;
+        p->nframes--;
+        finish_call(p, &done);
+        return;
+    }
+    char buf[64];
+    if (p->tok.kind == TK_END)
+        syntax_error(p, f->open, "missing ')' for this '('");
+    else
+        syntax_error(p, p->tok.off, "expected ',' or ')', found %s",
+                     describe(p, &p->tok, buf, sizeof buf));
+    p->nframes--;
+}
+
+/* FR_COND, the first argument of if(): a < b, a <= b, a > b or a >= b. States: 0 start, 1 after
+ * a, 2 after b, 3 after a sum of a chain (skipped). */
+static void step_cond(parser *p, frame *f)
+{
+    switch (f->state) {
+    case 0:
+        f->start = p->tok.off;
+        f->state = 1;
+        push_frame(p, FR_CHAIN, "+-");
+        return;
+    case 1:
+        if (p->failed || p->tok.kind != TK_CMP) {
+            if (!p->failed)
+                problem(p, f->start, "the first argument of if() must be a comparison "
+                                     "(<, <=, > or >=)");
+            p->cond_strict = 1;
+            p->nframes--;
+            return;
+        }
+        f->tok = p->tok;
+        next(p);
+        f->state = 2;
+        push_frame(p, FR_CHAIN, "+-");
+        return;
+    case 2:
+        if (!p->failed && p->tok.kind == TK_CMP)
+            problem(p, p->tok.off, "if() takes a single comparison, not a chain");
+        break;
+    default:
+        if (p->nvals > 0)
+            p->nvals--; /* the chain's extra operand, after the error */
+        break;
+    }
+    if (!p->failed && p->tok.kind == TK_CMP) {
+        next(p);
+        f->state = 3;
+        push_frame(p, FR_CHAIN, "+-");
+        return;
+    }
+    frame done = *f;
+    p->nframes--;
+    if (p->failed)
+        return;
+    p->cond_strict = !done.tok.or_equal;
+    emit(p, EXPR_CMP, 2, -1, 0, done.tok.op, -1);
+}
+
+/* One step of the frame on top of the stack. */
+static void step(parser *p)
+{
+    frame *f = &p->frames[p->nframes - 1];
+    char buf[64];
+    switch (f->kind) {
+    case FR_VALUE: /* sum, then comparisons skipped with an error */
+        if (f->state == 0) {
+            f->state = 1;
+            push_frame(p, FR_CHAIN, "+-");
+            return;
+        }
+        if (f->count && p->nvals > 0)
+            p->nvals--; /* a skipped comparison's operand */
+        if (!p->failed && p->tok.kind == TK_CMP) {
+            problem(p, p->tok.off, "a comparison is only allowed as the first argument of if()");
+            next(p);
+            f->count = 1;
+            push_frame(p, FR_CHAIN, "+-");
+            return;
+        }
+        p->nframes--;
+        return;
+    case FR_COND:
+        step_cond(p, f);
+        return;
+    case FR_CALL:
+        step_call(p, f);
+        return;
+    case FR_PAREN:
+        if (f->state == 0) {
+            f->open = p->tok.off;
+            next(p);
+            f->state = 1;
+            push_frame(p, FR_VALUE, NULL);
+            return;
+        }
+        if (!p->failed && !at_op(p, ')')) {
             if (p->tok.kind == TK_END)
-                syntax_error(p, t.off, "missing ')' for this '('");
+                syntax_error(p, f->open, "missing ')' for this '('");
             else
                 syntax_error(p, p->tok.off, "expected ')', found %s",
                              describe(p, &p->tok, buf, sizeof buf));
-            free(inner);
-            return NULL;
+        } else if (!p->failed) {
+            next(p);
+            if (p->nvals > 0)
+                p->vals[p->nvals - 1].start = f->open;
         }
-        next(p);
-        return inner;
-    }
-    syntax_error(p, t.off, "expected an operand, found %s", describe(p, &t, buf, sizeof buf));
-    return NULL;
-}
-
-static char *parse_unary(parser *p, int *atom);
-
-static char *parse_power(parser *p, int *atom)
-{
-    char *a = parse_primary(p, atom);
-    if (!a || !at_op(p, '^'))
-        return a;
-    next(p);
-    int b_atom;
-    char *b = parse_unary(p, &b_atom);
-    if (!b) {
-        free(a);
-        return NULL;
-    }
-    char *r = binary(a, *atom, "^", b, b_atom);
-    *atom = 0;
-    return r;
-}
-
-static char *parse_unary(parser *p, int *atom)
-{
-    /* Bounded recursion: a pathological input must not overflow the stack. */
-    if (++p->depth > 200) {
-        syntax_error(p, p->tok.off, "expression is nested too deeply");
-        return NULL;
-    }
-    char *r;
-    if (at_op(p, '-')) {
-        next(p);
-        int a_atom;
-        char *a = parse_unary(p, &a_atom);
-        r = NULL;
-        if (a) {
-            a = wrap(a, a_atom);
-            r = format("-%s", a);
-            free(a);
+        p->nframes--;
+        return;
+    case FR_POWER: /* primary [ ^ unary ] */
+        if (f->state == 0) {
+            f->state = 1;
+            parse_primary(p);
+            return;
         }
-        *atom = 0;
-    } else {
-        r = parse_power(p, atom);
-    }
-    p->depth--;
-    return r;
-}
-
-/* term and sum: left-associative chains of one precedence level. */
-static char *parse_chain(parser *p, int *atom, const char *ops,
-                         char *(*operand)(parser *, int *))
-{
-    char *a = operand(p, atom);
-    while (a && p->tok.kind == TK_OP && strchr(ops, p->tok.op)) {
-        char op[2] = {p->tok.op, '\0'};
-        int b_atom;
-        next(p);
-        char *b = operand(p, &b_atom);
-        if (!b) {
-            free(a);
-            return NULL;
+        if (f->state == 1 && !p->failed && at_op(p, '^')) {
+            next(p);
+            f->state = 2;
+            push_frame(p, FR_UNARY, NULL);
+            return;
         }
-        a = binary(a, *atom, op, b, b_atom);
-        *atom = 0;
+        if (f->state == 2 && !p->failed)
+            emit(p, EXPR_POW, 2, -1, 0, 0, -1);
+        p->nframes--;
+        return;
+    case FR_UNARY:
+        if (f->state == 0) {
+            if (at_op(p, '-')) {
+                f->start = p->tok.off;
+                next(p);
+                f->state = 1;
+                push_frame(p, FR_UNARY, NULL);
+            } else {
+                f->state = 2;
+                push_frame(p, FR_POWER, NULL);
+            }
+            return;
+        }
+        if (f->state == 1 && !p->failed)
+            emit(p, EXPR_NEG, 1, f->start, 1, 0, f->start);
+        p->nframes--;
+        return;
+    default: /* FR_CHAIN: operand { op operand }, one n-ary node */
+        if (f->state == 0) {
+            f->state = 1;
+            push_frame(p, f->ops[0] == '+' ? FR_CHAIN : FR_UNARY, f->ops[0] == '+' ? "*/" : NULL);
+            return;
+        }
+        if (p->failed) {
+            p->nframes--;
+            return;
+        }
+        f->count++;
+        if (p->nvals > 0)
+            p->nodes[p->vals[p->nvals - 1].root].inv = (unsigned char)f->inv;
+        if (p->tok.kind == TK_OP && strchr(f->ops, p->tok.op)) {
+            f->inv = p->tok.op == '-' || p->tok.op == '/';
+            next(p);
+            push_frame(p, f->ops[0] == '+' ? FR_CHAIN : FR_UNARY, f->ops[0] == '+' ? "*/" : NULL);
+            return;
+        }
+        {
+            int count = f->count, op = f->ops[0] == '+' ? EXPR_ADD : EXPR_MUL;
+            p->nframes--;
+            if (count > 1)
+                emit(p, op, count, -1, 0, 0, -1);
+        }
+        return;
     }
-    return a;
 }
-
-static char *parse_term(parser *p, int *atom) { return parse_chain(p, atom, "*/", parse_unary); }
-static char *parse_sum(parser *p, int *atom) { return parse_chain(p, atom, "+-", parse_term); }
 
 int expr_check(const aero_expr_src *src, aero_diag *d, expr_info *info)
 {
     return expr_check_tables(src, d, info, NULL);
+}
+
+static void free_parser(parser *p)
+{
+    free(p->ids);
+    free(p->calls);
+    free(p->nodes);
+    free(p->vals);
+    free(p->frames);
 }
 
 int expr_check_tables(const aero_expr_src *src, aero_diag *d, expr_info *info,
@@ -562,14 +642,16 @@ int expr_check_tables(const aero_expr_src *src, aero_diag *d, expr_info *info,
     p.s = src->text ? src->text : "";
     p.n = (int)strlen(p.s);
     p.d = d;
+    p.deep_off = -1;
     next(&p);
-    int atom;
-    char *text = NULL;
-    if (p.tok.kind == TK_END && !p.failed)
+    if (p.tok.kind == TK_END && !p.failed) {
         syntax_error(&p, 0, "missing expression");
-    else
-        text = parse_value(&p, &atom);
-    if (text && p.tok.kind != TK_END) {
+    } else if (!p.failed) {
+        push_frame(&p, FR_VALUE, NULL);
+        while (p.nframes > 0)
+            step(&p);
+    }
+    if (!p.failed && p.tok.kind != TK_END) {
         char buf[64];
         if (at_op(&p, ')'))
             syntax_error(&p, p.tok.off, "unmatched ')'");
@@ -577,30 +659,31 @@ int expr_check_tables(const aero_expr_src *src, aero_diag *d, expr_info *info,
             syntax_error(&p, p.tok.off, "expected an operator, found %s",
                          describe(&p, &p.tok, buf, sizeof buf));
     }
-    if (info && p.errors == 0) {
-        info->gx_text = text;
+    if (!p.failed && p.max_depth > EXPR_MAX_DEPTH)
+        problem(&p, p.deep_off, "expression nested too deeply (%d levels; the limit is %d)",
+                p.max_depth, EXPR_MAX_DEPTH);
+    if (info && p.errors == 0 && p.nvals == 1) {
+        info->nnodes = p.nnodes;
+        info->nodes = p.nodes;
+        info->depth = p.max_depth;
         info->nids = p.nids;
         info->ids = p.ids;
         info->ncalls = p.ncalls;
         info->calls = p.calls;
+        free(p.vals);
+        free(p.frames);
         return 0;
     }
-    free(text);
-    free(p.ids);
-    free(p.calls);
-    return p.errors;
+    free_parser(&p);
+    return p.errors ? p.errors : info ? 1 : 0;
 }
 
 void expr_info_free(expr_info *info)
 {
     if (!info)
         return;
-    free(info->gx_text);
+    free(info->nodes);
     free(info->ids);
     free(info->calls);
-    info->gx_text = NULL;
-    info->ids = NULL;
-    info->calls = NULL;
-    info->nids = 0;
-    info->ncalls = 0;
+    memset(info, 0, sizeof *info);
 }

@@ -6,10 +6,12 @@
  *   trim_parse.c   trim NAME { kind, free, zero, NAME = value }
  *   table_parse.c  breakpoints and table statements, CSV files, the files a model reads (hashed)
  *   import.c       the daveml statement: the translated text parsed in place of the statement
+ *   readfile.c     every file the front end reads: a regular file of at most 256 MiB (readfile.h)
  *   alloc.c        allocation that aborts on exhaustion (alloc.h, with FE_PUSH)
- *   expr.c         one expression's syntax, rewritten as unambiguous text for gx_parse (expr.h)
+ *   expr.c         one expression's syntax and its syntax tree, parsed with explicit stacks (expr.h)
+ *   expr_gx.c      the GiNaC expression of a syntax tree, built node by node (no text, no recursion)
  *   symbols.c      aero_symbols: declarations, GiNaC symbols, outputs, points, order of defs/eqns
- *   resolve.c      an expression's names checked against the declarations, parsed, evaluated
+ *   resolve.c      an expression's names checked against the declarations, built in GiNaC, evaluated
  *   trim_check.c   the trim problems: what each name is, what each kind needs, their values
  *   daveml.c       DAVE-ML import (daveml.h, also for cli/verify.c): reads the file, its
  *                  variables and check cases, writes model-language text; with daveml_math.c

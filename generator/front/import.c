@@ -6,6 +6,7 @@
 #include "front/daveml.h"
 #include "front/expr.h"
 #include "front/parse_internal.h"
+#include "front/readfile.h"
 
 /* ---- DAVE-ML imports ----------------------------------------------------------
  * daveml PREFIX = "file.dml" { varID = expression, ... }
@@ -87,30 +88,36 @@ static lexer *prepare_import(lexer *L, const tok *t)
     if (broken)
         goto out;
     path = beside_model(m, t[3].text);
-    if (aero_daveml_translate(path, prefix, nbind, (const char *const *)names,
-                              (const char *const *)exprs, &bind_loc, L->d, &text, &lines, &nlines,
-                              NULL) != 0) {
+    char *content;
+    size_t len;
+    fe_read_status st = fe_read_input(path, &content, &len);
+    if (st == FE_READ_OPEN || st == FE_READ_IO) {
+        aero_error(L->d, (aero_loc){path, 0, 0}, "cannot read the DAVE-ML file: %s", strerror(errno));
         aero_note(L->d, tok_loc(L, &t[3]), "in the DAVE-ML file imported here");
         goto out;
     }
-    {
-        char *content;
-        size_t len;
-        if (read_file(path, &content, &len) < 0) {
-            error_at(L, &t[3], "cannot read '%s': %s", path, strerror(errno));
-            goto out;
-        }
-        const char *file = add_source(m, path, content, len);
-        free(content);
-        sub = fe_alloc(sizeof *sub);
-        size_t tlen = strlen(text);
-        *sub = (lexer){m, L->d, text, (int)tlen, 0, 1, 0, NULL, 0, NULL, {NULL, 0, 0},
-                       file, lines, nlines, tok_loc(L, &t[0]), L->P};
-        text = NULL;
-        lines = NULL;
-        tokenize(sub);
-        prescan_tables(sub);
+    if (st != FE_READ_OK) {
+        error_at(L, &t[3], "the DAVE-ML file '%s' %s", path, fe_read_problem(st));
+        goto out;
     }
+    /* One read: the bytes translated are the bytes hashed into the generated files' banner. */
+    const char *file = add_source(m, path, content, len);
+    int failed = aero_daveml_translate_data(path, content, len, prefix, nbind,
+                                            (const char *const *)names, (const char *const *)exprs,
+                                            &bind_loc, L->d, &text, &lines, &nlines);
+    free(content);
+    if (failed) {
+        aero_note(L->d, tok_loc(L, &t[3]), "in the DAVE-ML file imported here");
+        goto out;
+    }
+    sub = fe_alloc(sizeof *sub);
+    size_t tlen = strlen(text);
+    *sub = (lexer){m, L->d, text, (int)tlen, 0, 1, 0, NULL, 0, NULL, {NULL, 0, 0},
+                   file, lines, nlines, tok_loc(L, &t[0]), L->P};
+    text = NULL;
+    lines = NULL;
+    tokenize(sub);
+    prescan_tables(sub);
 out:
     for (int k = 0; k < nbind; k++) {
         free(names[k]);

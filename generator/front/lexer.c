@@ -116,6 +116,14 @@ static tok scan(lexer *L)
             i++;
         t.kind = T_NAME;
         t.len = i - L->pos;
+        if (t.len > FE_MAX_NAME_BYTES) {
+            /* Said with its length, not its text; the message lives in t.text (freed with it). */
+            char msg[128];
+            snprintf(msg, sizeof msg, "a name of %d bytes: names are at most %d bytes long", t.len,
+                     FE_MAX_NAME_BYTES);
+            t.text = fe_strndup(msg, strlen(msg));
+            t.error = t.text;
+        }
     } else if (isdigit(c) || (c == '.' && i + 1 < L->n && isdigit((unsigned char)s[i + 1]))) {
         /* Loosely: the expression checker says what is wrong with a number. */
         while (i < L->n && (isalnum((unsigned char)s[i]) || s[i] == '_' || s[i] == '.' ||
@@ -263,12 +271,17 @@ void free_lexer_tokens(lexer *L)
 
 void error_at(lexer *L, const tok *t, const char *fmt, ...)
 {
-    char msg[256];
+    /* Formatted whole (aero_error shortens long names and quoted text in one place). */
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    char *msg = fe_alloc(n > 0 ? (size_t)n + 1 : 1);
+    va_start(ap, fmt);
+    vsnprintf(msg, (size_t)(n > 0 ? n + 1 : 1), fmt, ap);
     va_end(ap);
     aero_error(L->d, tok_loc(L, t), "%s", msg);
+    free(msg);
 }
 
 /* "'text'" or "end of statement", for messages. */

@@ -6,6 +6,7 @@
 #include "front/alloc.h"
 #include "front/front.h"
 #include "front/parse_internal.h"
+#include "front/readfile.h"
 
 static void parse_statement(lexer *L, const tok *t, int first_statement)
 {
@@ -90,8 +91,8 @@ static void resolve_equations(lexer *L, int errors_before)
 
 aero_model *aero_parse_text(const char *file, const char *text, size_t len, aero_diag *d)
 {
-    if (len > (size_t)0x7fffffff) {
-        aero_error(d, (aero_loc){file, 0, 0}, "model file too large");
+    if (len > FE_MAX_INPUT_BYTES) {
+        aero_error(d, (aero_loc){NULL, 0, 0}, "%s: %s", file, fe_read_problem(FE_READ_TOO_LARGE));
         return NULL;
     }
     aero_model *m = fe_alloc(sizeof *m);
@@ -101,7 +102,10 @@ aero_model *aero_parse_text(const char *file, const char *text, size_t len, aero
     int errors_before = d->errors;
     parse_state P;
     memset(&P, 0, sizeof P);
-    lexer L = {m, d, m->text, (int)len, 0, 1, 0, NULL, 0, NULL, {NULL, 0, 0},
+    /* A UTF-8 byte-order mark is skipped: columns count from after it (the hash of the file in
+     * m->text still covers it). */
+    size_t bom = fe_bom_length(text, len);
+    lexer L = {m, d, m->text + bom, (int)(len - bom), 0, 1, 0, NULL, 0, NULL, {NULL, 0, 0},
                m->file, NULL, 0, {NULL, 0, 0}, &P};
     tokenize(&L);
     /* Every table's name first (imports translated), so lookups may come before the table. */
@@ -143,25 +147,17 @@ aero_model *aero_parse_text(const char *file, const char *text, size_t len, aero
 
 aero_model *aero_parse_file(const char *path, aero_diag *d)
 {
-    aero_loc at = {path, 0, 0};
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        aero_error(d, at, "cannot open: %s", strerror(errno));
+    char *text;
+    size_t len;
+    fe_read_status st = fe_read_input(path, &text, &len);
+    if (st == FE_READ_OPEN || st == FE_READ_IO) {
+        aero_error(d, (aero_loc){path, 0, 0}, "cannot %s: %s", st == FE_READ_OPEN ? "open" : "read",
+                   strerror(errno));
         return NULL;
     }
-    char *text = NULL;
-    size_t len = 0, cap = 0, got;
-    do {
-        if (len == cap)
-            text = fe_grow(text, cap = cap ? 2 * cap : 65536);
-        got = fread(text + len, 1, cap - len, f);
-        len += got;
-    } while (got > 0);
-    int failed = ferror(f);
-    fclose(f);
-    if (failed) {
-        aero_error(d, at, "cannot read: %s", strerror(errno));
-        free(text);
+    if (st != FE_READ_OK) {
+        /* Not a place in the file: the file itself is wrong. */
+        aero_error(d, (aero_loc){NULL, 0, 0}, "%s: %s", path, fe_read_problem(st));
         return NULL;
     }
     aero_model *m = aero_parse_text(path, text, len, d);

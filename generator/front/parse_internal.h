@@ -12,6 +12,10 @@
  * the names a statement may use before their declaration are resolved (states of equations
  * in parse.c, breakpoint sets in table_parse.c). */
 
+/* The longest name the model language accepts (docs/model-format.md, "Limits"): a longer one is an
+ * error at the name, which is then never printed. */
+#define FE_MAX_NAME_BYTES 255
+
 /* A token; a T_END token closes every statement (lexer.c). */
 typedef enum tkind { T_END, T_NAME, T_NUM, T_STRING, T_UNIT, T_PUNCT, T_BAD } tkind;
 
@@ -110,7 +114,6 @@ void prescan_tables(lexer *L);
 void set_table_list(parse_state *P);
 const char *add_source(aero_model *m, const char *path, const char *data, size_t len);
 char *beside_model(const aero_model *m, const char *name);
-int read_file(const char *path, char **text, size_t *len);
 
 /* import.c */
 void prepare_imports(lexer *L);

@@ -1,4 +1,4 @@
-/* resolve.c - an expression's names checked against the declarations, then parsed; constants evaluated. */
+/* resolve.c - an expression's names checked against the declarations, then built in GiNaC; constants evaluated. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,13 +16,49 @@ char *describe(const char *fmt, const char *a, const char *b)
     return s;
 }
 
+size_t name_hash(const char *name, size_t n)
+{
+    size_t h = 14695981039346656037u; /* FNV-1a */
+    for (size_t k = 0; k < n; k++)
+        h = (h ^ (unsigned char)name[k]) * 1099511628211u;
+    return h;
+}
+
+static int same_name(const char *a, const char *b, size_t n)
+{
+    return strlen(a) == n && memcmp(a, b, n) == 0;
+}
+
+/* Each name once, at its first (non-export) declaration: lookup is O(1), not a scan (a model of
+ * 100 000 lets has as many names and several times as many uses). */
+void index_decls(pass *P)
+{
+    free(P->index);
+    P->index_size = 16;
+    while (P->index_size < 2 * (size_t)P->ndecl + 2)
+        P->index_size *= 2;
+    P->index = fe_alloc(P->index_size * sizeof *P->index);
+    for (int k = 0; k < P->ndecl; k++) {
+        const char *name = P->decls[k].name;
+        if (P->decls[k].is_export)
+            continue;
+        size_t n = strlen(name), i = name_hash(name, n) & (P->index_size - 1);
+        while (P->index[i] && !same_name(P->decls[P->index[i] - 1].name, name, n))
+            i = (i + 1) & (P->index_size - 1);
+        if (!P->index[i])
+            P->index[i] = k + 1;
+    }
+}
+
 /* The first declaration of name (n bytes), or -1. */
 int lookup(const pass *P, const char *name, size_t n)
 {
-    for (int k = 0; k < P->ndecl; k++)
-        if (!P->decls[k].is_export && strlen(P->decls[k].name) == n &&
-            memcmp(P->decls[k].name, name, n) == 0)
-            return k;
+    if (!P->index)
+        return -1;
+    size_t i = name_hash(name, n) & (P->index_size - 1);
+    for (; P->index[i]; i = (i + 1) & (P->index_size - 1))
+        if (same_name(P->decls[P->index[i] - 1].name, name, n))
+            return P->index[i] - 1;
     return -1;
 }
 
@@ -49,8 +85,25 @@ const char *role_name(aero_role role)
     }
 }
 
-/* Resolve the names of an expression and parse it. Returns the expression,
- * -1 after a reported error (or a silent one, counted), -2 when gx_parse
+/* The symbol of each name of an expression, for expr_to_gx. */
+static gx_ex symbol_of(void *ctx, int id) { return ((const gx_ex *)ctx)[id]; }
+
+/* The symbol a resolved name stands for: the declaration's, or der(state)'s. */
+static gx_ex decl_symbol(const pass *P, const decl *dc, int in_der)
+{
+    const aero_model *m = P->m;
+    int i = dc->ref.index;
+    switch (dc->ref.role) {
+    case AERO_ROLE_STATE: return in_der ? m->xdots[i].sym : m->states[i].sym;
+    case AERO_ROLE_INPUT: return m->inputs[i].sym;
+    case AERO_ROLE_PARAM: return m->params[i].sym;
+    case AERO_ROLE_DEF: return m->defs[i].var.sym;
+    default: return -1;
+    }
+}
+
+/* Resolve the names of an expression and build it from its syntax tree. Returns the expression,
+ * -1 after a reported error (or a silent one, counted), -2 when GiNaC
  * itself failed (the caller reports it). self: the parameter whose default
  * this is (USE_DEFAULT) or the definition (USE_MODEL, -1 for an equation). */
 gx_ex parse_expr(pass *P, const aero_expr_src *src, use how, int self)
@@ -62,6 +115,7 @@ gx_ex parse_expr(pass *P, const aero_expr_src *src, use how, int self)
         return -1;
     }
     int ok = 1;
+    gx_ex *syms = fe_alloc(((size_t)info.nids + 1) * sizeof *syms);
     if (how != USE_MODEL && info.ncalls > 0) {
         const expr_ident *c = &info.calls[0];
         aero_error(P->d, aero_expr_loc(src, c->off), "a %s may only use numbers, pi and "
@@ -89,6 +143,7 @@ gx_ex parse_expr(pass *P, const aero_expr_src *src, use how, int self)
         }
         const decl *dc = &P->decls[j];
         aero_role role = dc->ref.role;
+        syms[k] = decl_symbol(P, dc, id->in_der);
         if (dc->table >= 0) {
             aero_error(P->d, at, "'%.*s' is a table: a lookup takes its arguments, %.*s(...)",
                        id->len, name, id->len, name);
@@ -115,7 +170,14 @@ gx_ex parse_expr(pass *P, const aero_expr_src *src, use how, int self)
             FE_PUSH(P->deps[self], P->ndeps[self], dc->ref.index);
         }
     }
-    gx_ex e = ok ? gx_parse(m->gx, info.gx_text) : -1;
+    gx_ex e = -1;
+    int off = 0;
+    if (ok && (e = expr_to_gx(m->gx, src, &info, P->tabs.tags, symbol_of, syms, &off)) < 0 &&
+        strncmp(gx_last_error(m->gx, NULL, NULL), "constant too large", 18) == 0) {
+        aero_error(P->d, aero_expr_loc(src, off), "constant too large");
+        ok = 0;
+    }
+    free(syms);
     expr_info_free(&info);
     return !ok ? -1 : e < 0 ? -2 : e;
 }

@@ -27,22 +27,33 @@ static void add_table_decl(pass *P, int k)
     FE_PUSH(P->decls, P->ndecl, dc);
 }
 
+/* Each name declared once: the earlier valid declarations are found through a hash of their
+ * names (decl index + 1, 0 empty), not a scan. */
 static void check_names(pass *P)
 {
+    size_t size = 16;
+    while (size < 2 * (size_t)P->ndecl + 2)
+        size *= 2;
+    int *seen = fe_alloc(size * sizeof *seen);
     for (int k = 0; k < P->ndecl; k++) {
         decl *a = &P->decls[k];
         if (!name_is_valid(P, a->name, a->loc)) {
             a->ok = 0;
             continue;
         }
-        for (int j = 0; j < k; j++)
-            if (P->decls[j].ok && strcmp(P->decls[j].name, a->name) == 0) {
-                aero_error(P->d, a->loc, "'%s' is already declared", a->name);
-                aero_note(P->d, P->decls[j].loc, "'%s' was first declared here", a->name);
-                a->ok = 0;
-                break;
-            }
+        size_t n = strlen(a->name), i = name_hash(a->name, n) & (size - 1);
+        while (seen[i] && strcmp(P->decls[seen[i] - 1].name, a->name) != 0)
+            i = (i + 1) & (size - 1);
+        if (seen[i]) {
+            int j = seen[i] - 1;
+            aero_error(P->d, a->loc, "'%s' is already declared", a->name);
+            aero_note(P->d, P->decls[j].loc, "'%s' was first declared here", a->name);
+            a->ok = 0;
+        } else {
+            seen[i] = k + 1;
+        }
     }
+    free(seen);
 }
 
 /* 'output NAME' (is_output == 2): an existing definition becomes an output;
@@ -287,23 +298,104 @@ static void report_cycle(pass *P, const int *stack, int depth, int from)
     free(text);
 }
 
-/* Depth-first search for cycles; color 0 new, 1 on the stack, 2 done. */
-static void find_cycles(pass *P, int j, int *color, int *stack, int depth)
+/* Depth-first search for cycles from j, with an explicit stack (a chain of 100 000 definitions
+ * must not reach the C stack's limit); color 0 new, 1 on the stack, 2 done. path[k] is the k-th
+ * definition on the current path, edge[k] the next of its dependencies to follow. */
+static void find_cycles(pass *P, int j, int *color, int *path, int *edge)
 {
+    int depth = 0;
     color[j] = 1;
-    stack[depth++] = j;
-    for (int k = 0; k < P->ndeps[j]; k++) {
-        int dep = P->deps[j][k];
+    path[depth] = j;
+    edge[depth++] = 0;
+    while (depth > 0) {
+        int at = path[depth - 1];
+        if (edge[depth - 1] >= P->ndeps[at]) {
+            color[at] = 2;
+            depth--;
+            continue;
+        }
+        int dep = P->deps[at][edge[depth - 1]++];
         if (color[dep] == 1) {
             int from = depth - 1;
-            while (stack[from] != dep)
+            while (path[from] != dep)
                 from--;
-            report_cycle(P, stack, depth, from);
+            report_cycle(P, path, depth, from);
         } else if (color[dep] == 0) {
-            find_cycles(P, dep, color, stack, depth);
+            color[dep] = 1;
+            path[depth] = dep;
+            edge[depth++] = 0;
         }
     }
-    color[j] = 2;
+}
+
+/* A binary min-heap of definition indices: the ready definition earliest in the file first. */
+static void heap_push(int *heap, int *n, int v)
+{
+    int i = (*n)++;
+    for (; i > 0 && heap[(i - 1) / 2] > v; i = (i - 1) / 2)
+        heap[i] = heap[(i - 1) / 2];
+    heap[i] = v;
+}
+
+static int heap_pop(int *heap, int *n)
+{
+    int top = heap[0], v = heap[--*n], i = 0;
+    for (;;) {
+        int c = 2 * i + 1;
+        if (c >= *n)
+            break;
+        if (c + 1 < *n && heap[c + 1] < heap[c])
+            c++;
+        if (heap[c] >= v)
+            break;
+        heap[i] = heap[c];
+        i = c;
+    }
+    if (*n > 0)
+        heap[i] = v;
+    return top;
+}
+
+/* Kahn's algorithm: order[] gets the definitions in dependency order, the earliest ready one
+ * first (so the order is stable); done[j] is set for each. Returns how many were ordered. */
+static int topological_order(pass *P, int n, int *order, int *done)
+{
+    int *missing = fe_alloc(((size_t)n + 1) * sizeof *missing); /* unmet dependencies */
+    int *first = fe_alloc(((size_t)n + 2) * sizeof *first);     /* users of j: first[j].. */
+    int total = 0;
+    for (int j = 0; j < n; j++) {
+        missing[j] = P->ndeps[j];
+        total += P->ndeps[j];
+        for (int k = 0; k < P->ndeps[j]; k++)
+            first[P->deps[j][k] + 1]++;
+    }
+    for (int j = 0; j < n; j++)
+        first[j + 1] += first[j];
+    int *users = fe_alloc(((size_t)total + 1) * sizeof *users);
+    int *fill = fe_alloc(((size_t)n + 1) * sizeof *fill);
+    for (int j = 0; j < n; j++)
+        for (int k = 0; k < P->ndeps[j]; k++) {
+            int dep = P->deps[j][k];
+            users[first[dep] + fill[dep]++] = j;
+        }
+    int *heap = fe_alloc(((size_t)n + 1) * sizeof *heap), nheap = 0, count = 0;
+    for (int j = 0; j < n; j++)
+        if (missing[j] == 0)
+            heap_push(heap, &nheap, j);
+    while (nheap > 0) {
+        int j = heap_pop(heap, &nheap);
+        done[j] = 1;
+        order[count++] = j;
+        for (int u = first[j]; u < first[j + 1]; u++)
+            if (--missing[users[u]] == 0)
+                heap_push(heap, &nheap, users[u]);
+    }
+    free(heap);
+    free(fill);
+    free(users);
+    free(first);
+    free(missing);
+    return count;
 }
 
 /* Dependency order, stable: among definitions that are ready, the earliest in
@@ -313,31 +405,19 @@ static int order_defs(pass *P, int *outs, int ny)
     aero_model *m = P->m;
     int n = m->ndef;
     int *done = fe_alloc(((size_t)n + 1) * sizeof *done);
-    int *order = fe_alloc(((size_t)n + 1) * sizeof *order), count = 0;
-    for (int progress = 1; progress;) {
-        progress = 0;
-        for (int j = 0; j < n && !progress; j++) {
-            if (done[j])
-                continue;
-            int ready = 1;
-            for (int k = 0; k < P->ndeps[j] && ready; k++)
-                ready = done[P->deps[j][k]];
-            if (ready) {
-                done[j] = 1;
-                order[count++] = j;
-                progress = 1;
-            }
-        }
-    }
+    int *order = fe_alloc(((size_t)n + 1) * sizeof *order);
+    int count = topological_order(P, n, order, done);
     int rc = 0;
     if (count < n) {
         int *color = fe_alloc(((size_t)n + 1) * sizeof *color);
-        int *stack = fe_alloc(((size_t)n + 1) * sizeof *stack);
+        int *path = fe_alloc(((size_t)n + 1) * sizeof *path);
+        int *edge = fe_alloc(((size_t)n + 1) * sizeof *edge);
         for (int j = 0; j < n; j++)
             if (!done[j] && color[j] == 0)
-                find_cycles(P, j, color, stack, 0);
+                find_cycles(P, j, color, path, edge);
         free(color);
-        free(stack);
+        free(path);
+        free(edge);
         rc = -1;
     } else {
         aero_def *sorted = fe_alloc(((size_t)n + 1) * sizeof *sorted);
@@ -487,6 +567,7 @@ int aero_symbols(aero_model *m, aero_diag *d)
     if (P.ndecl > 1)
         qsort(P.decls, (size_t)P.ndecl, sizeof *P.decls, loc_cmp);
     check_names(&P);
+    index_decls(&P);
 
     int *outs = fe_alloc(((size_t)m->ndef + 1) * sizeof *outs), ny = 0;
     aero_symref *export_of = fe_alloc(((size_t)m->ndef + 1) * sizeof *export_of);
@@ -498,6 +579,7 @@ int aero_symbols(aero_model *m, aero_diag *d)
             add_decl(&P, m->defs[j].var.name, m->defs[j].var.loc, AERO_ROLE_DEF, j, 1);
     if (P.ndecl > 1)
         qsort(P.decls, (size_t)P.ndecl, sizeof *P.decls, loc_cmp);
+    index_decls(&P);
 
     P.deps = fe_alloc(((size_t)m->ndef + 1) * sizeof *P.deps);
     P.ndeps = fe_alloc(((size_t)m->ndef + 1) * sizeof *P.ndeps);
@@ -520,6 +602,7 @@ int aero_symbols(aero_model *m, aero_diag *d)
     free(P.ndeps);
     free(P.param_ex);
     free(P.decls);
+    free(P.index);
     free(P.tab_names);
     free(P.tab_ndims);
     free((int *)P.tabs.tags);

@@ -34,12 +34,18 @@ typedef struct pass {
     expr_tables tabs;    /* the model's tables, for lookups */
     const char **tab_names;
     int *tab_ndims;
+    int *index;      /* open-addressing hash of the names: decl index + 1, 0 empty (lookup) */
+    size_t index_size; /* a power of two, at least twice ndecl */
 } pass;
 
 /* resolve.c */
 char *copy(const char *s);
 char *describe(const char *fmt, const char *a, const char *b);
 int lookup(const pass *P, const char *name, size_t n);
+/* (Re)builds P->index over P->decls in their current order, for lookup. */
+void index_decls(pass *P);
+/* The hash of a name, for the index. */
+size_t name_hash(const char *name, size_t n);
 int name_is_valid(pass *P, const char *name, aero_loc loc);
 const char *role_name(aero_role role);
 gx_ex parse_expr(pass *P, const aero_expr_src *src, use how, int self);

@@ -8,6 +8,7 @@
 #include <string.h>
 #include "front/alloc.h"
 #include "front/parse_internal.h"
+#include "front/readfile.h"
 
 /* ---- tables ------------------------------------------------------------------
  * breakpoints NAME = [b0, b1, ...] [unit]
@@ -169,32 +170,6 @@ char *beside_model(const aero_model *m, const char *name)
     return r;
 }
 
-int read_file(const char *path, char **text, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    *text = NULL;
-    *len = 0;
-    if (!f)
-        return -1;
-    size_t cap = 0, got;
-    do {
-        if (*len == cap)
-            *text = fe_grow(*text, cap = cap ? 2 * cap : 65536);
-        got = fread(*text + *len, 1, cap - *len, f);
-        *len += got;
-    } while (got > 0);
-    int failed = ferror(f);
-    int saved = errno;
-    fclose(f);
-    if (failed) {
-        free(*text);
-        *text = NULL;
-        errno = saved;
-        return -1;
-    }
-    return 0;
-}
-
 /* csv("file"): numbers separated by commas, blanks and line breaks; '#' starts a
  * comment. Errors name the CSV file, line and column. Returns the count or -1. */
 static int read_csv(lexer *L, const tok *name_tok, const char *name, double **values)
@@ -203,16 +178,21 @@ static int read_csv(lexer *L, const tok *name_tok, const char *name, double **va
     char *path = beside_model(m, name), *text;
     size_t len;
     *values = NULL;
-    if (read_file(path, &text, &len) < 0) {
-        error_at(L, name_tok, "cannot read the CSV file '%s': %s", path, strerror(errno));
+    fe_read_status st = fe_read_input(path, &text, &len);
+    if (st != FE_READ_OK) {
+        if (st == FE_READ_OPEN || st == FE_READ_IO)
+            error_at(L, name_tok, "cannot read the CSV file '%s': %s", path, strerror(errno));
+        else
+            error_at(L, name_tok, "the CSV file '%s' %s", path, fe_read_problem(st));
         free(path);
         return -1;
     }
     const char *file = add_source(m, path, text, len);
     free(path);
     int n = 0, line = 1, errors = 0, comma_pending = 1; /* a field may come next */
-    size_t line_start = 0;
-    for (size_t i = 0; i < len && errors < 10;) {
+    /* A byte-order mark is skipped; columns count from after it. */
+    size_t line_start = fe_bom_length(text, len);
+    for (size_t i = line_start; i < len && errors < 10;) {
         char c = text[i];
         if (c == '\n') {
             line++;

@@ -74,22 +74,6 @@ static std::string clean_message(const std::string &what) {
     return m;
 }
 
-// GiNaC's own rules turn some numeric arguments into Pi (atan(1) = Pi/4); the printer only
-// knows numbers, so Pi becomes its value like the model language's pi.
-static ex without_pi(const ex &e) {
-    return e.has(GiNaC::Pi) ? e.subs(GiNaC::Pi == GiNaC::Pi.evalf()) : e;
-}
-
-static bool is_real_valued(const ex &e) {
-    for (auto it = e.preorder_begin(); it != e.preorder_end(); ++it) {
-        if (is_a<GiNaC::constant>(*it)) return false;
-        if (is_a<numeric>(*it) && (!ex_to<numeric>(*it).is_real() ||
-                                   !std::isfinite(ex_to<numeric>(*it).to_double())))
-            return false;
-    }
-    return true;
-}
-
 // ---- the context ------------------------------------------------------------------------------
 // gx_ctx, set_error and the GX_TRY/GX_CATCH around every entry point: shim_internal.hpp.
 static char *dup_string(const std::string &s) {
@@ -97,6 +81,10 @@ static char *dup_string(const std::string &s) {
     if (!p) throw std::bad_alloc();
     std::memcpy(p, s.c_str(), s.size() + 1);
     return p;
+}
+
+template <class T> static void room_for_one(std::vector<T> &v) {
+    if (v.size() == v.capacity()) v.reserve(2 * v.size() + 16);
 }
 
 extern "C" {
@@ -136,9 +124,11 @@ gx_ex gx_symbol(gx_ctx *ctx, const char *name, const char *latex) {
     int id = static_cast<int>(ctx->syms.size());
     // All-or-nothing: everything that can throw happens before the first change is kept.
     std::string stored(word);
-    ctx->syms.reserve(ctx->syms.size() + 1);
-    ctx->sym_names.reserve(ctx->sym_names.size() + 1);
-    ctx->exs.reserve(ctx->exs.size() + 1);
+    // Room for one more, grown geometrically (reserving size + 1 each time would copy every
+    // symbol at every call: quadratic in a model of 100 000 names).
+    room_for_one(ctx->syms);
+    room_for_one(ctx->sym_names);
+    room_for_one(ctx->exs);
     auto entry = ctx->sym_id.emplace(s, id).first;
     try {
         table[word] = s;
@@ -193,7 +183,7 @@ gx_ex gx_parse(gx_ctx *ctx, const char *text) {
     std::istringstream in(s);
     ex e;
     try {
-        e = without_pi((*ctx->reader)(in));
+        e = aero_without_pi((*ctx->reader)(in));
     } catch (const std::exception &err) {
         // The lexer has read one character past the current token; a failed stream means it
         // reached the end. Point at the start of the token just before that look-ahead.
@@ -209,20 +199,7 @@ gx_ex gx_parse(gx_ctx *ctx, const char *text) {
         }
         throw_at(s, off, msg);
     }
-    if (!is_real_valued(e))
-        throw std::invalid_argument("expression is not a real double (complex, out of range, or a constant)");
-    // A lookup must name a table of this context by its tag, with its number of arguments.
-    for (auto it = e.preorder_begin(); it != e.preorder_end(); ++it) {
-        bool partial = false;
-        int n = aero_fn::table_call_dims(*it, &partial);
-        if (!n) continue;
-        long tag, k = 0;
-        std::shared_ptr<const aero_fn::table_data> t;
-        if (!aero_fn::integer_arg(it->op(0), &tag) || ctx->table_number(tag) < 0 ||
-            !(t = aero_fn::table_by_tag(tag)) || static_cast<int>(t->bp.size()) != n ||
-            (partial && (!aero_fn::integer_arg(it->op(1), &k) || k < 0 || k >= n)))
-            throw std::invalid_argument("a table lookup names no table of this context");
-    }
+    aero_check_parsed(ctx, e);
     return ctx->put(e);
     GX_CATCH(ctx, -1)
 }
@@ -291,7 +268,7 @@ gx_ex gx_subs(gx_ctx *ctx, gx_ex e, int n, const gx_ex *syms, const gx_ex *vals)
     if (n < 0 || (n > 0 && (!syms || !vals))) throw std::invalid_argument("bad substitution list");
     GiNaC::exmap map;
     for (int k = 0; k < n; ++k) map[ctx->get(syms[k])] = ctx->get(vals[k]);
-    return ctx->put(without_pi(ctx->get(e).subs(map, GiNaC::subs_options::no_pattern)));
+    return ctx->put(aero_without_pi(aero_subs(ctx->get(e), map)));
     GX_CATCH(ctx, -1)
 }
 

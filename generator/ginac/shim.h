@@ -63,8 +63,32 @@ int gx_symbol_count(const gx_ctx *ctx);
 gx_ex gx_symbol_by_id(const gx_ctx *ctx, int id);
 
 /* Parse text with GiNaC's parser, strict, over the symbols created so far and
- * the function table above. Returns a handle or -1 (see gx_last_error). */
+ * the function table above. Returns a handle or -1 (see gx_last_error). The generator builds
+ * from its own syntax tree instead (below); GiNaC's parser recurses on the text's nesting, so
+ * this is for tests and short trusted texts only. */
 gx_ex gx_parse(gx_ctx *ctx, const char *text);
+
+/* Building an expression node by node from a syntax tree, exactly as gx_parse builds it from
+ * text (same GiNaC expression, no text, no recursion here): a number literal from its text
+ * ("2" an exact integer, "0.5" and "1e3" floats), pi (a float), n-ary sums and products (minus[k]
+ * / divide[k] non-zero: subtracted / dividing; NULL: none; a - b is a + (-1)*b, a / b is a * b^-1),
+ * the negation -a, a power, a call of a function of the parser's table by name and arity (see the
+ * top; a table lookup is tab__N with the tag first), and gx_finish, the checks gx_parse makes of
+ * the whole result (real numbers only, lookups name this context's tables). Exact constants have a
+ * budget: a rational result of more than GX_MAX_DIGITS decimal digits (a power is estimated from
+ * the exponent and the base's size before it is computed) becomes its double when that is finite;
+ * otherwise the call fails with gx_last_error() "constant too large". */
+#define GX_MAX_DIGITS 10000
+gx_ex gx_number_text(gx_ctx *ctx, const char *text, size_t len);
+gx_ex gx_pi(gx_ctx *ctx);
+gx_ex gx_sum(gx_ctx *ctx, int n, const gx_ex *terms, const unsigned char *minus);
+gx_ex gx_product(gx_ctx *ctx, int n, const gx_ex *factors, const unsigned char *divide);
+gx_ex gx_neg(gx_ctx *ctx, gx_ex a);
+gx_ex gx_power(gx_ctx *ctx, gx_ex a, gx_ex b);
+gx_ex gx_call(gx_ctx *ctx, const char *name, int n, const gx_ex *args);
+gx_ex gx_finish(gx_ctx *ctx, gx_ex e);
+/* The symbol created under this name (len bytes), or -1. */
+gx_ex gx_symbol_by_name(gx_ctx *ctx, const char *name, size_t len);
 
 /* Builders. */
 gx_ex gx_number(gx_ctx *ctx, double v);
@@ -83,7 +107,9 @@ gx_ex gx_diff(gx_ctx *ctx, gx_ex e, gx_ex sym);
  * d[sign(x)*g(|x|)]/dx at x = 0 is g'(0+), not 0. Values keep sign(0) = 0. signr has
  * derivative 0, prints as "signr" and parses back, but is not in the model language. */
 gx_ex gx_right_limits(gx_ctx *ctx, gx_ex e);
-/* Substitute syms[k] -> vals[k] simultaneously (one pass, not recursive). */
+/* Substitute syms[k] -> vals[k] simultaneously (one pass, not recursive). A power that the
+ * substitution makes exact and larger than GX_MAX_DIGITS is handled as the builders do
+ * (a double, or the failure "constant too large"). */
 gx_ex gx_subs(gx_ctx *ctx, gx_ex e, int n, const gx_ex *syms, const gx_ex *vals);
 gx_ex gx_expand(gx_ctx *ctx, gx_ex e);
 gx_ex gx_normal(gx_ctx *ctx, gx_ex e);  /* rational normal form */

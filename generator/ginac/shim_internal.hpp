@@ -5,6 +5,8 @@
 //   shim_functions.cpp  the real-valued functions the model language adds to GiNaC, and the
 //                       parser's function table
 //   shim_tables.cpp     gridded tables: the registry, the interpolation, tab__N/tabd__N, gx_table*
+//   shim_build.cpp      expressions built from a syntax tree as the parser would, and the budget
+//                       on exact constants
 // Every extern "C" function wraps its body in GX_TRY/GX_CATCH, so no exception crosses into C.
 #ifndef AEROLIN_SHIM_INTERNAL_HPP
 #define AEROLIN_SHIM_INTERNAL_HPP
@@ -103,6 +105,13 @@ struct gx_ctx {
         return ex_to<GiNaC::symbol>(e);
     }
 };
+
+// shim_build.cpp: Pi (which GiNaC's rules can produce) as its value; the checks of a whole expression
+// that gx_parse and gx_finish make (real-valued, lookups of this context's tables).
+ex aero_without_pi(const ex &e);
+void aero_check_parsed(const gx_ctx *ctx, const ex &e);
+// shim_build.cpp: subs (no patterns) that keeps exact constants within the budget.
+ex aero_subs(const ex &e, const GiNaC::exmap &m);
 
 inline void set_error(const gx_ctx *ctx, const char *msg, int line, int col) noexcept {
     if (!ctx) return;

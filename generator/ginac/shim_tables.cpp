@@ -311,7 +311,10 @@ int gx_table(gx_ctx *ctx, const char *name, int ndims, const int *sizes,
     t->values.assign(values, values + count);
     for (double v : t->values)
         if (!std::isfinite(v)) throw std::invalid_argument("table values must be finite");
-    ctx->table_tags.reserve(ctx->table_tags.size() + 1);
+    // Room first, so the push_back below cannot throw after the registry holds t; grown
+    // geometrically (reserving size + 1 each time copies the vector on every table).
+    if (ctx->table_tags.size() == ctx->table_tags.capacity())
+        ctx->table_tags.reserve(2 * ctx->table_tags.size() + 4);
     std::lock_guard<std::mutex> hold(aero_fn::registry_lock());
     auto &r = aero_fn::registry();
     r.push_back(t);

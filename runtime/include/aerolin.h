@@ -76,6 +76,20 @@ const char *aerolin_status_string(int status);
 /* The enum identifier as text, e.g. "AEROLIN_SINGULAR" (NULL if unknown). */
 const char *aerolin_status_name(int status);
 
+/* ---- numbers from text --------------------------------------------------
+ * The one grammar of every number the runtime and the aerolin command read
+ * from text (--set values, trim conditions, targets and bounds, the check
+ * program's options): optional white space, an optional sign, decimal digits
+ * with an optional fraction ("16", "-0.5", ".5", "5."), an optional exponent
+ * ("1e-3", "2E+5"), optional white space; nothing else: no hexadecimal
+ * ("0x10"), no "inf" or "nan", no trailing characters. A value too small for
+ * a double becomes a denormal or 0 and is accepted ("1e-400" is 0).
+ * Returns AEROLIN_OK and *value; AEROLIN_ERR_VALUE if text does not follow
+ * the grammar (*value NaN) or its magnitude exceeds the largest double
+ * (*value +-HUGE_VAL: tell "out of range" by isinf); AEROLIN_ERR_ARGUMENT for
+ * NULL text. value may be NULL (a syntax check). */
+int aerolin_parse_number(const char *text, double *value);
+
 /* ---- names and kinds ---------------------------------------------------
  * Kinds match aerolin_point_value.kind; XDOT is used for step scales only. */
 typedef enum aerolin_kind {
@@ -154,8 +168,9 @@ const char *aerolin_ws_point_name(const aerolin_ws *ws);
 int aerolin_ws_set(aerolin_ws *ws, const char *name, double value);
 
 /* Parses "name=value" (the CLI's --set; spaces around '=' allowed; value read
- * with strtod, must be finite and complete) and applies it with aerolin_ws_set.
- * AEROLIN_ERR_VALUE for a malformed assignment, AEROLIN_ERR_UNKNOWN for an
+ * by aerolin_parse_number) and applies it with aerolin_ws_set.
+ * AEROLIN_ERR_VALUE for a malformed assignment or value (the message says
+ * which: not a decimal number, or out of range), AEROLIN_ERR_UNKNOWN for an
  * unknown name. */
 int aerolin_ws_set_assignment(aerolin_ws *ws, const char *assignment);
 
@@ -432,14 +447,28 @@ int aerolin_print_linear_json(aerolin_ws *ws, const aerolin_linear *lin, FILE *o
  * model fails (NaN, unresolvable xd) is a rejected step. Bounds: every trial
  * point is clamped into [lower, upper]; a variable at a bound whose
  * descent direction points outwards is held fixed for that step.
- * Converged when max_i |r_i| / s_i <= tolerance (default 1e-10); up to 3 more
- * Newton steps then polish the solution while they still lower phi (typically
- * to rounding level, ~1e-16 scaled).
+ * Converged when max_i |r_i| / s_i <= tolerance (default 1e-10) AND every
+ * unscaled residual is within its absolute tolerance, in the equation's own
+ * unit (the scales come from the initial guess, and a guess far off makes them
+ * large enough to hide a residual that is not small). Default tolerances,
+ * fixed sizes that never come from the iterate (aerolin_trim_set_tolerance
+ * overrides one):
+ *   der(s) = c         1e-6 in s's unit per second (ft/s^2 for der(u) of a u
+ *                      in ft/s, rad/s^2 for der(q))
+ *   V = c              1e-6 in the unit of u
+ *   alpha, beta, gamma 1e-9 rad; turn_rate 1e-9 rad/s
+ *   output y = c       1e-8 max(1, |c|) in y's unit
+ * Up to 3 more Newton steps then polish the solution while they still lower
+ * phi (typically to rounding level, ~1e-16 scaled) and keep it converged.
+ * Success is then re-checked by evaluating the model afresh at the point to
+ * be returned; it fails (AEROLIN_TRIM_NOT_CONVERGED) unless both tests pass
+ * there.
  *
- * Failure statuses (the message always names the equation with the largest
- * scaled residual, its value, and the free variables it depends on, e.g.
- * "trim failed: der(q) = 0.31 did not vanish ...; free variables involved:
- * de, theta"):
+ * Failure statuses (the message always names the equation furthest from its
+ * tolerances, its value, residual and unit, both tolerances, and the free
+ * variables it depends on, e.g. "trim failed: der(q) = 0.31 rad/s^2 did not
+ * vanish (residual 0.31 rad/s^2, tolerance 1e-06; scaled residual ...);
+ * free variables involved: de, theta"):
  *   AEROLIN_TRIM_BOUND      stopped with a free variable held at a bound
  *   AEROLIN_TRIM_SINGULAR   stopped with a singular Jacobian (reciprocal
  *                           condition below 1e-10); names the variables and
@@ -529,6 +558,11 @@ int aerolin_trim_add_equation(aerolin_trim *t, const char *text);
  * "der(q)", "V"): scale > 0, finite. */
 int aerolin_trim_set_scale(aerolin_trim *t, const char *label, double scale);
 
+/* Overrides the absolute tolerance of an equation's unscaled residual (by
+ * label, in the equation's unit; see aerolin_trim_solve for the defaults):
+ * tolerance > 0, finite. AEROLIN_ERR_UNKNOWN if there is no such equation. */
+int aerolin_trim_set_tolerance(aerolin_trim *t, const char *equation, double tolerance);
+
 /* Replaces the problem with built-in kind `kind` at condition c, writing the
  * condition's fixed values into the workspace's current point (other values
  * stay as the caller set them, e.g. from aerolin_ws_use_point(ws,
@@ -557,7 +591,11 @@ int aerolin_trim_set_scale(aerolin_trim *t, const char *label, double scale);
  *       level; der(theta) = q is left free.
  * Initial guesses: if u = v = w = 0, u starts at V; a turn whose p, q, r are all
  * 0 starts them (and phi, if free and 0) at the turn rate g tan(phi) / V.
- * Errors: AEROLIN_ERR_VALUE (condition missing, both of a pair, non-finite),
+ * Errors: AEROLIN_ERR_VALUE (condition missing, both of a pair, non-finite,
+ * or outside its physical domain, refused before anything is written and
+ * named in the message: V <= 0, |gamma| >= 90 deg, |bank| >= 90 deg, a
+ * turn_rate whose bank atan(turn_rate V / g) rounds to 90 deg, rho <= 0;
+ * load_factor, pitch_rate and h may take any finite value),
  * AEROLIN_ERR_UNKNOWN (model lacks a name the kind needs; message says which). */
 int aerolin_trim_setup(aerolin_trim *t, int kind, const aerolin_trim_condition *c);
 
@@ -589,7 +627,8 @@ int aerolin_trim_setup_named(aerolin_trim *t, const char *problem,
 
 typedef struct aerolin_trim_options {
     int max_iterations; /* 100 (outer, accepted or not) */
-    double tolerance;   /* 1e-10 on max_i |r_i| / s_i */
+    double tolerance;   /* 1e-10 on max_i |r_i| / s_i (the unscaled residuals have
+                           their own, aerolin_trim_set_tolerance) */
     FILE *log;          /* NULL, or one line per iteration */
 } aerolin_trim_options;
 
@@ -633,6 +672,10 @@ typedef struct aerolin_trim_report {
                                          (the descriptor's breakpoint_hits, ABI 2): there the
                                          linearisation is one of two one-sided ones */
     const char *const *warnings;
+    const double *eq_tolerance;       /* absolute tolerance of each |residual|, in its unit
+                                         (aerolin_trim_set_tolerance, else the default) */
+    const char *const *eq_units;      /* each residual's unit: "ft/s^2" for der(u) of a u in
+                                         ft/s, an output's unit, rad; "" if unknown */
 } aerolin_trim_report;
 
 /* Solves. On success (0) the workspace's current point holds the trim point

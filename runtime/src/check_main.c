@@ -34,10 +34,8 @@ static const char *option_value(const char *opt, int argc, char **argv, int *i)
 
 static int parse_double(const char *text, double *out)
 {
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v))
+    double v;
+    if (aerolin_parse_number(text, &v) != AEROLIN_OK)
         return 0;
     *out = v;
     return 1;

@@ -2,9 +2,7 @@
 #include "rt_internal.h"
 
 #include <ctype.h>
-#include <errno.h>
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 static int find_in(const char *const *names, int n, const char *name)
@@ -148,16 +146,18 @@ int aerolin_ws_set_assignment(aerolin_ws *ws, const char *assignment)
     memcpy(name, begin, len);
     name[len] = '\0';
     const char *text = eq + 1;
-    char *stop = NULL;
-    errno = 0;
-    double value = strtod(text, &stop);
-    while (stop && isspace((unsigned char)*stop))
-        stop++;
-    if (stop == text || !stop || *stop != '\0' || errno == ERANGE) {
+    double value;
+    if (aerolin_parse_number(text, &value) != AEROLIN_OK) {
         /* An unknown name is the more useful complaint when both are wrong. */
         if (aerolin_find_name(ws->m, name, NULL, NULL) != AEROLIN_OK)
             return aerolin_ws_set(ws, name, 0.0);
-        return rt_fail(ws, AEROLIN_ERR_VALUE, "bad value '%s' for %s (expected a finite number)",
+        if (isinf(value))
+            return rt_fail(ws, AEROLIN_ERR_VALUE,
+                           "bad value '%.40s' for %s (out of range: beyond +-1.8e308)", text,
+                           name);
+        return rt_fail(ws, AEROLIN_ERR_VALUE,
+                       "bad value '%.40s' for %s (expected a decimal number such as 16, -0.5 or "
+                       "2.5e-3)",
                        text, name);
     }
     return aerolin_ws_set(ws, name, value);

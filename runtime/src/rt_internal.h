@@ -7,6 +7,7 @@
  * round a loop (tests/layout: layout_calls reads the object files and fails on a cycle).
  *
  *   status.c         status names (the bottom: it calls nothing)
+ *   number.c         aerolin_parse_number, rt_parse_span: the one decimal grammar
  *   rt_util.c        rt_fail, rt_unit, rt_colname, rt_scan, rt_step_scale, rt_load_point
  *   model_call.c     rt_call_*: the model's f, out, jac, out_jac
  *   trim_problems.c  the descriptor's named trim problems: their check, aerolin_trim_problem_find
@@ -84,6 +85,11 @@ struct aerolin_ws {
     aerolin_check_entry *ck_worst;           /* worst distinct entries so far */
     int ck_nentries;                         /* entries per point */
 };
+
+/* ---- number.c ---- */
+
+/* aerolin_parse_number on the text [begin, end) (white space around it allowed). */
+RT_HIDDEN int rt_parse_span(const char *begin, const char *end, double *value);
 
 /* ---- rt_util.c ---- */
 

@@ -60,6 +60,10 @@ static void layout(aerolin_trim *t, carver *c)
     t->escale = DOUBLES(c, ne);
     t->evalue = DOUBLES(c, ne);
     t->eres = DOUBLES(c, ne);
+    t->etol_user = DOUBLES(c, ne);
+    t->etol = DOUBLES(c, ne);
+    t->eunit = carve(c, sizeof(const char *) * ne);
+    t->eunits = carve(c, t->unit_size * ne);
     t->x = DOUBLES(c, t->nx);
     t->u = DOUBLES(c, t->nu);
     t->p = DOUBLES(c, t->np);
@@ -124,6 +128,14 @@ aerolin_trim *aerolin_trim_create(aerolin_ws *ws)
         if (strlen(m->output_names[i]) > longest)
             longest = strlen(m->output_names[i]);
     t->label_size = longest + 1;
+    size_t unit = 8; /* "rad/s" and room for "1/s" */
+    for (int i = 0; i < m->nx; i++)
+        if (strlen(rt_unit(m->state_units, i)) + 4 > unit)
+            unit = strlen(rt_unit(m->state_units, i)) + 4;
+    for (int i = 0; i < m->ny; i++)
+        if (strlen(rt_unit(m->output_units, i)) > unit)
+            unit = strlen(rt_unit(m->output_units, i));
+    t->unit_size = unit + 1;
     t->svd_lwork = query_dgesvd(t->cap_free);
     carver c = {NULL, 0};
     layout(t, &c);
@@ -241,6 +253,31 @@ int aerolin_trim_set_bounds(aerolin_trim *t, const char *name, double lower, dou
     return AEROLIN_OK;
 }
 
+/* The unit of an equation's residual: der(s) in s's unit per second ("ft/s" gives
+ * "ft/s^2"), an output in its own, V in the unit of u, the angles in rad (rad/s). */
+static void equation_unit(const aerolin_trim *t, int kind, int index, char *buf, size_t size)
+{
+    const aerolin_model *m = t->m;
+    if (kind == EQ_OUTPUT) {
+        snprintf(buf, size, "%s", rt_unit(m->output_units, index));
+    } else if (kind == EQ_QUANTITY) {
+        int iu = t->std_index[S_U];
+        snprintf(buf, size, "%s",
+                 index == Q_V ? (iu >= 0 ? rt_unit(m->state_units, iu) : "")
+                 : index == Q_TURN_RATE ? "rad/s"
+                                        : "rad");
+    } else {
+        const char *u = rt_unit(m->state_units, index);
+        size_t n = strlen(u);
+        if (n == 0)
+            snprintf(buf, size, "1/s");
+        else if (n >= 2 && strcmp(u + n - 2, "/s") == 0)
+            snprintf(buf, size, "%s^2", u);
+        else
+            snprintf(buf, size, "%s/s", u);
+    }
+}
+
 static int add_equation(aerolin_trim *t, int kind, int index, double target)
 {
     char label[RT_MESSAGE_SIZE];
@@ -260,9 +297,13 @@ static int add_equation(aerolin_trim *t, int kind, int index, double target)
     t->eindex[i] = index;
     t->etarget[i] = target;
     t->escale_user[i] = 0.0;
+    t->etol_user[i] = 0.0;
     char *slot = t->elabels + (size_t)i * t->label_size;
     snprintf(slot, t->label_size, "%s", label);
     t->ename[i] = slot;
+    char *us = t->eunits + (size_t)i * t->unit_size;
+    equation_unit(t, kind, index, us, t->unit_size);
+    t->eunit[i] = us;
     return AEROLIN_OK;
 }
 
@@ -312,4 +353,19 @@ int aerolin_trim_set_scale(aerolin_trim *t, const char *label, double scale)
         }
     return rt_trim_fail(t, AEROLIN_ERR_UNKNOWN,
                         "trim: %s is neither a free variable nor an equation", label);
+}
+
+int aerolin_trim_set_tolerance(aerolin_trim *t, const char *equation, double tolerance)
+{
+    if (!t || !equation)
+        return AEROLIN_ERR_ARGUMENT;
+    if (!(tolerance > 0.0) || !isfinite(tolerance))
+        return rt_trim_fail(t, AEROLIN_ERR_VALUE,
+                            "trim: tolerance of %s must be positive and finite", equation);
+    for (int i = 0; i < t->neq; i++)
+        if (strcmp(t->ename[i], equation) == 0) {
+            t->etol_user[i] = tolerance;
+            return AEROLIN_OK;
+        }
+    return rt_trim_fail(t, AEROLIN_ERR_UNKNOWN, "trim: %s is not an equation", equation);
 }

@@ -185,3 +185,40 @@ double rt_trim_max_scaled(const aerolin_trim *t, const double *r, int *worst)
     }
     return best < 0.0 ? 0.0 : best;
 }
+
+/* Default absolute tolerances of the unscaled residuals, in each equation's own unit (see
+ * aerolin.h): physical sizes fixed in advance, never taken from the iterate, so that
+ * equation scales that the initial guess made huge cannot hide a residual. */
+#define TOL_XDOT 1e-6   /* der(s): s's unit per second (ft/s^2, rad/s^2, ...) */
+#define TOL_SPEED 1e-6  /* V: the unit of u */
+#define TOL_ANGLE 1e-9  /* alpha, beta, gamma (rad), turn_rate (rad/s) */
+#define TOL_OUTPUT 1e-8 /* an output: times max(1, |target|), in its unit */
+
+void rt_trim_set_tolerances(aerolin_trim *t)
+{
+    for (int i = 0; i < t->neq; i++) {
+        double tol;
+        if (t->ekind[i] == EQ_XDOT)
+            tol = TOL_XDOT;
+        else if (t->ekind[i] == EQ_OUTPUT)
+            tol = TOL_OUTPUT * (fabs(t->etarget[i]) > 1.0 ? fabs(t->etarget[i]) : 1.0);
+        else
+            tol = t->eindex[i] == Q_V ? TOL_SPEED : TOL_ANGLE;
+        t->etol[i] = t->etol_user[i] > 0.0 ? t->etol_user[i] : tol;
+    }
+}
+
+double rt_trim_violation(const aerolin_trim *t, const double *r, double tol, int *worst)
+{
+    double most = -1.0;
+    for (int i = 0; i < t->neq; i++) {
+        double scaled = fabs(r[i]) / t->escale[i] / tol, plain = fabs(r[i]) / t->etol[i];
+        double v = scaled > plain ? scaled : plain;
+        if (!(v <= most)) { /* a NaN counts as the worst */
+            most = isnan(v) ? HUGE_VAL : v;
+            if (worst)
+                *worst = i;
+        }
+    }
+    return most < 0.0 ? 0.0 : most;
+}

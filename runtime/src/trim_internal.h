@@ -44,6 +44,10 @@ struct aerolin_trim {
     char *elabels;
     size_t label_size;
     double *etarget, *escale_user, *escale, *evalue, *eres;
+    double *etol_user, *etol;      /* absolute tolerances of the unscaled residuals */
+    const char **eunit;            /* each equation's unit ("ft/s^2", "rad", "" if unknown) */
+    char *eunits;
+    size_t unit_size;
 
     double *x, *u, *p;             /* the point being evaluated */
     double *r, *rtrial, *rplus, *rminus, *rs;
@@ -94,6 +98,11 @@ RT_HIDDEN int rt_trim_eval_jacobian(aerolin_trim *t, const double *z, const aero
                                     double *J);
 /* The largest |r_i| / s_i (0 if there is no equation) and, if worst, its index. */
 RT_HIDDEN double rt_trim_max_scaled(const aerolin_trim *t, const double *r, int *worst);
+/* The equations' tolerances t->etol: the user's, else the default of each kind. */
+RT_HIDDEN void rt_trim_set_tolerances(aerolin_trim *t);
+/* How far r is from success: max_i max(|r_i| / s_i / tol, |r_i| / etol_i), so <= 1 is
+ * converged (both the scaled and the unscaled test); worst receives the equation. */
+RT_HIDDEN double rt_trim_violation(const aerolin_trim *t, const double *r, double tol, int *worst);
 
 /* ---- trim_report.c: what a solve reports ---- */
 

@@ -17,6 +17,9 @@ static int find_kind(const aerolin_model *m, const char *name, int want)
     return index;
 }
 
+#define RT_HALF_PI 1.57079632679489661923
+#define RT_DEG_PER_RAD (180.0 / 3.14159265358979323846)
+
 #define TRY(expr)                   \
     do {                            \
         int rc_ = (expr);           \
@@ -41,8 +44,28 @@ static int check_condition(aerolin_ws *ws, int kind, const char *kn,
         if (isinf(rt_trim_field_value(c, k)))
             return rt_fail(ws, AEROLIN_ERR_VALUE, "trim %s: %s is infinite", kn,
                            rt_trim_fields[k].name);
-    if (!rt_trim_given(c->V) || !(c->V > 0.0))
+    if (!rt_trim_given(c->V))
         return rt_fail(ws, AEROLIN_ERR_VALUE, "trim %s: needs an airspeed V > 0", kn);
+    /* The physical domain, refused before any iteration: at |gamma| or |bank| = 90 deg the
+     * kinematics are singular (theta = 90 deg, or a turn rate g tan(bank) / V that is
+     * infinite), and no equilibrium exists beyond. */
+    if (!(c->V > 0.0))
+        return rt_fail(ws, AEROLIN_ERR_VALUE, "trim %s: V = %g: the airspeed must be > 0", kn,
+                       c->V);
+    if (rt_trim_given(c->gamma) && !(fabs(c->gamma) < RT_HALF_PI))
+        return rt_fail(ws, AEROLIN_ERR_VALUE,
+                       "trim %s: gamma = %g rad (%g deg): the flight-path angle must lie "
+                       "strictly between -90 and 90 deg",
+                       kn, c->gamma, c->gamma * RT_DEG_PER_RAD);
+    if (kind == AEROLIN_TRIM_TURN && rt_trim_given(c->bank) && !(fabs(c->bank) < RT_HALF_PI))
+        return rt_fail(ws, AEROLIN_ERR_VALUE,
+                       "trim turn: bank = %g rad (%g deg): the bank angle must lie strictly "
+                       "between -90 and 90 deg (a steady turn at 90 deg needs an infinite "
+                       "turn rate)",
+                       c->bank, c->bank * RT_DEG_PER_RAD);
+    if (rt_trim_given(c->rho) && !(c->rho > 0.0))
+        return rt_fail(ws, AEROLIN_ERR_VALUE, "trim %s: rho = %g: the air density must be > 0",
+                       kn, c->rho);
     if (kind == AEROLIN_TRIM_TURN && rt_trim_given(c->bank) == rt_trim_given(c->turn_rate))
         return rt_fail(ws, AEROLIN_ERR_VALUE,
                        "trim turn: give exactly one of the bank angle and the turn rate");
@@ -113,6 +136,16 @@ int aerolin_trim_setup(aerolin_trim *t, int kind, const aerolin_trim_condition *
         TRY(need(ws, kn, "parameter", "rho", AEROLIN_KIND_PARAM));
     if (rt_trim_given(c->h))
         TRY(need(ws, kn, "parameter", "h", AEROLIN_KIND_PARAM));
+
+    /* A turn rate implies bank = atan(turn_rate V / g), which rounds to 90 deg when the
+     * rate is too large for the speed. */
+    if (kind == AEROLIN_TRIM_TURN && rt_trim_given(c->turn_rate) && ig >= 0 &&
+        isfinite(aerolin_ws_p(ws)[ig]) && aerolin_ws_p(ws)[ig] != 0.0 &&
+        !(fabs(atan(c->turn_rate * c->V / aerolin_ws_p(ws)[ig])) < RT_HALF_PI))
+        return rt_fail(ws, AEROLIN_ERR_VALUE,
+                       "trim turn: turn_rate = %g rad/s at V = %g needs a bank angle of 90 deg "
+                       "(turn_rate V / g = %g): no steady turn exists",
+                       c->turn_rate, c->V, c->turn_rate * c->V / aerolin_ws_p(ws)[ig]);
 
     /* the fixed part of the point */
     aerolin_trim_clear(t);
@@ -203,24 +236,21 @@ static void trim_space(const char **begin, const char **end)
         (*end)--;
 }
 
-/* Parses [begin, end) as a finite number; empty gives `empty`. */
-static int parse_number(const char *begin, const char *end, double empty, double *out)
+/* Parses [begin, end) as a number (aerolin_parse_number's grammar); empty gives `empty`.
+ * 1, or 0 if malformed or (*overflow set) out of range. */
+static int parse_number(const char *begin, const char *end, double empty, double *out,
+                        int *overflow)
 {
     trim_space(&begin, &end);
     if (begin == end) {
         *out = empty;
         return 1;
     }
-    char buf[64];
-    size_t n = (size_t)(end - begin);
-    if (n >= sizeof buf)
+    double v;
+    if (rt_parse_span(begin, end, &v) != AEROLIN_OK) {
+        *overflow |= isinf(v);
         return 0;
-    memcpy(buf, begin, n);
-    buf[n] = '\0';
-    char *stop;
-    double v = strtod(buf, &stop);
-    if (*stop != '\0' || !isfinite(v))
-        return 0;
+    }
     *out = v;
     return 1;
 }
@@ -251,12 +281,16 @@ int aerolin_trim_add_free_spec(aerolin_trim *t, const char *spec)
     const char *tail = close ? close + 1 : NULL;
     if (tail)
         trim_space(&tail, &end);
+    int overflow = 0;
     if (!comma || !close || comma > close || tail != end ||
         !copy_name(spec, open, name, sizeof name) ||
-        !parse_number(open + 1, comma, -HUGE_VAL, &lower) ||
-        !parse_number(comma + 1, close, HUGE_VAL, &upper))
+        !parse_number(open + 1, comma, -HUGE_VAL, &lower, &overflow) ||
+        !parse_number(comma + 1, close, HUGE_VAL, &upper, &overflow))
         return rt_fail(aerolin_trim_ws(t), AEROLIN_ERR_VALUE,
-                     "trim: bad free variable '%s' (expected name or name[lower,upper])", spec);
+                       "trim: bad free variable '%.80s' (%s)", spec,
+                       overflow ? "a bound is out of range: beyond +-1.8e308; leave it empty "
+                                  "for none"
+                                : "expected name or name[lower,upper] with decimal bounds");
     return aerolin_trim_add_free(t, name, lower, upper);
 }
 
@@ -267,9 +301,12 @@ int aerolin_trim_add_equation(aerolin_trim *t, const char *text)
     const char *eq = strchr(text, '='), *end = text + strlen(text);
     double target;
     char name[128];
-    if (!eq || !parse_number(eq + 1, end, NAN, &target) || isnan(target))
-        return rt_fail(aerolin_trim_ws(t), AEROLIN_ERR_VALUE, "trim: bad equation '%s' (expected der(s) = c or y = c)",
-                     text);
+    int overflow = 0;
+    if (!eq || !parse_number(eq + 1, end, NAN, &target, &overflow) || isnan(target))
+        return rt_fail(aerolin_trim_ws(t), AEROLIN_ERR_VALUE, "trim: bad equation '%.80s' (%s)",
+                       text,
+                       overflow ? "the value is out of range: beyond +-1.8e308"
+                                : "expected der(s) = c or y = c, c a decimal number");
     const char *b = text, *e = eq;
     trim_space(&b, &e);
     if (e - b > 5 && strncmp(b, "der(", 4) == 0 && e[-1] == ')') {

@@ -56,12 +56,12 @@ int aerolin_print_trim_text(const aerolin_trim_report *r, FILE *out)
                 unit_of(r->model, r->free_kind[j], r->free_index[j]),
                 r->free_at_bound[j] ? " (at bound)" : "");
     if (r->evaluated) {
-        fprintf(out, "  %-14s %22s %22s %12s %12s\n", "equation", "target", "value", "residual",
-                "scaled");
+        fprintf(out, "  %-14s %22s %22s %12s %12s %10s  %s\n", "equation", "target", "value",
+                "residual", "scaled", "tolerance", "unit");
         for (int i = 0; i < r->neq; i++)
-            fprintf(out, "  %-14s %22.15g %22.15g %12.3e %12.3e\n", r->eq_names[i],
+            fprintf(out, "  %-14s %22.15g %22.15g %12.3e %12.3e %10.3g  %s\n", r->eq_names[i],
                     r->eq_target[i], r->eq_value[i], r->eq_residual[i],
-                    fabs(r->eq_residual[i]) / r->eq_scale[i]);
+                    fabs(r->eq_residual[i]) / r->eq_scale[i], r->eq_tolerance[i], r->eq_units[i]);
     } else {
         fprintf(out, "  equations (not evaluated):");
         for (int i = 0; i < r->neq; i++)
@@ -114,6 +114,7 @@ static double get_free(const aerolin_trim_report *r, int i) { return r->free_val
 static double get_initial(const aerolin_trim_report *r, int i) { return r->free_initial[i]; }
 static double get_residual(const aerolin_trim_report *r, int i) { return r->eq_residual[i]; }
 static double get_target(const aerolin_trim_report *r, int i) { return r->eq_target[i]; }
+static double get_tolerance(const aerolin_trim_report *r, int i) { return r->eq_tolerance[i]; }
 static double get_scaled(const aerolin_trim_report *r, int i)
 {
     return fabs(r->eq_residual[i]) / r->eq_scale[i];
@@ -172,6 +173,15 @@ int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out)
         fputs(k ? ", " : "", out);
         json_string(out, r->warnings[k]);
     }
-    fputs("]}", out);
+    fputc(']', out);
+    json_map(out, "tolerances", r->eq_names, r->neq, r, get_tolerance);
+    fputs(", \"units\": {", out);
+    for (int i = 0; i < r->neq; i++) {
+        fputs(i ? ", " : "", out);
+        json_string(out, r->eq_names[i]);
+        fputs(": ", out);
+        json_string(out, r->eq_units[i]);
+    }
+    fputs("}}", out);
     return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;
 }

@@ -49,19 +49,25 @@ void rt_trim_append_names(char *buf, size_t size, const double *weight, int n, i
 void rt_trim_describe_failure(aerolin_trim *t, int status, double cond, double tol, int iterations)
 {
     int n = t->neq, worst = 0;
-    double scaled = rt_trim_max_scaled(t, t->r, &worst);
+    rt_trim_violation(t, t->r, tol, &worst);
+    double scaled = fabs(t->r[worst]) / t->escale[worst];
     double value = t->r[worst] + t->etarget[worst];
+    const char *unit = t->eunit[worst], *sp = unit[0] ? " " : "";
     char *msg = t->message;
     size_t size = sizeof t->message;
     if (t->etarget[worst] == 0.0)
-        snprintf(msg, size, "trim failed: %s = %.6g did not vanish", t->ename[worst], value);
+        snprintf(msg, size, "trim failed: %s = %.6g%s%s did not vanish", t->ename[worst], value,
+                 sp, unit);
     else
-        snprintf(msg, size, "trim failed: %s = %.6g did not reach %.6g", t->ename[worst], value,
-                 t->etarget[worst]);
+        snprintf(msg, size, "trim failed: %s = %.6g%s%s did not reach %.6g", t->ename[worst],
+                 value, sp, unit, t->etarget[worst]);
     size_t len = strlen(msg);
+    /* Both tests, so that a residual hidden by a large scale is seen for what it is. */
     snprintf(msg + len, size - len,
-             " (scaled residual %.3g > %.3g after %d iteration%s); free variables involved: ",
-             scaled, tol, iterations, iterations == 1 ? "" : "s");
+             " (residual %.3g%s%s, tolerance %.3g; scaled residual %.3g, tolerance %.3g; after %d "
+             "iteration%s); free variables involved: ",
+             t->r[worst], sp, unit, t->etol[worst], scaled, tol, iterations,
+             iterations == 1 ? "" : "s");
     len = strlen(msg);
     rt_trim_append_names(msg, size, t->Js + worst, n, n, t->fname, 1e-3);
     if (status == AEROLIN_TRIM_BOUND) {
@@ -113,7 +119,8 @@ void rt_trim_fill_report(aerolin_trim *t, int status, int evaluated, int iterati
         .max_scaled_residual = evaluated ? rt_trim_max_scaled(t, t->r, NULL) : 0.0,
         .evaluated = evaluated, .iterations = iterations, .evaluations = evaluations,
         .condition_number = cond, .message = t->message, .have_linear = 0,
-        .problem = t->problem, .nwarnings = 0, .warnings = t->warning_ptr};
+        .problem = t->problem, .nwarnings = 0, .warnings = t->warning_ptr,
+        .eq_tolerance = t->etol, .eq_units = t->eunit};
 }
 
 /* The warnings about the trim point lin: lookup arguments on a breakpoint where a

@@ -129,6 +129,7 @@ typedef struct solver {
 static int start(aerolin_trim *t, solver *sv, aerolin_trim_report *out)
 {
     int n = t->nfree, rc;
+    rt_trim_set_tolerances(t);
     rt_trim_copy_ws_point(t);
     for (int j = 0; j < n; j++) {
         const double *src = t->fkind[j] == AEROLIN_KIND_STATE   ? t->x
@@ -256,6 +257,20 @@ static int iterate(aerolin_trim *t, solver *sv, double *lambda)
     }
 }
 
+/* The residuals at the returned point into t->r; a model failure there is an error. */
+static int recheck(aerolin_trim *t, solver *sv)
+{
+    sv->evaluations++;
+    int rc = rt_trim_eval_residual(t, t->fval, t->rtrial, &sv->lin);
+    if (rc != AEROLIN_OK) {
+        char why[RT_MESSAGE_SIZE];
+        snprintf(why, sizeof why, "%s", aerolin_ws_message(t->ws));
+        return rt_trim_fail(t, rc, "trim failed: the model fails at the solution: %s", why);
+    }
+    memcpy(t->r, t->rtrial, sizeof(double) * (size_t)t->neq);
+    return AEROLIN_OK;
+}
+
 int aerolin_trim_solve(aerolin_trim *t, const aerolin_trim_options *opts, aerolin_trim_report *out)
 {
     if (!t)
@@ -273,12 +288,18 @@ int aerolin_trim_solve(aerolin_trim *t, const aerolin_trim_options *opts, aeroli
         return rc;
 
     double lambda = 0.0;
-    while (!(converged = rt_trim_max_scaled(t, t->r, NULL) <= sv.tol) && sv.iterations < max_iter) {
+    /* Converged only when both the scaled residuals (the solver's measure) and the unscaled
+     * ones (each within its absolute tolerance, in its own unit) are small: the scales are
+     * fixed at the initial guess, and a guess far off makes them large enough to hide a
+     * residual that is not small at all. */
+    while (!(converged = rt_trim_violation(t, t->r, sv.tol, NULL) <= 1.0) &&
+           sv.iterations < max_iter) {
         sv.iterations++;
         int verdict = iterate(t, &sv, &lambda);
         if (opts->log)
-            fprintf(opts->log, "trim %3d: max|r/s| %.3e  lambda %.1e  %s\n", sv.iterations,
-                    rt_trim_max_scaled(t, t->r, NULL), lambda,
+            fprintf(opts->log, "trim %3d: max|r/s| %.3e  max(|r/s|/tol, |r|/abs tol) %.3e  "
+                    "lambda %.1e  %s\n", sv.iterations, rt_trim_max_scaled(t, t->r, NULL),
+                    rt_trim_violation(t, t->r, sv.tol, NULL), lambda,
                     verdict == 1 ? "accepted" : "stalled");
         if (verdict != 1 && verdict != 0) {
             rt_trim_fill_report(t, verdict, 1, sv.iterations, sv.evaluations, HUGE_VAL, out);
@@ -296,7 +317,8 @@ int aerolin_trim_solve(aerolin_trim *t, const aerolin_trim_options *opts, aeroli
         for (int j = 0; j < n; j++)
             inside &= t->fval[j] > t->flo[j] && t->fval[j] < t->fhi[j];
         double phi_trial;
-        if (!inside || newton_step(t) != 0 || try_step(t, &sv, &phi_trial) != 1)
+        if (!inside || newton_step(t) != 0 || try_step(t, &sv, &phi_trial) != 1 ||
+            rt_trim_violation(t, t->rtrial, sv.tol, NULL) > 1.0)
             break;
         if ((rc = accept_step(t, &sv, phi_trial)) != AEROLIN_OK) {
             rt_trim_fill_report(t, rc, 1, sv.iterations, sv.evaluations, HUGE_VAL, out);
@@ -304,6 +326,13 @@ int aerolin_trim_solve(aerolin_trim *t, const aerolin_trim_options *opts, aeroli
         }
     }
 
+    /* Re-check at the point to be returned, evaluated afresh from the workspace's point and
+     * the free variables (not the solver's last residual). */
+    if (converged && (rc = recheck(t, &sv)) != AEROLIN_OK) {
+        rt_trim_fill_report(t, rc, 1, sv.iterations, sv.evaluations, HUGE_VAL, out);
+        return rc;
+    }
+    converged = converged && rt_trim_violation(t, t->r, sv.tol, NULL) <= 1.0;
     double cond = rt_trim_condition_number(t);
     int nbound = 0;
     for (int j = 0; j < n; j++) {

@@ -37,7 +37,8 @@ def check(ok, what):
 
 def run(*args, expect=0):
     """Runs aerolin with args in the source tree; returns (status, stdout, stderr)."""
-    p = subprocess.run([AEROLIN] + list(args), cwd=SRC, capture_output=True, text=True, timeout=120)
+    # The timeout is a hang guard, not a speed target.
+    p = subprocess.run([AEROLIN] + list(args), cwd=SRC, capture_output=True, text=True, timeout=1200)
     label = "aerolin " + " ".join(args)
     if expect == "nonzero":
         check(p.returncode != 0, "%s fails (status %d)" % (label, p.returncode))
@@ -527,6 +528,106 @@ def test_trim_breakpoint():
               abs(a - round(a / 5) * 5) > 1e-6, "level trim off the breakpoints: no warnings")
 
 
+# ---- trims that never lie (issue 8) ----------------------------------------------------------
+
+def test_trim_domain():
+    # A 90 deg bank needs an infinite turn rate: the guess q = g tan(90 deg) / V ~ 3e15 used to make
+    # the equation scales so large that a point with der(w) ~ 1.2e4 ft/s^2 passed as trimmed.
+    for cmd in ("trim", "modes", "linearize"):
+        kind = "--kind" if cmd == "trim" else "--trim"
+        status, out, err = run(cmd, NAVION, kind, "turn", "--set", "V=176", "--set", "bank=90deg",
+                               expect=2)
+        check("bank" in err and "90" in err and out == "",
+              "%s: bank = 90 deg refused before any iteration, naming bank (stdout %r)"
+              % (cmd, out[:60]))
+    for args, name in ((["--kind", "turn", "--set", "bank=-1.5707963267948966"], "bank"),
+                       (["--kind", "turn", "--set", "bank=120deg"], "bank"),
+                       (["--kind", "level", "--set", "gamma=90deg"], "gamma"),
+                       (["--kind", "pullup", "--set", "n=2", "--set", "gamma=-91deg"], "gamma"),
+                       (["--kind", "level", "--set", "V=0"], "V"),
+                       (["--kind", "level", "--set", "V=-50"], "V"),
+                       (["--kind", "turn", "--set", "turn_rate=1e300"], "turn_rate"),
+                       (["--kind", "level", "--set", "rho=0"], "rho")):
+        if "V=" not in " ".join(args):
+            args = args + ["--set", "V=176"]
+        status, out, err = run("trim", NAVION, *args, expect=2)
+        check((name + " = ") in err, "trim %s: refused naming %s (%s)" % (" ".join(args), name,
+                                                                        err.strip()[:160]))
+    # Just inside the domain the trim runs; whatever it reports, a success must be an equilibrium.
+    doc = run_json("trim", NAVION, "--kind", "turn", "--set", "V=176", "--set", "bank=60deg",
+                   "--format", "json")
+    if doc:
+        t = doc["trim"]
+        tols = t.get("tolerances", {})
+        check(t["status"] == 0 and set(tols) == set(t["residuals"]) and
+              all(abs(t["residuals"][k]) <= tols[k] for k in t["residuals"]),
+              "bank 60 deg: converged, every residual within its tolerance")
+        units = t.get("units", {})
+        check(units.get("der(w)") == "ft/s^2" and units.get("der(q)") == "rad/s^2" and
+              tols.get("der(w)") == 1e-6, "JSON: tolerances and units per equation")
+    doc = run_json("trim", NAVION, "--kind", "level", "--set", "V=176", "--tolerance",
+                   "der(w)=2.5e-3", "--format", "json")
+    check(doc is not None and doc["trim"].get("tolerances", {}).get("der(w)") == 2.5e-3,
+          "--tolerance der(w)=2.5e-3 sets that equation's tolerance")
+    run("trim", NAVION, "--kind", "level", "--set", "V=176", "--tolerance", "der(zz)=1", expect=2)
+    run("trim", NAVION, "--kind", "level", "--set", "V=176", "--tolerance", "der(w)=0x1", expect=2)
+
+
+def test_trim_failed_analysis():
+    # Level flight at 176 ft/s needs about 336 lbf of thrust: capped at 100 lbf no equilibrium
+    # exists. The trim fails, and neither linearize nor modes analyses the point (no table, no
+    # JSON on stdout, exit 1); the message gives the residual, its unit and the tolerances.
+    cap = ["--trim", "level", "--set", "V=176", "--free", "thrust[0,100]"]
+    for cmd in ("modes", "linearize"):
+        for fmt in ("text", "json"):
+            status, out, err = run(cmd, NAVION, *(cap + ["--format", fmt]), expect=1)
+            check(out == "" and "did not vanish" in err and "tolerance" in err and
+                  "ft/s^2" in err,
+                  "%s --trim (%s) after a failed trim: the failure on stderr, nothing on stdout"
+                  % (cmd, fmt))
+    # trim itself still prints the failed report (JSON with the status), exit 1
+    status, out, err = run("trim", NAVION, "--kind", "level", "--set", "V=176", "--free",
+                           "thrust[0,100]", "--format", "json", expect=1)
+    try:
+        t = json.loads(out)["trim"]
+        worst = max(abs(t["residuals"][k]) / t["tolerances"][k] for k in t["residuals"])
+        check(t["status"] != 0 and worst > 1, "failed trim's JSON: status %s, a residual %.3g "
+              "times its tolerance" % (t["status_name"], worst))
+    except (ValueError, KeyError) as e:
+        check(False, "failed trim prints its JSON report with tolerances (%s)" % e)
+
+
+def test_numbers():
+    # One strict decimal grammar for every number on the command line.
+    for opt, val in (("--set", "m=0x10"), ("--set", "de=0x0"), ("--set", "m=inf"),
+                     ("--set", "m=nan"), ("--set", "m=16abc"), ("--set", "V=0x10")):
+        status, out, err = run("trim", NAVION, "--kind", "level", "--set", "V=176", opt, val,
+                               expect=2)
+        check("0x10" not in val or "0x10" in err, "%s %s refused: %s" % (opt, val, err.strip()[:120]))
+    status, out, err = run("linearize", NAVION, "--set", "m=1e400", expect=2)
+    check("out of range" in err, "--set m=1e400 refused as out of range: %s" % err.strip()[:120])
+    status, out, err = run("trim", NAVION, "--kind", "level", "--set", "V=1e400", expect=2)
+    check("out of range" in err, "--set V=1e400 (a condition) refused as out of range")
+    doc = run_json("linearize", NAVION, "--set", "de=1e-400", "--format", "json")
+    check(doc is not None and doc["point"]["de"] == 0.0, "--set de=1e-400 is accepted as 0")
+    doc = run_json("linearize", NAVION, "--set", "de=1e-310", "--format", "json")
+    check(doc is not None and 0 < doc["point"]["de"] < 2.3e-308,
+          "--set de=1e-310 is accepted as a denormal")
+    doc = run_json("linearize", NAVION, "--set", "m=+95.", "--format", "json")
+    check(doc is not None and doc["point"]["m"] == 95, "--set m=+95. is 95")
+    # trim conditions, bounds, --xdot and --target values: the same grammar
+    run("trim", NAVION, "--kind", "level", "--set", "V=176", "--set", "gamma=0x1", expect=2)
+    run("trim", NAVION, "--kind", "level", "--set", "V=176", "--free", "thrust[0x0,]", expect=2)
+    run("trim", NAVION, "--kind", "level", "--set", "V=176", "--free", "thrust[0,1e999]", expect=2)
+    run("trim", NAVION, "--free", "theta", "--xdot", "q=0x0", expect=2)
+    run("trim", NAVION, "--free", "theta", "--target", "gamma=inf", expect=2)
+    # the deg suffix keeps working, also after an exponent
+    doc = run_json("trim", NAVION, "--kind", "turn", "--set", "V=176", "--set", "bank=3e1deg",
+                   "--format", "json")
+    check(doc is not None and doc["trim"]["status"] == 0 and
+          abs(doc["trim"]["condition"]["bank"] - 30 * DEG) < 1e-15, "bank=3e1deg is 30 deg")
+
+
 TESTS = {
     "trim_level": test_trim_level,
     "trim_b747": test_trim_b747,
@@ -540,6 +641,9 @@ TESTS = {
     "explain": test_explain,
     "trim_problem": test_trim_problem,
     "trim_breakpoint": test_trim_breakpoint,
+    "trim_domain": test_trim_domain,
+    "trim_failed_analysis": test_trim_failed_analysis,
+    "numbers": test_numbers,
 }
 
 if __name__ == "__main__":

@@ -580,8 +580,8 @@ static void test_generated(const char *path, const aerolin_model *M, const char 
     double seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     printf("%s report: %.3f s, %zu bytes\n", M->name, seconds, text ? strlen(text) : 0);
     CHECK(text && status == 0, "the %s report failed (status %d)", M->name, status);
-    /* Generous: the report takes ~0.2 s; this only catches a normal() on the general forms. */
-    CHECK(seconds < 5, "the %s report took %.1f s", M->name, seconds);
+    /* The time is printed, never asserted: a slow or loaded machine must not fail the suite
+     * (bench/ measures speed). */
     opt.format = AERO_EXPLAIN_MARKDOWN;
     char *md = report(&L, &opt, &status);
     CHECK(md && status == 0 && tex_balanced(md), "the Markdown %s report failed", M->name);

@@ -18,5 +18,7 @@ foreach(t atmosphere trim_published trim_grid trim_problems check modes)
   add_test(NAME ${name}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/f16_test.py
                    $<TARGET_FILE:aerolin> ${PROJECT_SOURCE_DIR} ${t})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  # A hang guard only, never a speed target: each run compiles the F-16 (3 300 lines of C) and
+  # takes 10-20 s here, several times that under the sanitizers on a loaded machine.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 1800)
 endforeach()

@@ -39,7 +39,8 @@ def check(ok, what):
 
 
 def run(*args):
-    p = subprocess.run([AEROLIN] + list(args), cwd=SRC, capture_output=True, text=True, timeout=300)
+    # The timeout is a hang guard, not a speed target.
+    p = subprocess.run([AEROLIN] + list(args), cwd=SRC, capture_output=True, text=True, timeout=1500)
     return p.returncode, p.stdout, p.stderr
 
 

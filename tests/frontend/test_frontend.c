@@ -69,17 +69,129 @@ static aero_expr_src one_line(const char *text)
     return src;
 }
 
-/* The text handed to gx_parse, derived by hand from the rewriting rules. */
+/* ---- the syntax tree, written back as the fully parenthesised text the front end once handed
+ * to GiNaC's parser (each operand wrapped unless it is a number, name or call; a chain of one
+ * precedence is left-nested), so the tests state its structure by hand. */
+
+static char *cat3(const char *a, const char *b, const char *c)
+{
+    size_t n = strlen(a) + strlen(b) + strlen(c) + 1;
+    char *s = malloc(n);
+    snprintf(s, n, "%s%s%s", a, b, c);
+    return s;
+}
+
+static char *wrap(char *s, int atom)
+{
+    if (atom)
+        return s;
+    char *r = cat3("(", s, ")");
+    free(s);
+    return r;
+}
+
+static int is_atom(int op)
+{
+    return op == EXPR_NUM || op == EXPR_NAME || op == EXPR_DER || op == EXPR_PI ||
+           op == EXPR_CALL || op == EXPR_TABLE;
+}
+
+static char *binary(char *a, int a_atom, const char *op, char *b, int b_atom)
+{
+    a = wrap(a, a_atom);
+    b = wrap(b, b_atom);
+    char *r = cat3(a, op, b);
+    free(a);
+    free(b);
+    return r;
+}
+
+/* The tree of text as that text (NULL if it does not parse). */
+static char *tree_text(const char *text)
+{
+    aero_expr_src src = {(char *)text, {"t.aero", 3, 10}, 0, NULL, NULL};
+    expr_info info;
+    if (expr_check(&src, NULL, &info) != 0)
+        return NULL;
+    char **st = calloc((size_t)info.nnodes + 1, sizeof *st);
+    int *atom = calloc((size_t)info.nnodes + 1, sizeof *atom), *inv = calloc((size_t)info.nnodes + 1, sizeof *inv);
+    int top = 0;
+    for (int k = 0; k < info.nnodes; k++) {
+        const expr_node *nd = &info.nodes[k];
+        int na = nd->nargs, base = top - na;
+        char *r;
+        char buf[64];
+        switch (nd->op) {
+        case EXPR_NUM: case EXPR_NAME:
+            snprintf(buf, sizeof buf, "%.*s", nd->len, text + nd->off);
+            r = cat3(buf, "", "");
+            break;
+        case EXPR_DER:
+            snprintf(buf, sizeof buf, "der__%.*s", nd->len, text + nd->off);
+            r = cat3(buf, "", "");
+            break;
+        case EXPR_PI: r = cat3("pi", "", ""); break;
+        case EXPR_NEG: r = cat3("-", "", ""); {
+                char *w = wrap(st[base], atom[base]);
+                free(r);
+                r = cat3("-", w, "");
+                free(w);
+            }
+            break;
+        case EXPR_POW: r = binary(st[base], atom[base], "^", st[base + 1], atom[base + 1]); break;
+        case EXPR_CMP:
+            r = nd->aux == '<' ? binary(st[base + 1], atom[base + 1], "-", st[base], atom[base])
+                               : binary(st[base], atom[base], "-", st[base + 1], atom[base + 1]);
+            break;
+        case EXPR_ADD: case EXPR_MUL: {
+            r = st[base];
+            int a = atom[base];
+            for (int j = 1; j < na; j++) {
+                const char *op = nd->op == EXPR_ADD ? (inv[base + j] ? "-" : "+")
+                                                    : (inv[base + j] ? "/" : "*");
+                r = binary(r, a, op, st[base + j], atom[base + j]);
+                a = 0;
+            }
+            break;
+        }
+        default: { /* calls */
+            r = cat3(expr_fn_name(nd->aux), "(", "");
+            for (int j = 0; j < na; j++) {
+                char *t = cat3(r, j ? "," : "", st[base + j]);
+                free(r);
+                free(st[base + j]);
+                r = t;
+            }
+            char *t = cat3(r, ")", "");
+            free(r);
+            r = t;
+            break;
+        }
+        }
+        if (nd->op == EXPR_NEG || nd->op == EXPR_POW || nd->op == EXPR_CMP) {
+            /* their operands were consumed by wrap/binary */
+        }
+        st[base] = r;
+        atom[base] = is_atom(nd->op);
+        inv[base] = nd->inv;
+        top = base + 1;
+    }
+    char *out = top == 1 ? st[0] : NULL;
+    free(st);
+    free(atom);
+    free(inv);
+    expr_info_free(&info);
+    return out;
+}
+
+/* The tree's text, derived by hand from the rewriting rules. */
 static void check_rewrite(const char *text, const char *want, const char *file, int line)
 {
-    aero_expr_src src = one_line(text);
-    expr_info info;
-    int errors = expr_check(&src, NULL, &info);
-    check(errors == 0, text, file, line);
-    if (errors == 0) {
-        check_str(info.gx_text, want, text, file, line);
-        expr_info_free(&info);
-    }
+    char *got = tree_text(text);
+    check(got != NULL, text, file, line);
+    if (got)
+        check_str(got, want, text, file, line);
+    free(got);
 }
 
 /* The one diagnostic expected for a bad expression at t.aero:3:10. */
@@ -99,6 +211,41 @@ static void check_expr_error(const char *text, const char *want, const char *fil
 
 #define REWRITE(text, want) check_rewrite((text), (want), __FILE__, __LINE__)
 #define EXPR_ERROR(text, want) check_expr_error((text), (want), __FILE__, __LINE__)
+
+/* The tree built in GiNaC (expr_to_gx) is the very expression GiNaC's parser made from the
+ * fully parenthesised text the front end handed it before (tree_text): same printed form. */
+static void test_tree_is_parsed_text(void)
+{
+    static const char *const texts[] = {
+        "a*-b+c", "2^-1*3", "-x^2", "a^b^c", "a-b-c", "a/b*c", "a - (b - c)", "-(a-b)",
+        "0.1*x + 0.2*x - 0.3*x + 0.4*x", "2*3*x/4", "0.5 - x*0.25/y", "1/(x+1)^2",
+        "if(x < y, 1, 2) + if(x >= 2*y, a, -b)", "atan(1)*x", "sqrt(4) + sqrt(2)*pi",
+        "der(w)*2 - w/der(w)", "min(a, b)^2 - max(-a, 0.5)", "1e-3 + .5 + 2. + 7",
+        "abs(x)*sign(y) + floor(2.5) + ceil(-x)", "exp(log(a))*cos(0)", "x - x + 3*x - 0.5*x"};
+    gx_ctx *g = gx_new();
+    const char *names[] = {"a", "b", "c", "x", "y", "w", "der__w"};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++)
+        CHECK(gx_symbol(g, names[k], NULL) >= 0);
+    for (size_t k = 0; k < sizeof texts / sizeof texts[0]; k++) {
+        aero_expr_src src = one_line(texts[k]);
+        expr_info info;
+        char *old = tree_text(texts[k]);
+        int off = 0;
+        gx_ex built = -1, parsed = old ? gx_parse(g, old) : -1;
+        if (expr_check(&src, NULL, &info) == 0) {
+            built = expr_to_gx_by_name(g, &src, &info, &off);
+            expr_info_free(&info);
+        }
+        char *a = built >= 0 ? gx_to_text(g, built) : NULL, *b = parsed >= 0 ? gx_to_text(g, parsed) : NULL;
+        check(a && b && strcmp(a, b) == 0, texts[k], __FILE__, __LINE__);
+        if (!(a && b && strcmp(a, b) == 0))
+            fprintf(stderr, "    built  %s\n    parsed %s\n", a ? a : "(null)", b ? b : "(null)");
+        free(a);
+        free(b);
+        free(old);
+    }
+    gx_free(g);
+}
 
 static void test_expressions(void)
 {
@@ -497,6 +644,7 @@ int main(int argc, char **argv)
         test_bad(argv[2]);
     } else if (argc == 1) {
         test_expressions();
+        test_tree_is_parsed_text();
         test_toy();
         test_navion();
         test_io();

@@ -4,7 +4,7 @@ target_include_directories(runtime_toy_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} 
 target_link_libraries(runtime_toy_model PUBLIC m)
 set_target_properties(runtime_toy_model PROPERTIES C_STANDARD 99)
 
-foreach(t names linearize numjac check json alloc)
+foreach(t names linearize numjac check json alloc number)
   add_executable(runtime_test_${t} test_${t}.c)
   target_link_libraries(runtime_test_${t} PRIVATE aerolin_rt runtime_toy_model)
   add_test(NAME runtime_${t} COMMAND runtime_test_${t})

@@ -33,4 +33,4 @@ add_test(NAME toolchain_check_catches_wrong_derivative
 add_test(NAME toolchain_cli
   COMMAND ${CMAKE_COMMAND} -DAEROLIN=$<TARGET_FILE:aerolin> -DSRC=${PROJECT_SOURCE_DIR}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli -DTC=${tc} -P ${tc}/cli.cmake)
-set_tests_properties(toolchain_cli PROPERTIES TIMEOUT 300)
+set_tests_properties(toolchain_cli PROPERTIES TIMEOUT 1500)

@@ -1,5 +1,5 @@
 # tests/trim - the trim solver on hand-written models and (trim_navion) on the generated Navion.
-set(TRIM_TEST_SOURCES test_trim.c navion_replica.c longitudinal.c)
+set(TRIM_TEST_SOURCES test_trim.c navion_replica.c longitudinal.c scale_trap.c)
 
 add_executable(trim_hand ${TRIM_TEST_SOURCES})
 target_include_directories(trim_hand PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

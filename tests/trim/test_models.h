@@ -12,4 +12,8 @@ extern const aerolin_model trim_navion_replica;
  * fault-injection parameter u_valid_min below which f is NaN. */
 extern const aerolin_model trim_longitudinal;
 
+/* One state x, one input u: der(x) = u + jump sign(u) (no equilibrium unless jump = 0),
+ * with a point "far" at u = 1e12 where the equation's scale is huge. */
+extern const aerolin_model trim_scale_trap;
+
 #endif /* TRIM_TEST_MODELS_H */

@@ -716,6 +716,121 @@ static void longitudinal_suite(void)
 
 #endif /* TRIM_WITH_GENERATED */
 
+/* A far guess makes the equation scale huge: the scaled residual is tiny after one step
+ * while der(x) is not 0. Success needs the unscaled residual within its tolerance too. */
+static void scale_trap_suite(void)
+{
+    printf("scale trap suite\n");
+    aerolin_ws *ws = aerolin_ws_create(&trim_scale_trap);
+    aerolin_trim *t = aerolin_trim_create(ws);
+    CHECK(ws && t, "scale trap: create: %s", ws ? aerolin_ws_message(ws) : "");
+    if (!ws || !t)
+        return;
+    aerolin_trim_report r;
+    /* no equilibrium: must fail, naming der(x), its residual and unit */
+    aerolin_ws_use_point(ws, "far");
+    aerolin_trim_add_free_spec(t, "u");
+    aerolin_trim_add_equation(t, "der(x) = 0");
+    int rc = aerolin_trim_solve(t, NULL, &r);
+    double res = r.neq == 1 ? r.eq_residual[0] : NAN;
+    CHECK(rc != AEROLIN_OK && r.status == rc, "scale trap: no equilibrium, yet status %d (%s)", rc,
+          r.message);
+    CHECK(fabs(res) >= 1.0, "scale trap: the reported residual %g is the real one (|der(x)| >= 1)",
+          res);
+    CHECK(contains(r.message, "der(x)") && contains(r.message, "did not vanish") &&
+              contains(r.message, "ft/s^2") && contains(r.message, "tolerance 1e-06"),
+          "scale trap message names the equation, residual unit and tolerance: %s", r.message);
+    CHECK(r.eq_tolerance && r.eq_tolerance[0] == 1e-6 && r.eq_units &&
+              strcmp(r.eq_units[0], "ft/s^2") == 0,
+          "scale trap report: tolerance %g, unit %s", r.eq_tolerance ? r.eq_tolerance[0] : NAN,
+          r.eq_units ? r.eq_units[0] : "(none)");
+    CHECK(aerolin_ws_u(ws)[0] == 1e12, "scale trap: failure leaves the point alone (u %g)",
+          aerolin_ws_u(ws)[0]);
+    printf("  expected failure: %s\n", r.message);
+
+    /* the old test alone would have stopped after the first step: the scaled residual there is
+     * below the tolerance, and a loose enough unscaled tolerance accepts it */
+    aerolin_ws_use_point(ws, "far");
+    aerolin_trim_clear(t);
+    aerolin_trim_add_free_spec(t, "u");
+    aerolin_trim_add_equation(t, "der(x) = 0");
+    CHECK(aerolin_trim_set_tolerance(t, "der(x)", 3.0) == AEROLIN_OK &&
+              aerolin_trim_set_tolerance(t, "der(y)", 3.0) == AEROLIN_ERR_UNKNOWN &&
+              aerolin_trim_set_tolerance(t, "der(x)", -1.0) == AEROLIN_ERR_VALUE,
+          "set_tolerance");
+    rc = aerolin_trim_solve(t, NULL, &r);
+    CHECK(rc == AEROLIN_OK && r.iterations == 1 && r.max_scaled_residual < 1e-10 &&
+              fabs(r.eq_residual[0]) == 2.0,
+          "scale trap, tolerance 3: one step, scaled %g, residual %g (%d: %s)",
+          r.max_scaled_residual, r.eq_residual[0], rc, r.message);
+
+    /* with an equilibrium (jump = 0) the same far guess converges to it */
+    aerolin_ws_use_point(ws, "far");
+    aerolin_ws_set(ws, "jump", 0.0);
+    aerolin_trim_clear(t);
+    aerolin_trim_add_free_spec(t, "u");
+    aerolin_trim_add_equation(t, "der(x) = 0");
+    rc = aerolin_trim_solve(t, NULL, &r);
+    CHECK(rc == AEROLIN_OK && fabs(aerolin_ws_u(ws)[0]) <= 1e-6,
+          "scale trap without the jump: u = %g (%d %s)", aerolin_ws_u(ws)[0], rc, r.message);
+    aerolin_trim_free(t);
+    aerolin_ws_free(ws);
+}
+
+/* Conditions outside the physical domain are refused by the set-up, naming them. */
+static void domain_suite(const aerolin_model *model)
+{
+    printf("domain suite (%s)\n", model->name);
+    aerolin_ws *ws = aerolin_ws_create(model);
+    aerolin_trim *t = aerolin_trim_create(ws);
+    CHECK(ws && t, "domain: create");
+    if (!ws || !t)
+        return;
+    const struct {
+        int kind;
+        const char *field;
+        double value;
+        const char *named;
+    } bad[] = {
+        {AEROLIN_TRIM_TURN, "bank", 90 * DEG, "bank"},
+        {AEROLIN_TRIM_TURN, "bank", -90 * DEG, "bank"},
+        {AEROLIN_TRIM_TURN, "bank", 100 * DEG, "bank"},
+        {AEROLIN_TRIM_LEVEL, "gamma", 90 * DEG, "gamma"},
+        {AEROLIN_TRIM_PULLUP, "gamma", -95 * DEG, "gamma"},
+        {AEROLIN_TRIM_LEVEL, "V", 0.0, "V"},
+        {AEROLIN_TRIM_LEVEL, "V", -176.0, "V"},
+        {AEROLIN_TRIM_TURN, "turn_rate", 1e300, "turn_rate"},
+        {AEROLIN_TRIM_LEVEL, "rho", 0.0, "rho"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        aerolin_ws_use_point(ws, "reference");
+        double before = aerolin_ws_x(ws)[0];
+        aerolin_trim_condition c;
+        aerolin_trim_condition_init(&c);
+        c.V = 176.0;
+        aerolin_trim_condition_set(&c, bad[k].field, bad[k].value);
+        if (bad[k].kind == AEROLIN_TRIM_PULLUP)
+            c.load_factor = 2.0;
+        int rc = aerolin_trim_setup(t, bad[k].kind, &c);
+        char want[64];
+        snprintf(want, sizeof want, "%s = ", bad[k].named);
+        CHECK(rc == AEROLIN_ERR_VALUE && contains(aerolin_ws_message(ws), want) &&
+                  aerolin_ws_x(ws)[0] == before,
+              "%s %s = %g refused naming it: %d %s", aerolin_trim_kind_name(bad[k].kind),
+              bad[k].field, bad[k].value, rc, aerolin_ws_message(ws));
+    }
+    /* just inside the domain is set up (whether it then trims is the solver's business) */
+    aerolin_ws_use_point(ws, "reference");
+    aerolin_trim_condition c;
+    aerolin_trim_condition_init(&c);
+    c.V = 176.0;
+    c.bank = 89 * DEG;
+    CHECK(aerolin_trim_setup(t, AEROLIN_TRIM_TURN, &c) == AEROLIN_OK, "bank 89 deg is set up: %s",
+          aerolin_ws_message(ws));
+    aerolin_trim_free(t);
+    aerolin_ws_free(ws);
+}
+
 static void misc_suite(void)
 {
     aerolin_trim_condition c;
@@ -737,6 +852,12 @@ static void misc_suite(void)
 int main(void)
 {
     misc_suite();
+    scale_trap_suite();
+#ifdef TRIM_WITH_GENERATED
+    domain_suite(&navion_model);
+#else
+    domain_suite(&trim_navion_replica);
+#endif
 #ifdef TRIM_WITH_GENERATED
     aircraft_suite(&navion_model);
     /* the generated model and the hand transcription trim to the same point */
