@@ -8,7 +8,8 @@ args=()
 if [ "${1:-}" = "--sanitize" ]; then
   build="$here/build-sanitize"
   args=(-DAEROLIN_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug)
-  export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+  # print_suppressions=0: tests compare stderr exactly, and LSan would append its summary of them.
+  export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 fi
 "$here/scripts/setup.sh" "$build" "${args[@]}"

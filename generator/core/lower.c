@@ -130,6 +130,205 @@ static int has_item(const int *it, int n, int x)
     return 0;
 }
 
+/* Current count of a pair, 0 when it was never counted. */
+static int pm_get(const pairmap *m, int a, int b)
+{
+    if (!m->cap) return 0;
+    uint64_t k = pair_key(a, b);
+    size_t j = (size_t)(k * 0x9e3779b97f4a7c15ULL >> 20) & (m->cap - 1);
+    while (m->count[j] >= 0 && m->key[j] != k) j = (j + 1) & (m->cap - 1);
+    return m->count[j] < 0 ? 0 : m->count[j];
+}
+
+/* A pair with the count it had when pushed; lo/hi in item order. */
+typedef struct cand {
+    int count, lo, hi;
+} cand;
+
+/* State of the greedy pair search. Picking the best pair by rescanning every
+ * count, and regrouping by rescanning every product, made the search
+ * quadratic in the number of pairs hoisted; instead counts go into a lazy
+ * max-heap (an entry is valid while its count is the pair's current count,
+ * and every change of a count pushes the new one), and occ lists, per item,
+ * the products that had it (ascending, stale entries dropped when read). */
+typedef struct pairwork {
+    const aero_dag *g;
+    aero_lowered *L;
+    pairmap pm;
+    cand *heap;
+    size_t nheap, capheap;
+    int *occ, *ostart, *olen; /* olen/ostart indexed by item_slot() */
+    size_t nocc;
+} pairwork;
+
+/* Same order as the old full scan: higher count, then lo, then hi. */
+static int cand_better(const pairwork *w, const cand *x, const cand *y)
+{
+    if (x->count != y->count) return x->count > y->count;
+    int c = item_cmp(w->g, w->L, x->lo, y->lo);
+    return c < 0 || (c == 0 && item_cmp(w->g, w->L, x->hi, y->hi) < 0);
+}
+
+static int heap_push(pairwork *w, int count, int a, int b)
+{
+    if (w->nheap == w->capheap) {
+        size_t ncap = w->capheap ? 2 * w->capheap : 1024;
+        cand *nh = realloc(w->heap, ncap * sizeof *nh);
+        if (!nh) return -1;
+        w->heap = nh;
+        w->capheap = ncap;
+    }
+    if (a > b) {
+        int t = a;
+        a = b;
+        b = t;
+    }
+    cand c = {count, a, b};
+    if (item_cmp(w->g, w->L, a, b) > 0) {
+        c.lo = b;
+        c.hi = a;
+    }
+    size_t i = w->nheap++;
+    while (i > 0 && cand_better(w, &c, &w->heap[(i - 1) / 2])) {
+        w->heap[i] = w->heap[(i - 1) / 2];
+        i = (i - 1) / 2;
+    }
+    w->heap[i] = c;
+    return 0;
+}
+
+static void heap_pop(pairwork *w)
+{
+    cand c = w->heap[--w->nheap];
+    size_t i = 0, n = w->nheap;
+    for (;;) {
+        size_t l = 2 * i + 1, b = l;
+        if (l >= n) break;
+        if (l + 1 < n && cand_better(w, &w->heap[l + 1], &w->heap[l])) b = l + 1;
+        if (!cand_better(w, &w->heap[b], &c)) break;
+        w->heap[i] = w->heap[b];
+        i = b;
+    }
+    if (n) w->heap[i] = c;
+}
+
+/* The best pair occurring twice or more, or 0 when there is none. */
+static int best_pair(pairwork *w, cand *best)
+{
+    while (w->nheap) {
+        if (pm_get(&w->pm, w->heap[0].lo, w->heap[0].hi) == w->heap[0].count) {
+            *best = w->heap[0];
+            return 1;
+        }
+        heap_pop(w);
+    }
+    return 0;
+}
+
+/* Count changes go through here so that the heap sees every new count. */
+static int bump(pairwork *w, int a, int b, int delta)
+{
+    if (pm_add(&w->pm, a, b, delta) < 0) return -1;
+    int c = pm_get(&w->pm, a, b);
+    return c >= 2 ? heap_push(w, c, a, b) : 0;
+}
+
+static int item_slot(const aero_dag *g, int x)
+{
+    return x >= AERO_ITEM_COEF ? g->n + (x - AERO_ITEM_COEF) : x < 0 ? 2 * g->n + (-1 - x) : x;
+}
+
+/* Product v has both blo and bhi: they become the pair code. */
+static int regroup(pairwork *w, int v, int blo, int bhi, int code)
+{
+    aero_lowered *L = w->L;
+    int m = L->nitems[v];
+    int *it = L->items + L->items_of[v];
+    int n = 0;
+    for (int i = 0; i < m; i++) {
+        if (it[i] == blo || it[i] == bhi) continue;
+        if (bump(w, blo, it[i], -1) < 0 || bump(w, bhi, it[i], -1) < 0 ||
+            bump(w, code, it[i], 1) < 0)
+            return -1;
+        it[n++] = it[i];
+    }
+    if (bump(w, blo, bhi, -1) < 0) return -1;
+    /* insert the pair in order */
+    int pos = n;
+    while (pos > 0 && item_cmp(w->g, L, it[pos - 1], code) > 0) {
+        it[pos] = it[pos - 1];
+        pos--;
+    }
+    it[pos] = code;
+    L->nitems[v] = n + 1;
+    w->occ[w->nocc++] = v;
+    w->olen[item_slot(w->g, code)]++;
+    return 0;
+}
+
+/* Hoists the pair blo*bhi: regroups the products that have both, read from
+ * the shorter occ list of the two, in ascending order as the old scan did
+ * (so the counts change in the same sequence). */
+static int hoist_pair(pairwork *w, int blo, int bhi)
+{
+    aero_lowered *L = w->L;
+    int k = L->npair++, code = -1 - k;
+    L->pair[k].temp = -1;
+    L->pair[k].a = blo;
+    L->pair[k].b = bhi;
+    L->pair[k].exact = -1;
+    int sa = item_slot(w->g, blo), sb = item_slot(w->g, bhi);
+    int s = w->olen[sa] <= w->olen[sb] ? sa : sb;
+    int mine = s == sa ? blo : bhi, other = s == sa ? bhi : blo;
+    int sc = item_slot(w->g, code), keep = 0;
+    w->ostart[sc] = (int)w->nocc;
+    w->olen[sc] = 0;
+    int *list = w->occ + w->ostart[s];
+    for (int e = 0; e < w->olen[s]; e++) {
+        int v = list[e], m = L->nitems[v];
+        const int *it = L->items + L->items_of[v];
+        if (!has_item(it, m, mine)) continue; /* stale: regrouped before */
+        if (!has_item(it, m, other)) {
+            list[keep++] = v;
+            continue;
+        }
+        if (regroup(w, v, blo, bhi, code) < 0) return -1;
+    }
+    w->olen[s] = keep;
+    return 0;
+}
+
+/* occ lists of the products' initial items (each product once per item). */
+static int build_occ(pairwork *w, const int *prod, int nprod, size_t total)
+{
+    const aero_lowered *L = w->L;
+    size_t nslot = 2 * (size_t)w->g->n + total;
+    w->occ = malloc(2 * total * sizeof *w->occ);
+    w->ostart = calloc(nslot, sizeof *w->ostart);
+    w->olen = calloc(nslot, sizeof *w->olen);
+    if (!w->occ || !w->ostart || !w->olen) return -1;
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass) {
+            for (size_t s = 0; s < nslot; s++) {
+                w->ostart[s] = (int)w->nocc;
+                w->nocc += (size_t)w->olen[s];
+                w->olen[s] = 0;
+            }
+        }
+        for (int q = 0; q < nprod; q++) {
+            int v = prod[q];
+            const int *it = L->items + L->items_of[v];
+            for (int i = 0; i < L->nitems[v]; i++) {
+                if (has_item(it, i, it[i])) continue; /* repeated factor */
+                int s = item_slot(w->g, it[i]);
+                if (pass) w->occ[w->ostart[s] + w->olen[s]] = v;
+                w->olen[s]++;
+            }
+        }
+    }
+    return 0;
+}
+
 /* Greedy product CSE: while two items occur together in two or more of the
  * function's products, the most frequent such pair (ties broken by content)
  * becomes a temporary and replaces the two in every product that has both.
@@ -138,8 +337,10 @@ static int find_pairs(const aero_dag *g, const char *seen, char *hoist, aero_low
 {
     int n = g->n, rc = -1, nprod = 0, ncoef = 0;
     size_t nitem = 0;
-    pairmap pm;
-    memset(&pm, 0, sizeof pm);
+    pairwork w;
+    memset(&w, 0, sizeof w);
+    w.g = g;
+    w.L = L;
     size_t nn = n > 0 ? (size_t)n : 1, total = 1;
     int *prod = malloc(nn * sizeof *prod);
     L->items_of = malloc(nn * sizeof *L->items_of);
@@ -170,59 +371,18 @@ static int find_pairs(const aero_dag *g, const char *seen, char *hoist, aero_low
         prod[nprod++] = v;
         for (int i = 0; i < k; i++)
             for (int j = i + 1; j < k; j++)
-                if (pm_add(&pm, it[i], it[j], 1) < 0) goto out;
+                if (pm_add(&w.pm, it[i], it[j], 1) < 0) goto out;
+    }
+    if (build_occ(&w, prod, nprod, total) < 0) goto out;
+    for (size_t i = 0; i < w.pm.cap; i++) {
+        if (w.pm.count[i] < 2) continue;
+        int a = (int)(int32_t)(uint32_t)(w.pm.key[i] >> 32), b = (int)(int32_t)(uint32_t)w.pm.key[i];
+        if (heap_push(&w, w.pm.count[i], a, b) < 0) goto out;
     }
 
-    for (;;) {
-        int best = -1, blo = 0, bhi = 0;
-        for (size_t i = 0; i < pm.cap; i++) {
-            if (pm.count[i] < 2) continue;
-            int a = (int)(int32_t)(uint32_t)(pm.key[i] >> 32), b = (int)(int32_t)(uint32_t)pm.key[i];
-            if (item_cmp(g, L, a, b) > 0) {
-                int t = a;
-                a = b;
-                b = t;
-            }
-            int better = best < 0 || pm.count[i] > pm.count[best];
-            if (!better && pm.count[i] == pm.count[best]) {
-                int c = item_cmp(g, L, a, blo);
-                better = c < 0 || (c == 0 && item_cmp(g, L, b, bhi) < 0);
-            }
-            if (better) {
-                best = (int)i;
-                blo = a;
-                bhi = b;
-            }
-        }
-        if (best < 0) break;
-        int k = L->npair++, code = -1 - k;
-        L->pair[k].temp = -1;
-        L->pair[k].a = blo;
-        L->pair[k].b = bhi;
-        L->pair[k].exact = -1;
-        for (int q = 0; q < nprod; q++) {
-            int v = prod[q], m = L->nitems[v];
-            int *it = L->items + L->items_of[v];
-            if (!has_item(it, m, blo) || !has_item(it, m, bhi)) continue;
-            int w = 0;
-            for (int i = 0; i < m; i++) {
-                if (it[i] == blo || it[i] == bhi) continue;
-                if (pm_add(&pm, blo, it[i], -1) < 0 || pm_add(&pm, bhi, it[i], -1) < 0 ||
-                    pm_add(&pm, code, it[i], 1) < 0)
-                    goto out;
-                it[w++] = it[i];
-            }
-            if (pm_add(&pm, blo, bhi, -1) < 0) goto out;
-            /* insert the pair in order */
-            int pos = w;
-            while (pos > 0 && item_cmp(g, L, it[pos - 1], code) > 0) {
-                it[pos] = it[pos - 1];
-                pos--;
-            }
-            it[pos] = code;
-            L->nitems[v] = w + 1;
-        }
-    }
+    cand best;
+    while (best_pair(&w, &best))
+        if (hoist_pair(&w, best.lo, best.hi) < 0) goto out;
 
     /* A product that is one pair and nothing else: if positive and hoisted
      * the pair is its temporary (the product computes it); if negative it is
@@ -251,8 +411,12 @@ static int find_pairs(const aero_dag *g, const char *seen, char *hoist, aero_low
     rc = 0;
 out:
     free(prod);
-    free(pm.key);
-    free(pm.count);
+    free(w.pm.key);
+    free(w.pm.count);
+    free(w.heap);
+    free(w.occ);
+    free(w.ostart);
+    free(w.olen);
     return rc;
 }
 

@@ -18,5 +18,7 @@ foreach(t dev_zero directory fifo too_large bom entities long_name)
                    $<TARGET_FILE:aerolin> ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} ${t}
                    ${inputs_flags})
   # Generous: only a regression (a FIFO waited on, /dev/zero read) comes near it.
-  set_tests_properties(inputs_${t} PROPERTIES TIMEOUT 600)
+  # Messages are compared exactly: LSan must not append its summary of used suppressions.
+  set_tests_properties(inputs_${t} PROPERTIES TIMEOUT 600 ENVIRONMENT
+                       "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
 endforeach()
