@@ -48,9 +48,8 @@ int cli_gen(int argc, char **argv)
             char *eq = strchr(name, '=');
             if (eq) {
                 *eq = '\0';
-                char *end;
-                opt.perturb_amount = strtod(eq + 1, &end);
-                if (*end || end == eq + 1) {
+                /* The same decimal grammar as every other number of the command line. */
+                if (aerolin_parse_number(eq + 1, &opt.perturb_amount) != AEROLIN_OK) {
                     fprintf(stderr, "aerolin gen: bad --perturb amount '%s'\n", eq + 1);
                     return CLI_EXIT_USAGE;
                 }

@@ -34,3 +34,9 @@ add_test(NAME toolchain_cli
   COMMAND ${CMAKE_COMMAND} -DAEROLIN=$<TARGET_FILE:aerolin> -DSRC=${PROJECT_SOURCE_DIR}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli -DTC=${tc} -P ${tc}/cli.cmake)
 set_tests_properties(toolchain_cli PROPERTIES TIMEOUT 1500)
+# --perturb reads its amount with the command line's one decimal grammar: hex is refused.
+add_test(NAME toolchain_perturb_amount_grammar
+         COMMAND aerolin gen ${PROJECT_SOURCE_DIR}/models/navion.aero -o ${CMAKE_CURRENT_BINARY_DIR}
+                 --perturb M_w=0x10)
+set_tests_properties(toolchain_perturb_amount_grammar PROPERTIES
+                     PASS_REGULAR_EXPRESSION "bad --perturb amount '0x10'")
