@@ -150,6 +150,13 @@ def case_entities():
     expect_error(["gen", "entity_laughs.aero"], SRC,
                  ["entity_laughs.dml:17:73: error: Detected an entity reference loop",
                   "entity_laughs.aero:5:12: note: in the DAVE-ML file imported here"])
+    # An entity no DTD declares (an HTML &nbsp; pasted into a file that names an external DTD,
+    # which is never loaded) is an error at each use: the attribute (libxml2 points past its closing
+    # quote, column 66) and the <cn> (past the ';', column 63) - never an empty number read as ''.
+    expect_error(["gen", "entity_undeclared.aero"], SRC,
+                 ["entity_undeclared.dml:7:66: error: Entity 'nbsp' not defined",
+                  "entity_undeclared.dml:9:63: error: Entity 'nbsp' not defined",
+                  "entity_undeclared.aero:5:12: note: in the DAVE-ML file imported here"])
 
 
 def case_long_name():
