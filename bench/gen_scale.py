@@ -5,12 +5,18 @@ Run by hand (not by ctest), from the source tree, after building aerolin:
 
     python3 bench/gen_scale.py [--aerolin build/aerolin] [--timeout 300] [--repeat 3] [--sizes 32,64,128,256]
                                [--no-peer] [--no-deep] [--mixed 32,64] [--keep DIR] [--json FILE]
+                               [--instructions]
 
 For each model it runs `aerolin gen MODEL -o DIR --stats` once (the model files are written to a
 temporary directory first) and reports the child's CPU time (user + sys, from wait4, i.e. the
 process alone), its peak RSS, the phase split that --stats prints (ms of wall time inside the
 process), and the CPU ratio to the model of half the size. A model that runs longer than --timeout
 seconds of wall time is killed and reported as a timeout, so a run cannot hang.
+
+--instructions also runs each model once under valgrind's callgrind and reports the instructions
+it executed (Ir): unlike CPU time on a shared machine, that count is the same on every run, so its
+ratios per doubling are the ones to compare between two builds (valgrind must be installed; the
+runs take about 50 times as long).
 
 The models (deterministic, no randomness between runs):
 - scale_N: N/8 coupled rigid bodies of 8 states (u v w p q r phi theta) and 2 inputs each, 6.25 lets
@@ -290,6 +296,30 @@ def run_gen(aerolin, model, outdir, timeout):
             "err": "" if st == "ok" else err[-1500:]}
 
 
+def count_instructions(aerolin, model, outdir, timeout):
+    """Instructions (callgrind's Ir) of one aerolin gen run of model, summed over the processes it
+    starts (aerolin may run the generator in a child), or None if it failed."""
+    logs = tempfile.mkdtemp(prefix="gen-scale-vg-")
+    try:
+        proc = subprocess.run(["valgrind", "--tool=callgrind", "--trace-children=yes",
+                               "--callgrind-out-file=" + os.path.join(logs, "out.%p"),
+                               "--log-file=" + os.path.join(logs, "log.%p"),
+                               aerolin, "gen", model, "-o", outdir],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              timeout=timeout * 60)
+        total = 0
+        for name in os.listdir(logs):
+            if name.startswith("log."):
+                with open(os.path.join(logs, name)) as f:
+                    m = re.search(r"Collected : (\d+)", f.read())
+                total += int(m.group(1)) if m else 0
+        return total if proc.returncode == 0 and total else None
+    except subprocess.TimeoutExpired:
+        return None
+    finally:
+        shutil.rmtree(logs, ignore_errors=True)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--aerolin", default="build/aerolin")
@@ -303,7 +333,12 @@ def main():
                     help="also the mixed_N models of these state counts (Jacobian filling in), e.g. 32,64")
     ap.add_argument("--keep", help="write the models into this directory and keep them")
     ap.add_argument("--json", help="also write the results as JSON to this file")
+    ap.add_argument("--instructions", action="store_true",
+                    help="also count each model's instructions once under valgrind (callgrind): "
+                         "deterministic, for ratios")
     args = ap.parse_args()
+    if args.instructions and not shutil.which("valgrind"):
+        sys.exit("gen_scale.py: --instructions needs valgrind (apt-get install valgrind)")
     aerolin = os.path.abspath(args.aerolin)
     if not os.access(aerolin, os.X_OK):
         sys.exit("gen_scale.py: %s is not an executable (build it, or pass --aerolin)" % aerolin)
@@ -343,7 +378,11 @@ def main():
                     r = one
                 if one["status"] != "ok":
                     break  # a timeout or a crash is not retried
-            r.update(name=name, what=what)
+            r.update(name=name, what=what, instr=None)
+            if args.instructions and r["status"] == "ok":
+                r["instr"] = count_instructions(aerolin, path, out, args.timeout)
+                shutil.rmtree(out)
+                os.makedirs(out)
             results.append(r)
             print("%-9s %-22s %-8s cpu %8.2f s  wall %8.2f s  rss %7.1f MB" % (
                 name, what, r["status"], r["cpu_s"], r["wall_s"], r["maxrss_mb"]), flush=True)
@@ -414,10 +453,17 @@ def report(results, timeout):
             r["name"], r["what"], r["dag_nodes"] or "–", r["eval_ops"] or "–", cpu, ratio, max(0.0, r["cpu_s"] - start), nratio, r["maxrss_mb"],
             " | ".join(cells), wr))
         prev = r if family(r) else prev
-    print("\nGrowth per doubling, per phase (ratio of the phase's estimated CPU time):\n")
-    print("| doubling | CPU | " + " | ".join(names) + " |")
-    print("|---|---|" + "---|" * len(names))
+    counted = any(r.get("instr") for r in results)
+    print("\nGrowth per doubling: the output (eval ops), CPU, CPU per eval op%s, and per phase (ratio "
+          "of the phase's estimated CPU time):\n" % (", instructions (callgrind Ir, deterministic)"
+                                                      " and instructions per eval op" if counted else ""))
+    extra = " Ir | Ir per eval op |" if counted else ""
+    print("| doubling | eval ops | CPU | CPU per eval op |%s " % extra + " | ".join(names) + " |")
+    print("|---|---|---|---|" + ("---|---|" if counted else "") + "---|" * len(names))
     ok = [r for r in results if family(r) and r["status"] == "ok"]
+
+    def ratio_of(x, y):
+        return "×%.2f" % (y / x) if x and y else "–"
     for a, b in zip(ok, ok[1:]):
         if family(a) != family(b):
             continue
@@ -425,8 +471,18 @@ def report(results, timeout):
         for n in names:
             pa, pb = phase_cpu(a, n), phase_cpu(b, n)
             cells.append("×%.1f" % (pb / pa) if pa and pb and pa > 0.002 else "–")
-        print("| %s → %s | ×%.1f | %s |" % (a["name"], b["name"].split("_")[1],
-                                           b["cpu_s"] / a["cpu_s"], " | ".join(cells)))
+        ops = a["eval_ops"] and b["eval_ops"]
+        row = [ratio_of(a["eval_ops"], b["eval_ops"]), "×%.2f" % (b["cpu_s"] / a["cpu_s"]),
+               ratio_of(a["cpu_s"] / a["eval_ops"], b["cpu_s"] / b["eval_ops"]) if ops else "–"]
+        if counted:
+            ia, ib = a.get("instr"), b.get("instr")
+            row += [ratio_of(ia, ib),
+                    ratio_of(ia / a["eval_ops"], ib / b["eval_ops"]) if ops and ia and ib else "–"]
+        print("| %s → %s | %s | %s |" % (a["name"], b["name"].split("_")[1], " | ".join(row),
+                                         " | ".join(cells)))
+    if counted:
+        print("\nInstructions (callgrind Ir, millions): " + ", ".join(
+            "%s %.0f" % (r["name"], r["instr"] / 1e6) for r in results if r.get("instr")) + ".")
     print("\nTarget (issue 8): ≤ ×2.5 per doubling; scale_128 under 2 s of CPU. Timeout: %.0f s of "
           "wall time per run. CPU: user+sys of the process, least of the runs; start-up: the CPU "
           "of a 1-state model (%.3f s). Phase %%: the shares of the wall time --stats prints, "

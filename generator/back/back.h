@@ -135,7 +135,8 @@ typedef struct aero_plan_check {
 typedef struct aero_plan {
     int blk_len[AERO_NBLK];
     const int *blk_node[AERO_NBLK]; /* per element its node (the aero_dag_model's, unperturbed) */
-    char **comment[AERO_NBLK];      /* per element its name: der(u), X_u, V, V_u, V_wdot */
+    char **comment[AERO_NBLK];      /* per element its name: der(u), X_u, V, V_u, V_wdot;
+                                       NULL for a constant 0 (unless the fault's element) */
     aero_plan_fn fn[AERO_NGEN];
     /* Per table the C function of its lookup (NAME_lookup__T): the printer finds them in the
      * DAG (aero_dag.tab_fn), which the driver points here. */

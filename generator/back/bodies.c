@@ -8,6 +8,7 @@ static const int in_kind[4] = {AN_X, AN_XD, AN_U, AN_P};
 /* Records which lookup variants function body L calls. */
 void be_note_lookups(emitter *E, const aero_lowered *L)
 {
+    if (E->m->ntable <= 0) return; /* no lookups: not worth a pass over every node per function */
     for (int v = 0; v < E->g->n; v++) {
         const aero_node *nd = &E->g->nodes[v];
         if (nd->kind != AN_LOOKUP || L->temp_of[v] < 0 || nd->leaf < 0 || nd->leaf >= E->m->ntable)

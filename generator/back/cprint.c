@@ -19,6 +19,15 @@ int aero_format_double(char *out, size_t outsz, double v)
 {
     if (!isfinite(v) || outsz < 32) return -1;
     if (v == 0.0) v = 0.0;
+    /* The one-digit integers (every zero of a dense Jacobian among them) without the
+     * snprintf/strtod round trip below, which gives the same text: "%.1g" is the digit. */
+    if (fabs(v) <= 9.0 && v == (double)(int)v) {
+        int d = (int)v, at = 0;
+        if (d < 0) out[at++] = '-';
+        out[at++] = (char)('0' + (d < 0 ? -d : d));
+        memcpy(out + at, ".0", 3);
+        return 0;
+    }
     char tmp[40];
     for (int prec = 1; prec <= 17; prec++) {
         snprintf(tmp, sizeof tmp, "%.*g", prec, v);
@@ -29,6 +38,54 @@ int aero_format_double(char *out, size_t outsz, double v)
         snprintf(out, outsz, "%s.0", tmp);
     else
         snprintf(out, outsz, "%s", tmp);
+    return 0;
+}
+
+/* n in decimal (what "%d" prints) into out (room for 12); returns its length. */
+static size_t int_text(char *out, int n)
+{
+    char rev[12];
+    size_t len = 0, at = 0;
+    unsigned long mag = n < 0 ? 0UL - (unsigned long)n : (unsigned long)n;
+    do {
+        rev[len++] = (char)('0' + mag % 10);
+        mag /= 10;
+    } while (mag);
+    if (n < 0) out[at++] = '-';
+    while (len) out[at++] = rev[--len];
+    return at;
+}
+
+/* prefix, then n in decimal, then suffix: what "%s%d%s" prints, without printf (every
+ * statement and leaf prints one; a dense Jacobian has n^2 statements). */
+static void put_indexed(aero_buf *b, const char *prefix, int n, const char *suffix)
+{
+    char digits[16];
+    size_t len = int_text(digits, n);
+    aero_buf_puts(b, prefix);
+    aero_buf_putn(b, digits, len);
+    aero_buf_puts(b, suffix);
+}
+
+/* "    ARRAY[i] = LITERAL" for an output that is a finite constant, in one write (a dense
+ * Jacobian's zeros are most of the statements); 0, or -1 when the general path must print it
+ * (a long array name, a constant that is not finite). The text is the general path's. */
+static int put_constant_output(aero_buf *b, const aero_output *out, double v)
+{
+    char line[128], lit[40];
+    size_t alen = strlen(out->array);
+    if (alen > 32 || aero_format_double(lit, sizeof lit, v) < 0) return -1;
+    size_t at = 0, llen = strlen(lit);
+    memcpy(line, "    ", 4);
+    at += 4;
+    memcpy(line + at, out->array, alen);
+    at += alen;
+    line[at++] = '[';
+    at += int_text(line + at, out->index);
+    memcpy(line + at, "] = ", 4);
+    at += 4;
+    memcpy(line + at, lit, llen);
+    aero_buf_putn(b, line, at + llen);
     return 0;
 }
 
@@ -226,7 +283,7 @@ static int nice_power_prec(long num, long den)
 static void print_item(pctx *c, int code, int first)
 {
     if (code < 0) {
-        aero_buf_printf(c->b, "t%d", c->L->pair[-1 - code].temp);
+        put_indexed(c->b, "t", c->L->pair[-1 - code].temp, "");
     } else if (code >= AERO_ITEM_COEF) {
         print_number(c, c->L->coef[code - AERO_ITEM_COEF]);
     } else {
@@ -491,7 +548,7 @@ static void print_node(pctx *c, int n, int root, int negated)
 {
     if (c->failed) return;
     if (!root && aero_is_temp(c->temp_of, n)) {
-        aero_buf_printf(c->b, "t%d", c->temp_of[n]);
+        put_indexed(c->b, "t", c->temp_of[n], "");
         return;
     }
     if (++c->depth > PRINT_DEPTH_MAX) {
@@ -507,10 +564,10 @@ static void print_node_kind(pctx *c, int n, int negated)
     const aero_node *nd = &c->g->nodes[n];
     switch (nd->kind) {
     case AN_NUM: print_number(c, negated ? -nd->v : nd->v); return;
-    case AN_P: aero_buf_printf(c->b, "p[%d]", nd->leaf); return;
-    case AN_X: aero_buf_printf(c->b, "x[%d]", nd->leaf); return;
-    case AN_XD: aero_buf_printf(c->b, "xd[%d]", nd->leaf); return;
-    case AN_U: aero_buf_printf(c->b, "u[%d]", nd->leaf); return;
+    case AN_P: put_indexed(c->b, "p[", nd->leaf, "]"); return;
+    case AN_X: put_indexed(c->b, "x[", nd->leaf, "]"); return;
+    case AN_XD: put_indexed(c->b, "xd[", nd->leaf, "]"); return;
+    case AN_U: put_indexed(c->b, "u[", nd->leaf, "]"); return;
     case AN_ADD: print_add(c, n, 0); return;
     case AN_MUL: print_mul(c, n, negated); return;
     case AN_POW: print_pow(c, n); return;
@@ -543,18 +600,23 @@ int aero_print_body(aero_buf *b, const aero_dag *g, const aero_lowered *L,
         const aero_stmt *s = &L->stmt[i];
         const char *note = NULL;
         if (s->kind == AERO_STMT_PAIR) {
-            aero_buf_printf(b, "    const double t%d = ", L->pair[s->id].temp);
+            put_indexed(b, "    const double t", L->pair[s->id].temp, " = ");
             print_pair(&c, &L->pair[s->id]);
         } else if (s->kind == AERO_STMT_TEMP && g->nodes[s->node].kind == AN_LOOKUP) {
             int v = L->lookup_value ? L->lookup_value[s->node] : -1;
             note = labels && v >= 0 ? labels[v] : NULL;
             print_lookup(&c, s->node, s->id);
         } else if (s->kind == AERO_STMT_TEMP) {
-            aero_buf_printf(b, "    const double t%d = ", s->id);
+            put_indexed(b, "    const double t", s->id, " = ");
             note = labels ? labels[s->node] : NULL;
             print_node(&c, s->node, 1, 0);
+        } else if (!aero_is_temp(L->temp_of, s->node) && g->nodes[s->node].kind == AN_NUM &&
+                   put_constant_output(b, &outs[s->id], g->nodes[s->node].v) == 0) {
+            note = outs[s->id].comment;
         } else {
-            aero_buf_printf(b, "    %s[%d] = ", outs[s->id].array, outs[s->id].index);
+            aero_buf_puts(b, "    ");
+            aero_buf_puts(b, outs[s->id].array);
+            put_indexed(b, "[", outs[s->id].index, "] = ");
             note = outs[s->id].comment;
             print_node(&c, s->node, 0, 0); /* its temporary if it has one */
         }

@@ -5,14 +5,20 @@
 
 const char *const be_block_array[AERO_NBLK] = {"f", "fx", "fxd", "fu", "y", "yx", "yxd", "yu"};
 
-/* Comments: der(u); X_u (aero_derivative_name); V; V_u, V_wdot, V_de. */
-static int make_comments(const aero_model *m, aero_plan *p)
+/* Comments: der(u); X_u (aero_derivative_name); V; V_u, V_wdot, V_de. Only elements that
+ * are not the constant 0 (or that the fault replaces) are named: no file prints the name of
+ * a zero, and a Jacobian's zeros grow with the square of the model. The others stay NULL. */
+static int make_comments(const aero_model *m, const aero_dag *g, const aero_fault *fault,
+                         aero_plan *p)
 {
     int nx = m->nx;
     for (int b = 0; b < AERO_NBLK; b++) {
         p->comment[b] = calloc((size_t)(p->blk_len[b] ? p->blk_len[b] : 1), sizeof(char *));
         if (!p->comment[b]) return -1;
         for (int k = 0; k < p->blk_len[b]; k++) {
+            if (is_zero_node(g, p->blk_node[b][k]) &&
+                !(fault && fault->block == b && fault->index == k))
+                continue;
             char *c = NULL;
             int rows = b < AERO_BLK_Y ? nx : m->ny;
             int row = rows ? k % rows : 0, col = rows ? k / rows : 0;
@@ -104,7 +110,7 @@ int aero_plan_make(const aero_model *m, const aero_dag *g, const aero_dag_model 
         p->blk_len[b] = lens[b];
         p->blk_node[b] = nodes[b];
     }
-    if (make_comments(m, p) < 0) return -1;
+    if (make_comments(m, g, fault, p) < 0) return -1;
     p->tab_fn = calloc((size_t)m->ntable + 1, sizeof *p->tab_fn);
     if (!p->tab_fn) return -1;
     p->ntab = m->ntable;

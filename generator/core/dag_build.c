@@ -21,16 +21,31 @@ typedef struct builder {
     int *sym_node;   /* symbol id -> node, or SYM_* */
     int nsym;
     aero_loc loc;    /* where to report */
-    const char *what; /* what is being converted, for messages (when def < 0) */
+    /* What is being converted, for messages when def < 0: element `row` of `block` ("fx" of
+     * der(u), "yx" of output alpha); the text is made only when a message needs it, since
+     * there are nx^2 elements. */
+    const char *block;
+    int row;
     int def;         /* the def being converted (messages name it), or -1 */
+    gx_ex num_root;  /* the last block element that converted to a number (-1: none), */
+    int num_node;    /* and its node */
 } builder;
 
 static void report(builder *b, const char *msg)
 {
+    const aero_model *m = b->m;
     char what[300];
     if (b->def >= 0)
-        snprintf(what, sizeof what, "'%s'", b->m->defs[b->def].var.name);
-    aero_error(b->d, b->loc, "cannot generate C for %s: %s", b->def >= 0 ? what : b->what, msg);
+        snprintf(what, sizeof what, "'%s'", m->defs[b->def].var.name);
+    else if (!b->block)
+        snprintf(what, sizeof what, "the model");
+    else if (b->block[0] == 'f')
+        snprintf(what, sizeof what, "%s of der(%s)", b->block,
+                 m->states[m->eqns[b->row].state].name);
+    else
+        snprintf(what, sizeof what, "%s of output %s", b->block,
+                 m->defs[m->outputs[b->row]].var.name);
+    aero_error(b->d, b->loc, "cannot generate C for %s: %s", what, msg);
 }
 
 static void report_ex(builder *b, gx_ex e, const char *why)
@@ -329,23 +344,30 @@ static int convert_block(builder *b, const gx_ex *src, int *dst, int n, int rows
                          const char *block, walk *w)
 {
     aero_model *m = b->m;
-    char what[300];
     int errs = 0;
     for (int k = 0; k < n; k++) {
         int row = k % rows;
-        if (block[0] == 'f') {
+        if (block[0] == 'f')
             b->loc = m->eqns[row].loc;
-            snprintf(what, sizeof what, "%s of der(%s)", block,
-                     m->states[m->eqns[row].state].name);
-        } else {
-            const aero_def *od = &m->defs[m->outputs[row]];
-            b->loc = od->var.loc;
-            snprintf(what, sizeof what, "%s of output %s", block, od->var.name);
-        }
-        b->what = what;
+        else
+            b->loc = m->defs[m->outputs[row]].var.loc;
+        b->block = block;
+        b->row = row;
         b->def = -1;
+        /* A structural zero is one shared handle (aero_derived) and nx^2 of the elements:
+         * the handle of the last element that became a number gives its node again, which
+         * is what converting it again would return (the DAG is hash-consed). */
+        if (src[k] >= 0 && src[k] == b->num_root) {
+            dst[k] = b->num_node;
+            continue;
+        }
         dst[k] = from_gx(b, w, src[k]);
-        if (dst[k] < 0) errs++;
+        if (dst[k] < 0) {
+            errs++;
+        } else if (b->g->nodes[dst[k]].kind == AN_NUM) {
+            b->num_root = src[k];
+            b->num_node = dst[k];
+        }
     }
     return errs;
 }
@@ -377,6 +399,7 @@ int aero_dag_build(aero_dag *g, aero_model *m, aero_derived *dv,
     }
     for (int i = 0; i < b.nsym; i++) b.sym_node[i] = SYM_UNSEEN;
     b.def = -1;
+    b.num_root = -1;
     walk w;
     memset(&w, 0, sizeof w);
     dm->f = all;

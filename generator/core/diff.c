@@ -38,6 +38,12 @@ typedef struct diff_state {
     int ntouched;
     gx_ex zero;
     int roles_cap;      /* room in m->roles (grown geometrically: one temp at a time) */
+    /* LaTeX of the column symbols (nv, NULL until needed) and of the def whose temporaries are
+     * being made (tex_def_of, -1: none): each temporary's LaTeX name uses both, and printing
+     * through GiNaC twice per temporary was a fifth of the differentiation. */
+    char **tex_col;
+    char *tex_def;
+    int tex_def_of;
 } diff_state;
 
 static int gx_failed(diff_state *s, aero_loc loc, const char *what)
@@ -170,12 +176,16 @@ static gx_ex new_temp(diff_state *s, int def, int col, gx_ex ex)
     const aero_def *df = &m->defs[def];
     char label[256], name[600], latex[1400];
     column_label(m, col, label, sizeof label);
-    char *tex_def = gx_to_latex(m->gx, df->var.sym);
-    char *tex_var = gx_to_latex(m->gx, column_symbol(m, col));
+    if (s->tex_def_of != def || !s->tex_def) {
+        free(s->tex_def);
+        s->tex_def = gx_to_latex(m->gx, df->var.sym);
+        s->tex_def_of = def;
+    }
+    if (!s->tex_col[col])
+        s->tex_col[col] = gx_to_latex(m->gx, column_symbol(m, col));
+    const char *tex_def = s->tex_def, *tex_var = s->tex_col[col];
     snprintf(latex, sizeof latex, "\\partial %s/\\partial %s", tex_def ? tex_def : df->var.name,
              tex_var ? tex_var : label);
-    free(tex_def);
-    free(tex_var);
     if (gx_symbol_count(m->gx) != m->nsyms) {
         aero_error(s->d, df->var.loc, "internal: symbol table and roles disagree");
         return -1;
@@ -292,8 +302,10 @@ aero_derived *aero_differentiate(aero_model *m, aero_diag *d)
     s.dd = calloc((size_t)(m->ndef ? m->ndef : 1), sizeof *s.dd);
     s.acc = malloc((size_t)(s.nv ? s.nv : 1) * sizeof *s.acc);
     s.touched = malloc((size_t)(s.nv ? s.nv : 1) * sizeof *s.touched);
+    s.tex_col = calloc((size_t)(s.nv ? s.nv : 1), sizeof *s.tex_col);
+    s.tex_def_of = -1;
     s.zero = gx_integer(m->gx, 0);
-    int rc = (!s.dv || !s.dd || !s.acc || !s.touched || s.zero < 0) ? -1 : 0;
+    int rc = (!s.dv || !s.dd || !s.acc || !s.touched || !s.tex_col || s.zero < 0) ? -1 : 0;
     if (rc)
         aero_error(d, noloc, "out of memory");
     for (int j = 0; j < s.nv && rc == 0; j++)
@@ -355,6 +367,10 @@ aero_derived *aero_differentiate(aero_model *m, aero_diag *d)
     free(s.dd);
     free(s.acc);
     free(s.touched);
+    for (int j = 0; s.tex_col && j < s.nv; j++)
+        free(s.tex_col[j]);
+    free(s.tex_col);
+    free(s.tex_def);
     if (rc) {
         aero_derived_free(p);
         return NULL;

@@ -266,9 +266,20 @@ gx_ex gx_right_limits(gx_ctx *ctx, gx_ex e) {
 gx_ex gx_subs(gx_ctx *ctx, gx_ex e, int n, const gx_ex *syms, const gx_ex *vals) {
     GX_TRY(ctx, -1)
     if (n < 0 || (n > 0 && (!syms || !vals))) throw std::invalid_argument("bad substitution list");
+    // Only the keys that can match go into the map: a symbol that does not occur in e changes
+    // nothing. Callers pass every parameter for every default (n of them, n times), and the map
+    // and aero_subs' scan of it for each power would make that quadratic.
+    const ex &src = ctx->get(e);
+    std::unordered_set<ex> present;
+    for (auto it = src.preorder_begin(); it != src.preorder_end(); ++it)
+        if (is_a<GiNaC::symbol>(*it)) present.insert(*it);
     GiNaC::exmap map;
-    for (int k = 0; k < n; ++k) map[ctx->get(syms[k])] = ctx->get(vals[k]);
-    return ctx->put(aero_without_pi(aero_subs(ctx->get(e), map)));
+    for (int k = 0; k < n; ++k) {
+        const ex &key = ctx->get(syms[k]);
+        const ex &val = ctx->get(vals[k]);
+        if (!is_a<GiNaC::symbol>(key) || present.count(key)) map[key] = val;
+    }
+    return ctx->put(aero_without_pi(aero_subs(src, map)));
     GX_CATCH(ctx, -1)
 }
 
@@ -390,7 +401,10 @@ const char *gx_symbol_name(const gx_ctx *ctx, gx_ex h) {
 
 // A numeric fits a long when it is an integer within [LONG_MIN, LONG_MAX].
 static bool fits_long(const numeric &n) {
-    return n.is_integer() && n >= numeric(LONG_MIN) && n <= numeric(LONG_MAX);
+    // The bounds are made once: building two numerics per call cost more than the comparison
+    // (the DAG builder asks this of every element of a dense Jacobian, nx^2 of them).
+    static const numeric lowest(LONG_MIN), highest(LONG_MAX);
+    return n.is_integer() && n >= lowest && n <= highest;
 }
 
 int gx_numeric(const gx_ctx *ctx, gx_ex h, double *v, int *is_int, long *ival, long *num,

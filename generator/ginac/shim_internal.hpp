@@ -19,6 +19,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 using GiNaC::ex;
@@ -77,7 +78,9 @@ struct gx_ctx {
     std::vector<ex> exs;                         // handle -> expression
     std::vector<ex> syms;                        // symbol id -> symbol, creation order
     std::vector<std::string> sym_names;          // symbol id -> name
-    std::map<ex, int, GiNaC::ex_is_less> sym_id; // symbol -> id (lookup only)
+    // symbol -> id (lookup only; hashed: every symbol a walk meets is looked up, and a model has
+    // tens of thousands of them)
+    std::unordered_map<ex, int> sym_id;
     std::unique_ptr<GiNaC::parser> reader;       // strict, knows exactly our symbols
     std::set<std::string> func_names;            // stable storage for gx_func_name
     std::vector<long> table_tags;                // table number -> tag in the registry

@@ -118,6 +118,18 @@ static void test_numbers(void)
     CHECK_STR(s, "1e+20");
     aero_format_double(s, sizeof s, -0.0);
     CHECK_STR(s, "0.0");
+    /* The one-digit integers are formatted without printf: its text, up to the first that is
+     * not one ("%.1g" of 10 is 1e+01, which reads back as 10). */
+    aero_format_double(s, sizeof s, 9.0);
+    CHECK_STR(s, "9.0");
+    aero_format_double(s, sizeof s, -7.0);
+    CHECK_STR(s, "-7.0");
+    aero_format_double(s, sizeof s, 10.0);
+    CHECK_STR(s, "1e+01");
+    aero_format_double(s, sizeof s, -9.5);
+    CHECK_STR(s, "-9.5");
+    aero_format_double(s, sizeof s, 1e300);
+    CHECK_STR(s, "1e+300");
     /* The shortest text that reads back exactly (16 digits here). */
     aero_format_double(s, sizeof s, 1.0 / 3.0);
     CHECK_STR(s, "0.3333333333333333");

@@ -1,4 +1,5 @@
 /* test_shim_funcs.c - the GiNaC shim: parsing, hand derivatives of every function, errors, numbers. */
+#include <limits.h>
 #include "testkit.h"
 
 /* Three symbols x, y, z (ids 0, 1, 2). */
@@ -200,6 +201,13 @@ static void test_numbers(void)
     rc = gx_numeric(g, P("2^70"), &v, &is_int, &ival, &num, &den);
     tk_check(rc == 0 && is_int == 0 && num == 0 && den == 0 && v == 1180591620717411303424.0,
              "2^70 does not fit a long");
+    rc = gx_numeric(g, P("2^63"), &v, &is_int, &ival, &num, &den);
+    tk_check(rc == 0 && is_int == 0 && num == 0 && den == 0, "2^63 is one more than a long holds");
+    rc = gx_numeric(g, P("-2^63"), &v, &is_int, &ival, &num, &den);
+    tk_check(rc == 0 && is_int == 1 && ival == LONG_MIN && num == LONG_MIN && den == 1,
+             "-2^63 is the least long");
+    rc = gx_numeric(g, gx_integer(g, 0), &v, &is_int, &ival, &num, &den);
+    tk_check(rc == 0 && is_int == 1 && ival == 0 && num == 0 && den == 1 && v == 0, "0");
     rc = gx_numeric(g, gx_integer(g, -123456789L), &v, &is_int, &ival, NULL, NULL);
     tk_check(rc == 0 && is_int == 1 && ival == -123456789L, "gx_integer");
     tk_check(gx_numeric(g, X, &v, NULL, NULL, NULL, NULL) == -1, "gx_numeric refuses a symbol");
@@ -211,6 +219,13 @@ static void test_numbers(void)
              "expand (x+y)^2");
     gx_ex swapped = gx_subs(g, P("x - 2*y"), 2, (gx_ex[]){X, Y}, (gx_ex[]){Y, X});
     tk_check(tk_same(g, swapped, P("y - 2*x")), "gx_subs is simultaneous");
+    /* gx_subs keeps only the keys that occur: that must not change what it substitutes. */
+    gx_ex once = gx_subs(g, P("x + 1"), 2, (gx_ex[]){X, Y}, (gx_ex[]){Y, Z});
+    tk_check(tk_same(g, once, P("y + 1")), "x -> y, y -> z on x + 1 is y + 1 (one pass)");
+    gx_ex unused = gx_subs(g, P("2*x"), 1, (gx_ex[]){Z}, (gx_ex[]){Y});
+    tk_check(tk_same(g, unused, P("2*x")), "a key that does not occur changes nothing");
+    tk_check(gx_subs(g, P("x"), 1, (gx_ex[]){Z}, (gx_ex[]){1000000}) < 0,
+             "a bad value handle is an error even for a key that does not occur");
     tk_check(gx_has(g, P("sin(x)*z"), Z) == 1 && gx_has(g, P("sin(x)*z"), Y) == 0, "gx_has");
     int ids[2] = {-1, -1};
     int n = gx_symbols_in(g, P("z*x + sin(y)*x"), ids, 2);
