@@ -2,8 +2,25 @@
 cmake_minimum_required(VERSION 3.20)
 project(aerolin VERSION 0.1.0 LANGUAGES C CXX)
 
+# Top level, or inside a user's project (add_subdirectory): then tests, bench and the bundled
+# models are off by default, and only what aerolin_add_model() needs is built (docs/cmake.md).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(AEROLIN_IS_TOP_LEVEL ON)
+else()
+  set(AEROLIN_IS_TOP_LEVEL OFF)
+endif()
 option(AEROLIN_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
-option(AEROLIN_BUILD_TESTS "Build the test suite" ON)
+option(AEROLIN_BUILD_TESTS "Build the test suite (default: only when aerolin is the top-level project)"
+       ${AEROLIN_IS_TOP_LEVEL})
+option(AEROLIN_INSTALL "Install aerolin with the project (cmake --install)" ON)
+include(GNUInstallDirs)
+# The shared runtime's SONAME: before 1.0 every minor version may break the ABI (libaerolin_rt.so.0.1),
+# from 1.0 on the major version does. aerolinConfigVersion.cmake makes the same promise.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(AEROLIN_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+else()
+  set(AEROLIN_SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
 option(AEROLIN_WITH_GENERATOR "Build the generator (needs GiNaC); OFF builds the models from generated/" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -50,6 +67,10 @@ if(AEROLIN_WITH_GENERATOR AND GINAC_FOUND AND NETTLE_FOUND AND LIBXML2_FOUND)
   set(AEROLIN_HAVE_GENERATOR ON)
   add_subdirectory(generator)
   add_subdirectory(cli)
+  # The name a user project gives the command (the installed package exports it so, too).
+  if(NOT TARGET aerolin::aerolin)
+    add_executable(aerolin::aerolin ALIAS aerolin)
+  endif()
 else()
   set(AEROLIN_HAVE_GENERATOR OFF)
   message(STATUS "aerolin: no generator (AEROLIN_WITH_GENERATOR=OFF, or GiNaC, nettle or libxml2 missing); building models from ${AEROLIN_GENERATED_DIR}")
@@ -58,12 +79,19 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(AerolinModel)
 
-# ---- the bundled models ----------------------------------------------------
-aerolin_add_model(navion MODEL models/navion.aero)
-aerolin_add_model(b747_fc2 MODEL models/b747_fc2.aero)
-aerolin_add_model(f16 MODEL models/f16.aero
-                  DATA tests/data/daveml/nesc-f16/F16_aero.dml tests/data/daveml/nesc-f16/F16_prop.dml
-                       tests/data/daveml/nesc-f16/F16_inertia.dml)
+# ---- the bundled models (the tests and the bench use them) -------------------
+if(AEROLIN_IS_TOP_LEVEL OR AEROLIN_BUILD_TESTS)
+  aerolin_add_model(navion MODEL models/navion.aero)
+  aerolin_add_model(b747_fc2 MODEL models/b747_fc2.aero)
+  aerolin_add_model(f16 MODEL models/f16.aero
+                    DATA tests/data/daveml/nesc-f16/F16_aero.dml tests/data/daveml/nesc-f16/F16_prop.dml
+                         tests/data/daveml/nesc-f16/F16_inertia.dml)
+endif()
+
+# ---- cmake --install: runtime, headers, templates, the CMake package, aerolin.pc -
+if(AEROLIN_INSTALL)
+  include(AerolinInstall)
+endif()
 
 if(AEROLIN_BUILD_TESTS)
   enable_testing()
@@ -73,6 +101,6 @@ if(AEROLIN_BUILD_TESTS)
     add_subdirectory(${d})
   endforeach()
 endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(AEROLIN_IS_TOP_LEVEL AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()

@@ -6,14 +6,17 @@
  * (below). Never runs a generator pass itself: the front half (aero_derive) and the whole pipeline
  * (aero_generate*) go through the driver. Every file but main.c is the library aerolin_cli, so
  * tests can call the subcommands; main.c is the executable. Each subcommand has its file:
- *   main.c         dispatch: `aerolin COMMAND ...`, --help, --version
+ *   main.c         the command itself (links libc only): --help, --version, help; execs a helper
+ *   helper_main.c  the helper programs aerolin-gen and aerolin-run: dispatch to the subcommands
  *   gen.c          gen (write the generated C) and check (its Jacobians against differences)
- *   flight.c       linearize, trim and modes
+ *   flight.c       linearize, trim and modes (their warnings: flight_warnings.c/.h)
  *   explain_cmd.c  explain (explain_cmd.h; the report itself is generator/explain/)
  *   verify.c       verify FILE.dml (verify.h)
  * and what they share:
  *   load.c         a model file generated, compiled and loaded (cli_load_model)
- *   cmodule.c      generated C compiled into a temporary shared object and loaded (cmodule.h)
+ *   cmodule.c      generated C compiled into a shared object and loaded (cmodule.h)
+ *   cache.c        the compiled-model cache (cache.h)
+ *   paths.c        the command's own files found relative to its executable (paths.h)
  */
 #ifndef AEROLIN_CLI_H
 #define AEROLIN_CLI_H
@@ -21,6 +24,7 @@
 #include "aerolin.h"
 #include "cmodule.h"
 #include "driver.h"
+#include "paths.h" /* cli_template_dir */
 
 /* Exit statuses of every subcommand: 0 success, CLI_EXIT_FAIL when the work
  * itself failed (model errors, a trim that did not converge), CLI_EXIT_USAGE
@@ -33,17 +37,20 @@ enum { CLI_EXIT_FAIL = 1, CLI_EXIT_USAGE = 2 };
 typedef struct cli_model {
     aero_cmodule cm;            /* the temporary directory and the loaded shared object */
     const aerolin_model *model; /* its descriptor */
+    char **unused_params;       /* the parameters no equation or output uses (the generator */
+    int nunused_params;         /* warned about them); --set of one needs --allow-unused */
 } cli_model;
 
-/* The template directory: $AEROLIN_TEMPLATES, else the installed templates/. */
-const char *cli_template_dir(void);
+/* Whether cli_load_model uses the compiled-model cache (cache.h): 1 unless the command line said
+ * --no-cache (helper_main.c takes that option off every command that loads a model). */
+extern int cli_model_cache;
 
 /* aero_generate_ex with the error count printed to stderr. Returns 0 (and the model in
  * *model_out when it is not NULL) or CLI_EXIT_FAIL. */
 int cli_generate(const char *path, const aero_gen_options *opt, aero_model **model_out);
 
-/* Generates MODEL into a fresh temporary directory, compiles it with $CC and
- * loads it. Returns 0 or CLI_EXIT_FAIL after printing why. cli_unload_model
+/* Generates MODEL into a fresh temporary directory, compiles it with $CC (through the
+ * compiled-model cache unless cli_model_cache is 0) and loads it. Returns 0 or CLI_EXIT_FAIL after printing why. cli_unload_model
  * must be called either way. */
 int cli_load_model(const char *path, cli_model *lm);
 void cli_unload_model(cli_model *lm);

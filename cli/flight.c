@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "flight_warnings.h"
 
 enum { CMD_LINEARIZE, CMD_TRIM, CMD_MODES };
 static const char *const command_names[] = {"linearize", "trim", "modes"};
@@ -40,6 +41,8 @@ const char cli_usage_linearize[] =
     "  --point NAME      named operating point (with --trim: the initial guess)\n"
     "  --set NAME=VALUE  set a state, input or parameter (repeatable); with\n"
     "                    --trim it may also be a trim condition (below)\n"
+    "  --allow-unused    let --set change a parameter no equation uses (else an\n"
+    "                    error: it would change nothing)\n"
     "  --trim-problem NAME  trim first, to the model file's `trim NAME { ... }`\n"
     "                    (also spelt --problem; --set and --cond override its values\n"
     "                    and conditions, --free/--xdot/--target add to it)\n"
@@ -50,13 +53,22 @@ const char cli_usage_linearize[] =
     "                    point's u v w and p q r, and of the derivatives\n"
     "  --subsystem SYS   whose modes the JSON lists: full (default), longitudinal\n"
     "                    [u w q theta] or lateral [v p r phi]\n"
-    "  --format FORMAT   text (default) or json (schema 2, docs/json.md)\n"
+    "  --format FORMAT   text (default) or json (schema 3, docs/json.md)\n"
+    "\n"
+    "Warnings (a \"warning: \" line first in text, the \"warnings\" array in JSON;\n"
+    "they never change the exit status): the point is not an equilibrium (some\n"
+    "|der(s)| above 1e-6 in s's unit per second, the trim's own tolerance); a trim\n"
+    "from the model's first point keeps that point's values of variables it does\n"
+    "not free; a parameter no equation uses.\n"
+    "Text reports print a value below 1e-12 times the largest of its column as 0\n"
+    "(rounding noise, e.g. M_u = 2.4e-21); JSON keeps every exact double.\n"
     "\n" TRIM_CONDITIONS_HELP
     "\n"
     "Exit status: 0; 1 if generation, the trim or the linearisation failed (a failed\n"
-    "trim is never linearised: nothing on stdout, not even JSON); 2 for a bad\n"
-    "command line (unknown option, kind or name, malformed value, a condition\n"
-    "outside its domain).\n";
+    "trim is never linearised: in text nothing on stdout, in JSON the trim document\n"
+    "of `aerolin trim --format json`); 2 for a bad command line (unknown option,\n"
+    "kind or name, malformed value, a condition outside its domain, --set of an\n"
+    "unused parameter without --allow-unused).\n";
 
 const char cli_usage_trim[] =
     "usage: aerolin trim MODEL --kind level|turn|pullup [--set NAME=VALUE ...]\n"
@@ -95,9 +107,12 @@ const char cli_usage_trim[] =
     "  --point NAME        starting point (default: the model's first named point)\n"
     "  --tolerance EQ=TOL  absolute tolerance of EQ's residual, in its unit\n"
     "  --max-iter N        iteration limit (default 100)\n"
+    "  --allow-unused      let --set change a parameter no equation uses\n"
     "  --verbose           one line per iteration on stderr\n"
     "  --format FORMAT     text (default) or json: {\"schema\", \"model\", \"point_name\",\n"
-    "                      \"point\", \"trim\"} as in docs/json.md\n"
+    "                      \"point\", \"trim\", \"warnings\"} as in docs/json.md\n"
+    "Warnings as for `aerolin linearize --help` (a trim started from the model's\n"
+    "first point that keeps some of its values; unused parameters).\n"
     "\n" TRIM_CONDITIONS_HELP
     "\n"
     "Exit status: 0 converged (every residual within its tolerance, e.g. 1e-6\n"
@@ -127,9 +142,11 @@ const char cli_usage_modes[] =
     "                    [v p r phi]\n"
     "  --vectors         also each eigenvector relative to theta (longitudinal\n"
     "                    modes) or phi (lateral): magnitude, phase (deg), share\n"
-    "  --format FORMAT   text (default) or json: the linearize document (schema 2)\n"
+    "  --format FORMAT   text (default) or json: the linearize document (schema 3)\n"
     "                    whose \"modes\" are those of --subsystem\n"
-    "Exit status as for `aerolin linearize`.\n";
+    "The header names the axes and their rotation from body axes (0 in body axes;\n"
+    "in stability axes atan2(w, u) of the point) and the point's angle of attack.\n"
+    "Warnings, the noise floor and the exit status as for `aerolin linearize`.\n";
 
 /* ---- the command line ------------------------------------------------------------- */
 
@@ -146,6 +163,7 @@ typedef struct flight_args {
     const char *problem; /* --problem NAME: the model file's trim problem */
     int kind;  /* aerolin_trim_kind, or -1: no trim asked for */
     int axes, subsystem, vectors, verbose, max_iterations;
+    int allow_unused; /* --allow-unused: --set may change a parameter no equation uses */
     int nitems;
     item *items; /* --set, --cond, --free, --xdot, --target in command-line order */
 } flight_args;
@@ -227,6 +245,8 @@ static int parse_args(int cmd, int argc, char **argv, flight_args *a)
             takes_value = 0;
             if (!strcmp(opt, "--verbose"))
                 a->verbose = 1;
+            else if (!strcmp(opt, "--allow-unused"))
+                a->allow_unused = 1;
             else if (!strcmp(opt, "--vectors") && cmd == CMD_MODES)
                 a->vectors = 1;
             else if (opt[0] == '-')
@@ -364,9 +384,18 @@ static int resolve_problem(flight_args *a, const aerolin_model *m)
     return 0;
 }
 
+static int is_unused_parameter(const cli_model *lm, const char *name)
+{
+    for (int k = 0; k < lm->nunused_params; k++)
+        if (strcmp(lm->unused_params[k], name) == 0)
+            return 1;
+    return 0;
+}
+
 /* Applies the point, the trim problem's values and the --set variables; collects the
  * trim conditions. */
-static int start_point(const flight_args *a, aerolin_ws *ws, aerolin_trim_condition *cond)
+static int start_point(const flight_args *a, const cli_model *lm, aerolin_ws *ws,
+                       aerolin_trim_condition *cond)
 {
     const aerolin_model *m = aerolin_ws_model(ws);
     int st = AEROLIN_OK;
@@ -388,6 +417,11 @@ static int start_point(const flight_args *a, aerolin_ws *ws, aerolin_trim_condit
              split_assignment(it->text, name, sizeof name) && is_condition_for_set(m, name))) {
             rc = set_condition(a, cond, it->text);
         } else if (it->what == ITEM_SET) {
+            /* Setting what no equation reads would change nothing, silently. */
+            if (!a->allow_unused && split_assignment(it->text, name, sizeof name) &&
+                is_unused_parameter(lm, name))
+                return usage_error(a, "parameter '%s' is not used by any equation; "
+                                      "--allow-unused to set it anyway", name);
             st = aerolin_ws_set_assignment(ws, it->text);
             if (st != AEROLIN_OK)
                 rc = report_status(a, st, aerolin_ws_message(ws));
@@ -506,19 +540,6 @@ static int run_trim(const flight_args *a, aerolin_trim *t, const aerolin_trim_co
 
 /* ---- output -------------------------------------------------------------------------- */
 
-static void json_text(FILE *out, const char *s)
-{
-    fputc('"', out);
-    for (const unsigned char *c = (const unsigned char *)(s ? s : ""); *c; c++) {
-        if (*c == '"' || *c == '\\')
-            fprintf(out, "\\%c", *c);
-        else if (*c < 0x20)
-            fprintf(out, "\\u%04x", *c);
-        else
-            fputc(*c, out);
-    }
-    fputc('"', out);
-}
 
 static void json_point_entries(FILE *out, int *first, const char *const *names, const double *v,
                                int n)
@@ -526,20 +547,22 @@ static void json_point_entries(FILE *out, int *first, const char *const *names, 
     for (int i = 0; i < n; i++) {
         fputs(*first ? "\n    " : ",\n    ", out);
         *first = 0;
-        json_text(out, names[i]);
+        aerolin_print_json_string(names[i], out);
         fprintf(out, ": %.17g", v[i]);
     }
 }
 
-/* The trim document of `aerolin trim --format json` (docs/json.md). */
-static int print_trim_document(aerolin_ws *ws, const aerolin_trim_report *r, FILE *out)
+/* The trim document of `aerolin trim --format json` (docs/json.md); also what linearize and
+ * modes print in JSON when their trim failed. */
+static int print_trim_document(aerolin_ws *ws, const aerolin_trim_report *r,
+                               const flight_warnings *fw, FILE *out)
 {
     const aerolin_model *m = aerolin_ws_model(ws);
-    fputs("{\n  \"schema\": 2,\n  \"model\": ", out);
-    json_text(out, m->name);
+    fputs("{\n  \"schema\": 3,\n  \"model\": ", out);
+    aerolin_print_json_string(m->name, out);
     fputs(",\n  \"point_name\": ", out);
     if (aerolin_ws_point_name(ws))
-        json_text(out, aerolin_ws_point_name(ws));
+        aerolin_print_json_string(aerolin_ws_point_name(ws), out);
     else
         fputs("null", out);
     fputs(",\n  \"point\": {", out);
@@ -549,6 +572,9 @@ static int print_trim_document(aerolin_ws *ws, const aerolin_trim_report *r, FIL
     json_point_entries(out, &first, m->param_names, aerolin_ws_p(ws), m->np);
     fputs(first ? "},\n  \"trim\": " : "\n  },\n  \"trim\": ", out);
     int st = aerolin_print_trim_json(r, out);
+    fputs(",\n  \"warnings\": ", out);
+    if (st == AEROLIN_OK)
+        st = aerolin_print_warnings_json(fw->list, fw->n, out);
     fputs("\n}\n", out);
     if (st == AEROLIN_OK && (fflush(out) != 0 || ferror(out)))
         st = AEROLIN_ERR_IO;
@@ -571,10 +597,12 @@ static void print_trim_line(const aerolin_trim_report *r, FILE *out)
 
 /* The linear model in the asked axes, its flight derivatives and modes, printed. */
 static int print_linear(const flight_args *a, aerolin_ws *ws, aerolin_flight *fl,
-                        const aerolin_linear *body, const aerolin_trim_report *trim)
+                        const aerolin_linear *body, const aerolin_trim_report *trim,
+                        const flight_warnings *fw)
 {
     aerolin_linear lin;
-    aerolin_report rep = {.axes = a->axes, .trim = trim};
+    aerolin_report rep = {.axes = a->axes, .trim = trim, .warnings = fw->list,
+                          .nwarnings = fw->n};
     int st = aerolin_axes_transform(fl, body, a->axes, &lin, &rep.alpha0);
     if (st != AEROLIN_OK)
         return report_status(a, st, aerolin_flight_message(fl));
@@ -600,6 +628,7 @@ static int print_linear(const flight_args *a, aerolin_ws *ws, aerolin_flight *fl
         st = aerolin_print_report_json(ws, &lin, &rep, stdout);
         return st == AEROLIN_OK ? 0 : report_status(a, st, aerolin_ws_message(ws));
     }
+    flight_warnings_print_text(fw, stdout);
     if (a->cmd == CMD_MODES) {
         const aerolin_model *m = aerolin_ws_model(ws);
         if (trim)
@@ -607,8 +636,15 @@ static int print_linear(const flight_args *a, aerolin_ws *ws, aerolin_flight *fl
         else
             printf("model %s at point %s\n", m->name,
                    aerolin_ws_point_name(ws) ? aerolin_ws_point_name(ws) : "(default)");
-        printf("%s axes (alpha0 = %.6g deg)\n\n", aerolin_axes_name(a->axes),
+        /* The rotation of the axes is not the trim's alpha (0 in body axes at any alpha):
+         * both are named, so neither is read as the other. */
+        double aoa;
+        printf("%s axes (axes rotation from body axes %.6g deg)", aerolin_axes_name(a->axes),
                rep.alpha0 * (180.0 / 3.14159265358979323846));
+        if (aerolin_axes_alpha0(fl, body, &aoa) == AEROLIN_OK)
+            printf("; angle of attack atan2(w, u) = %.6g deg",
+                   aoa * (180.0 / 3.14159265358979323846));
+        printf("\n\n");
         st = aerolin_print_modes_text(&modes, a->vectors, stdout);
         return st == AEROLIN_OK ? 0 : report_status(a, st, "cannot print the modes");
     }
@@ -616,8 +652,8 @@ static int print_linear(const flight_args *a, aerolin_ws *ws, aerolin_flight *fl
     if (trim && st == AEROLIN_OK)
         fputc('\n', stdout);
     if (a->axes == AEROLIN_AXES_STABILITY)
-        printf("stability axes (alpha0 = %.6g deg): u v w and p q r below, A, B, C and the "
-               "derivatives are stability-axis components\n\n",
+        printf("stability axes (axes rotation from body axes %.6g deg): u v w and p q r below, "
+               "A, B, C and the derivatives are stability-axis components\n\n",
                rep.alpha0 * (180.0 / 3.14159265358979323846));
     if (st == AEROLIN_OK)
         st = aerolin_print_linear_text(ws, &lin, stdout);
@@ -630,6 +666,49 @@ static int print_linear(const flight_args *a, aerolin_ws *ws, aerolin_flight *fl
 
 /* ---- the three commands ------------------------------------------------------------- */
 
+/* How the analysed point is named in a warning. */
+static const char *point_label(const flight_args *a, aerolin_ws *ws, char *buf, size_t size)
+{
+    int sets = 0;
+    for (int k = 0; k < a->nitems; k++)
+        sets |= a->items[k].what == ITEM_SET;
+    const char *name = aerolin_ws_point_name(ws);
+    snprintf(buf, size, "%s%s%s", name ? "point " : "the default point (x = 0, u = 0)",
+             name ? name : "", sets ? " with the --set values" : "");
+    return buf;
+}
+
+/* The trim, its document (trim; linearize/modes in JSON when it failed) and the
+ * carried-point warning. 0 with a successful *report, or an exit status. */
+static int trim_step(const flight_args *a, aerolin_ws *ws, aerolin_trim *t,
+                     const aerolin_trim_condition *cond, aerolin_trim_report *report,
+                     flight_warnings *fw)
+{
+    const aerolin_model *m = aerolin_ws_model(ws);
+    int solved;
+    int rc = run_trim(a, t, cond, report, &solved);
+    if (!solved)
+        return rc;
+    if (rc == 0 && report->status != AEROLIN_OK)
+        rc = report_status(a, report->status, report->message);
+    /* Without --point the start is the model's first point; whatever of it the trim keeps
+     * fixed is part of the answer, so say so. */
+    if (!a->point && m->npoints > 0 && flight_warn_carried(fw, ws, &m->points[0], report) != 0)
+        return report_status(a, AEROLIN_ERR_NOMEM, "out of memory");
+    int json = !strcmp(a->format, "json");
+    /* A failed trim is never analysed: the trim document says why (JSON), the message went
+     * to stderr, and the exit status is non-zero. */
+    if (a->cmd == CMD_TRIM || (rc && json)) {
+        if (!json)
+            flight_warnings_print_text(fw, stdout);
+        int pst = json ? print_trim_document(ws, report, fw, stdout)
+                       : aerolin_print_trim_text(report, stdout);
+        if (pst != AEROLIN_OK && rc == 0)
+            rc = report_status(a, pst, "cannot print the trim report");
+    }
+    return rc;
+}
+
 static int run(int cmd, int argc, char **argv)
 {
     flight_args a;
@@ -638,6 +717,8 @@ static int run(int cmd, int argc, char **argv)
     aerolin_ws *ws = NULL;
     aerolin_flight *fl = NULL;
     aerolin_trim *t = NULL;
+    flight_warnings fw;
+    flight_warnings_init(&fw);
     if (rc)
         goto out;
     if ((rc = cli_load_model(a.model, &lm)) || (rc = resolve_problem(&a, lm.model)))
@@ -652,33 +733,23 @@ static int run(int cmd, int argc, char **argv)
         fprintf(stderr, "aerolin %s: %s\n", command_names[cmd], err[0] ? err : "out of memory");
         goto out;
     }
+    if (flight_warn_unused(&fw, (const char *const *)lm.unused_params, lm.nunused_params)) {
+        rc = report_status(&a, AEROLIN_ERR_NOMEM, "out of memory");
+        goto out;
+    }
     aerolin_trim_condition cond;
-    if ((rc = start_point(&a, ws, &cond)))
+    if ((rc = start_point(&a, &lm, ws, &cond)))
         goto out;
     aerolin_trim_report report;
     const aerolin_trim_report *trim = NULL;
     aerolin_linear lin;
     if (a.kind >= 0) {
-        int solved;
         if (!(t = aerolin_trim_create(ws))) {
             rc = report_status(&a, AEROLIN_ERR_NOMEM, aerolin_ws_message(ws));
             goto out;
         }
-        rc = run_trim(&a, t, &cond, &report, &solved);
-        if (cmd == CMD_TRIM && solved) {
-            int pst = !strcmp(a.format, "json") ? print_trim_document(ws, &report, stdout)
-                                                : aerolin_print_trim_text(&report, stdout);
-            if (pst != AEROLIN_OK && rc == 0)
-                rc = report_status(&a, pst, "cannot print the trim report");
-        }
-        /* A failed trim is never analysed: nothing goes to stdout (not even JSON), the
-         * message went to stderr, and the exit status is non-zero. */
-        if (rc || cmd == CMD_TRIM)
+        if ((rc = trim_step(&a, ws, t, &cond, &report, &fw)) || cmd == CMD_TRIM)
             goto out;
-        if (report.status != AEROLIN_OK) {
-            rc = report_status(&a, report.status, report.message);
-            goto out;
-        }
         trim = &report;
         lin = report.linear;
         /* The trim point may still not linearise (I - df/dxdot singular there). */
@@ -689,9 +760,16 @@ static int run(int cmd, int argc, char **argv)
     } else if ((st = aerolin_linearize(ws, &lin)) != AEROLIN_OK) {
         rc = report_status(&a, st, aerolin_ws_message(ws));
         goto out;
+    } else {
+        char label[160];
+        if (flight_warn_equilibrium(&fw, lm.model, &lin, point_label(&a, ws, label, sizeof label))) {
+            rc = report_status(&a, AEROLIN_ERR_NOMEM, "out of memory");
+            goto out;
+        }
     }
-    rc = print_linear(&a, ws, fl, &lin, trim);
+    rc = print_linear(&a, ws, fl, &lin, trim, &fw);
 out:
+    flight_warnings_free(&fw);
     aerolin_trim_free(t);
     aerolin_flight_free(fl);
     aerolin_ws_free(ws);

@@ -1,15 +1,12 @@
-/* load.c - a model file made into a loaded model: generated into a temporary directory, compiled, dlopen'ed. */
+/* load.c - a model file made into a loaded model: generated into a temporary directory, compiled (or found in the cache), dlopen'ed. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "cli.h"
 #include "driver.h"
 
-const char *cli_template_dir(void)
-{
-    const char *env = getenv("AEROLIN_TEMPLATES");
-    return env && *env ? env : AEROLIN_TEMPLATE_DIR;
-}
+int cli_model_cache = 1;
 
 /* aero_generate_ex with the error count printed; the model comes back on success. */
 int cli_generate(const char *path, const aero_gen_options *opt, aero_model **model_out)
@@ -22,18 +19,44 @@ int cli_generate(const char *path, const aero_gen_options *opt, aero_model **mod
     return rc == 0 ? 0 : CLI_EXIT_FAIL;
 }
 
+/* The generator's list of unused parameters, copied (the model is freed after loading). */
+static int keep_unused_params(cli_model *lm, const aero_model *m)
+{
+    for (int i = 0; m->param_unused && i < m->np; i++) {
+        if (!m->param_unused[i])
+            continue;
+        char **grown = realloc(lm->unused_params, ((size_t)lm->nunused_params + 1) * sizeof *grown);
+        char *name = malloc(strlen(m->params[i].name) + 1);
+        if (grown)
+            lm->unused_params = grown;
+        if (!grown || !name) {
+            free(name);
+            fprintf(stderr, "aerolin: out of memory\n");
+            return -1;
+        }
+        lm->unused_params[lm->nunused_params++] = strcpy(name, m->params[i].name);
+    }
+    return 0;
+}
+
 int cli_load_model(const char *path, cli_model *lm)
 {
     lm->model = NULL;
+    lm->unused_params = NULL;
+    lm->nunused_params = 0;
     if (aero_cmodule_open(&lm->cm, "model", "aerolin", stderr) != 0)
         return CLI_EXIT_FAIL;
     aero_gen_options opt = {0};
     opt.outdir = lm->cm.dir;
-    opt.template_dir = cli_template_dir();
+    lm->cm.use_cache = cli_model_cache;
+    if (!(opt.template_dir = cli_template_dir()))
+        return CLI_EXIT_FAIL;
     aero_model *m = NULL;
     if (cli_generate(path, &opt, &m) != 0)
         return CLI_EXIT_FAIL;
     int rc = aero_cmodule_load(&lm->cm, m->name, NULL, "aerolin", stderr);
+    if (rc == 0)
+        rc = keep_unused_params(lm, m);
     aero_model_free(m);
     if (rc != 0)
         return CLI_EXIT_FAIL;
@@ -45,4 +68,9 @@ void cli_unload_model(cli_model *lm)
 {
     aero_cmodule_close(&lm->cm);
     lm->model = NULL;
+    for (int k = 0; k < lm->nunused_params; k++)
+        free(lm->unused_params[k]);
+    free(lm->unused_params);
+    lm->unused_params = NULL;
+    lm->nunused_params = 0;
 }

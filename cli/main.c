@@ -1,9 +1,24 @@
-/* main.c - the `aerolin` executable: finds the subcommand and runs it (each in its own file, see cli.h). */
+/* main.c - the `aerolin` command: answers --help, --version and `help` itself and execs the helper program that runs a subcommand.
+ *
+ * Why a dispatcher: the subcommands link GiNaC, libxml2, nettle, LAPACKE and OpenBLAS, whose loading
+ * and relocation cost ~10 ms of CPU before main() (bench/README.md, "The compiled-model cache").
+ * This program links libc only, so `aerolin --help` costs well under a millisecond; each subcommand
+ * runs in a helper under LIBEXECDIR/aerolin/ (helper_main.c), found relative to this program's real
+ * file like the templates: aerolin-gen (gen, explain: no LAPACK/OpenBLAS) and aerolin-run (the
+ * commands that load a compiled model, and verify). */
+#define _DEFAULT_SOURCE
+#include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
-#include "verify.h"
+#include "paths.h"
+
+#ifndef AEROLIN_BIN_TO_LIBEXEC
+#define AEROLIN_BIN_TO_LIBEXEC "../libexec/aerolin"
+#endif
 
 static const char *usage_main =
     "usage: aerolin <command> [options]\n"
@@ -19,15 +34,68 @@ static const char *usage_main =
     "  check MODEL ...         compare symbolic and numeric Jacobians\n"
     "  explain MODEL ...       the symbolic formula behind each named derivative\n"
     "  verify FILE.dml         run a DAVE-ML file's check cases through generated C\n"
+    "  help [COMMAND]          this text, or COMMAND's (as `aerolin COMMAND --help`)\n"
     "\n"
     "`aerolin <command> --help` describes each command. `aerolin --version`.\n";
 
-static int wants_help(int argc, char **argv)
+/* Which helper program runs each subcommand (helper_main.c has the same table per helper). */
+static const struct {
+    const char *name, *helper;
+} commands[] = {
+    {"gen", "aerolin-gen"},       {"explain", "aerolin-gen"}, {"linearize", "aerolin-run"},
+    {"trim", "aerolin-run"},      {"modes", "aerolin-run"},   {"check", "aerolin-run"},
+    {"verify", "aerolin-run"},
+};
+
+static const char *helper_of(const char *command)
 {
-    for (int i = 0; i < argc; i++)
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h"))
-            return 1;
-    return 0;
+    for (size_t k = 0; k < sizeof commands / sizeof commands[0]; k++)
+        if (!strcmp(command, commands[k].name))
+            return commands[k].helper;
+    return NULL;
+}
+
+/* Replaces this process with HELPER COMMAND ARGS... (argv[0] stays "aerolin"). Returns only on error. */
+static int run_helper(const char *helper, char **argv)
+{
+    char dir[PATH_MAX], path[PATH_MAX + 300];
+    if (cli_exe_dir(dir, sizeof dir) != 0) {
+        fprintf(stderr, "aerolin: cannot find the location of the running program (/proc/self/exe)\n");
+        return CLI_EXIT_FAIL;
+    }
+    snprintf(path, sizeof path, "%s/%s/%s", dir, AEROLIN_BIN_TO_LIBEXEC, helper);
+    execv(path, argv);
+    fprintf(stderr, "aerolin: cannot run the helper program %s: %s (is the installation complete?)\n",
+            path, strerror(errno));
+    return CLI_EXIT_FAIL;
+}
+
+static int unknown_command(const char *name)
+{
+    fprintf(stderr, "aerolin: unknown command '%s'\n%s", name, usage_main);
+    return CLI_EXIT_USAGE;
+}
+
+/* `aerolin help [COMMAND]`: the main usage, or COMMAND's usage through its helper. */
+static int help(int argc, char **argv)
+{
+    if (argc < 3) {
+        fputs(usage_main, stdout);
+        return 0;
+    }
+    if (argc > 3) {
+        fprintf(stderr, "aerolin help: one command at most ('%s' is extra)\n%s", argv[3], usage_main);
+        return CLI_EXIT_USAGE;
+    }
+    if (!strcmp(argv[2], "help")) {
+        fputs(usage_main, stdout);
+        return 0;
+    }
+    const char *helper = helper_of(argv[2]);
+    if (!helper)
+        return unknown_command(argv[2]);
+    char *helper_argv[] = {argv[0], argv[2], "--help", NULL};
+    return run_helper(helper, helper_argv);
 }
 
 int main(int argc, char **argv)
@@ -40,27 +108,10 @@ int main(int argc, char **argv)
         printf("aerolin %s\n", AEROLIN_VERSION);
         return 0;
     }
-    const struct {
-        const char *name, *usage;
-        int (*run)(int, char **);
-    } commands[] = {
-        {"gen", cli_usage_gen, cli_gen},
-        {"linearize", cli_usage_linearize, cli_linearize},
-        {"trim", cli_usage_trim, cli_trim},
-        {"modes", cli_usage_modes, cli_modes},
-        {"check", cli_usage_check, cli_check},
-        {"explain", cli_usage_explain, cli_explain},
-        {"verify", aero_verify_usage, aero_verify_main},
-    };
-    for (size_t k = 0; k < sizeof commands / sizeof commands[0]; k++) {
-        if (strcmp(argv[1], commands[k].name))
-            continue;
-        if (wants_help(argc - 2, argv + 2)) {
-            fputs(commands[k].usage, stdout);
-            return 0;
-        }
-        return commands[k].run(argc - 2, argv + 2);
-    }
-    fprintf(stderr, "aerolin: unknown command '%s'\n%s", argv[1], usage_main);
-    return CLI_EXIT_USAGE;
+    if (!strcmp(argv[1], "help"))
+        return help(argc, argv);
+    const char *helper = helper_of(argv[1]);
+    if (!helper)
+        return unknown_command(argv[1]);
+    return run_helper(helper, argv);
 }

@@ -12,6 +12,7 @@
 #include "cmodule.h"
 #include "verify.h"
 #include "driver.h"
+#include "paths.h"
 
 const char aero_verify_usage[] =
     "usage: aerolin verify FILE.dml [--model-out FILE] [--templates DIR]\n"
@@ -261,18 +262,6 @@ int aero_verify_model_text(const char *dml_path, aero_diag *d, char **text, aero
 }
 
 /* ---- generate, compile, load ------------------------------------------------------------------------ */
-static const char *default_templates(void)
-{
-    const char *env = getenv("AEROLIN_TEMPLATES");
-    if (env && *env)
-        return env;
-#ifdef AEROLIN_TEMPLATE_DIR
-    return AEROLIN_TEMPLATE_DIR;
-#else
-    return "templates";
-#endif
-}
-
 /* Runs the pipeline (the driver's) on the model text into dir; returns the model name (malloc'd) or NULL. */
 static char *generate(const char *label, const char *text, const char *dir, const char *templates,
                       aero_diag *d)
@@ -369,8 +358,9 @@ static char *generate_verification(const char *dml_path, const aero_verify_optio
     FILE *mem = open_memstream(&msgs, &msglen);
     aero_diag d2;
     aero_diag_init(&d2, mem ? mem : errf);
-    char *name = generate(label, text, dir,
-                          opt->template_dir ? opt->template_dir : default_templates(), &d2);
+    /* The templates: --templates, else the command's own (paths.c; it says what it looked for). */
+    const char *templates = opt->template_dir ? opt->template_dir : cli_template_dir();
+    char *name = templates ? generate(label, text, dir, templates, &d2) : NULL;
     d->errors += d2.errors;
     d->warnings += d2.warnings;
     if (mem && fclose(mem) == 0 && msgs)

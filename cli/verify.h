@@ -19,7 +19,7 @@
 int aero_verify_model_text(const char *dml_path, aero_diag *d, char **text, aero_daveml_info *info);
 
 typedef struct aero_verify_options {
-    const char *template_dir; /* NULL: $AEROLIN_TEMPLATES, else the built-in templates/ */
+    const char *template_dir; /* NULL: cli_template_dir() (cli/paths.h) */
     const char *cc;           /* NULL: $CC, else cc */
     const char *model_out;    /* if not NULL: also write the verification model to this file */
     FILE *out;                /* the report (NULL: stdout) */

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # run-tests.sh - set up, build and run the whole test suite; with --sanitize, under ASan+UBSan.
 # Usage: scripts/run-tests.sh [--sanitize]
+# Setup prints one line per step on stderr (scripts/setup.sh; full output in BUILD/setup.log);
+# then ctest's own report.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build="$here/build"
@@ -13,4 +15,5 @@ if [ "${1:-}" = "--sanitize" ]; then
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 fi
 "$here/scripts/setup.sh" "$build" "${args[@]}"
+echo "aerolin: running the tests (ctest in ${build#"$PWD/"}/, $(nproc) jobs)" >&2
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)"

@@ -97,6 +97,7 @@ void aero_model_free(aero_model *m)
     free(m->inputs);
     free(m->params);
     free(m->param_src);
+    free(m->param_unused);
     free(m->defs);
     free(m->eqns);
     free(m->points);

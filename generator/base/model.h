@@ -221,6 +221,9 @@ typedef struct aero_model {
     /* np: the default-value expression of each parameter (parse.c), which
      * symbols.c evaluates into params[i].value. */
     aero_expr_src *param_src;
+    /* np: 1 for a parameter that no equation or output uses, even through
+     * definitions (front/usage.c; NULL until symbols.c ran without errors). */
+    unsigned char *param_unused;
 
     /* Gridded tables and their breakpoint sets, in file order (a DAVE-ML
      * import's at its statement); files read besides the model text. */

@@ -332,9 +332,16 @@ static void emit_header(report *R)
             free(x);
         }
         aero_buf_puts(o, any ? "; " : " ");
-        aero_buf_puts(o, R->md ? "every other state and input is 0, and $\\dot{x} = 0$ "
-                                 "(equilibrium).\n\n"
-                               : "every other state and input 0, der(x) = 0 (equilibrium)\n");
+        /* The report is symbolic and never evaluates the residual, so it cannot say whether
+         * the point is an equilibrium; it says what it assumes instead. */
+        aero_buf_puts(o, R->md ? "every other state and input is 0, and the formulas take "
+                                 "$\\dot{x} = 0$ (an assumption of this report, not a property "
+                                 "of the point: `aerolin linearize` resolves $\\dot{x}$ there and "
+                                 "warns when the point is not an equilibrium).\n\n"
+                               : "every other state and input 0; the formulas take der(x) = 0 (an "
+                                 "assumption of this report, not a property of the point: "
+                                 "`aerolin linearize` resolves der(x) there and warns when the "
+                                 "point is not an equilibrium)\n");
     }
     aero_buf_puts(o, R->md ? "Parameters stay symbolic" : "parameters stay symbolic");
     if (X->nover)

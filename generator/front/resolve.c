@@ -168,6 +168,14 @@ gx_ex parse_expr(pass *P, const aero_expr_src *src, use how, int self)
             P->silent_failures++;
         } else if (how == USE_MODEL && role == AERO_ROLE_DEF && self >= 0) {
             FE_PUSH(P->deps[self], P->ndeps[self], dc->ref.index);
+        } else if (how == USE_MODEL && role == AERO_ROLE_DEF && P->eq_defs) {
+            P->eq_defs[dc->ref.index] = 1;
+        } else if (how == USE_MODEL && role == AERO_ROLE_PARAM && self >= 0 && P->pdeps) {
+            FE_PUSH(P->pdeps[self], P->npdeps[self], dc->ref.index);
+        } else if (how == USE_MODEL && role == AERO_ROLE_PARAM && P->eq_params) {
+            P->eq_params[dc->ref.index] = 1;
+        } else if (how == USE_POINT && P->point_params) {
+            P->point_params[dc->ref.index] = 1;
         }
     }
     gx_ex e = -1;

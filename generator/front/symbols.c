@@ -584,6 +584,11 @@ int aero_symbols(aero_model *m, aero_diag *d)
     P.deps = fe_alloc(((size_t)m->ndef + 1) * sizeof *P.deps);
     P.ndeps = fe_alloc(((size_t)m->ndef + 1) * sizeof *P.ndeps);
     P.param_ex = fe_alloc(((size_t)m->np + 1) * sizeof *P.param_ex);
+    P.pdeps = fe_alloc(((size_t)m->ndef + 1) * sizeof *P.pdeps);
+    P.npdeps = fe_alloc(((size_t)m->ndef + 1) * sizeof *P.npdeps);
+    P.eq_params = fe_alloc((size_t)m->np + 1);
+    P.eq_defs = fe_alloc((size_t)m->ndef + 1);
+    P.point_params = fe_alloc((size_t)m->np + 1);
     if (create_symbols(&P) == 0) {
         parse_model_exprs(&P, export_of);
         evaluate_params(&P);
@@ -591,6 +596,8 @@ int aero_symbols(aero_model *m, aero_diag *d)
             check_point(&P, &m->points[k], m->points, k);
         for (int k = 0; k < m->ntrim; k++)
             check_trim(&P, &m->trims[k], k, outs, ny);
+        if (d->errors == errors_before && P.silent_failures == 0)
+            find_unused_params(&P, outs, ny); /* before order_defs renumbers the defs */
         order_eqns(&P);
         order_defs(&P, outs, ny);
     }
@@ -600,6 +607,13 @@ int aero_symbols(aero_model *m, aero_diag *d)
         free(P.deps[j]);
     free(P.deps);
     free(P.ndeps);
+    for (int j = 0; j < m->ndef; j++)
+        free(P.pdeps[j]);
+    free(P.pdeps);
+    free(P.npdeps);
+    free(P.eq_params);
+    free(P.eq_defs);
+    free(P.point_params);
     free(P.param_ex);
     free(P.decls);
     free(P.index);

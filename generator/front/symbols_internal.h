@@ -30,6 +30,13 @@ typedef struct pass {
     int **deps;  /* per def: the defs its expression uses */
     int *ndeps;
     gx_ex *param_ex; /* exact default of each parameter, -1 if it failed */
+    /* What the model's expressions use (parse_expr, USE_MODEL), for usage.c: per def the
+     * parameters its expression names; per parameter and per def, whether an equation
+     * names it directly. */
+    int **pdeps;
+    int *npdeps;
+    unsigned char *eq_params, *eq_defs;
+    unsigned char *point_params; /* per parameter: a point's value names it (USE_POINT) */
     int silent_failures; /* expressions that failed without a message (parse errors) */
     expr_tables tabs;    /* the model's tables, for lookups */
     const char **tab_names;
@@ -37,6 +44,11 @@ typedef struct pass {
     int *index;      /* open-addressing hash of the names: decl index + 1, 0 empty (lookup) */
     size_t index_size; /* a power of two, at least twice ndecl */
 } pass;
+
+/* usage.c: warns about every parameter that no equation or output uses, directly or through
+ * definitions (lets, outputs, table arguments, DAVE-ML imports), and records them in
+ * m->param_unused. outs: the ny output definitions, in the indices parse_expr saw. */
+void find_unused_params(pass *P, const int *outs, int ny);
 
 /* resolve.c */
 char *copy(const char *s);

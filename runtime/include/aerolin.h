@@ -7,7 +7,7 @@
  * Sections: status codes; names; the workspace and its current point;
  * implicit xdot and linearisation; numeric Jacobians; the symbolic-vs-numeric
  * check; report printers; trim; axes, named derivatives and subsystems (the
- * flight workspace); modes; the full JSON report (schema 2).
+ * flight workspace); modes; the full JSON report (schema 3) and its warnings.
  *
  * Conventions
  *   - Every function that can fail returns an int status (aerolin_status):
@@ -377,6 +377,15 @@ int aerolin_check_main(const aerolin_model *m, int argc, char **argv);
  * inputs, parameters with units), xdot, outputs, A, B, C, D as aligned
  * matrices labelled with state/input/output names, and the named derivatives
  * with units. Values carry 12 significant digits, matrices 6; JSON is exact.
+ * Noise floor (this printer, the flight-derivative and the modes tables; the
+ * trim report prints its residuals as computed, they measure convergence and
+ * are data at any size): a value v printed among others of its column
+ * (a matrix column, the xdot list, the named-derivative list, the flight-
+ * derivative table, a column of the modes table) is printed as 0 when
+ * |v| < AEROLIN_TEXT_NOISE_FLOOR * max|column|, e.g. M_u = 2.4e-21 next to
+ * derivatives of order 1 is rounding noise, not data; -0 is printed as 0.
+ * The point's own values (states, inputs, parameters) are printed as given.
+ * JSON always keeps the exact double.
  *
  * JSON (stable interface, schema version 1): one object, keys in this order:
  *   "schema":        1
@@ -396,9 +405,15 @@ int aerolin_check_main(const aerolin_model *m, int argc, char **argv);
  *   "derivative_units": object derivative name -> unit string
  * Numbers are printed with %.17g (round-trip exact); strings are JSON-escaped;
  * the object ends with a newline. Consumers must ignore unknown keys: later
- * schema versions only add keys. Schema 2 (aerolin_print_report_json, at the
+ * schema versions only add keys. Schema 3 (aerolin_print_report_json, at the
  * end of this header: what `aerolin linearize` prints) is this object with
- * "schema": 2 and the axes, trim and modes keys added. */
+ * "schema": 3 and the axes, trim, modes and warnings keys added. */
+#define AEROLIN_TEXT_NOISE_FLOOR 1e-12
+
+/* v as a text table shows it: 0 below the noise floor of a column whose largest
+ * magnitude is column_max (above), 0 for -0, else v. */
+double aerolin_text_value(double v, double column_max);
+
 int aerolin_print_linear_text(aerolin_ws *ws, const aerolin_linear *lin, FILE *out);
 int aerolin_print_linear_json(aerolin_ws *ws, const aerolin_linear *lin, FILE *out);
 
@@ -989,14 +1004,59 @@ int aerolin_print_modes_text(const aerolin_mode_set *s, int eigenvectors, FILE *
  * "phase_deg"}}. No trailing newline (to embed as "modes"). */
 int aerolin_print_modes_json(const aerolin_mode_set *s, FILE *out);
 
-/* ---- the full JSON report (schema 2) ---------------------------------------
+/* ---- equilibrium and warnings ---------------------------------------------
+ * A point is an equilibrium when every |der(s)| <= AEROLIN_EQUILIBRIUM_TOLERANCE
+ * in s's unit per second (ft/s^2 for a u in ft/s, rad/s^2 for q in rad/s):
+ * the absolute tolerance the trim gives every der(s) equation by default, so
+ * "equilibrium" means the same at a point as after a trim. (A trim also needs
+ * its scaled residuals small; at a given point there is no trim scale, so the
+ * absolute test alone applies.) */
+#define AEROLIN_EQUILIBRIUM_TOLERANCE 1e-6
+
+/* The largest |xd[i]| of the model's nx state derivatives; its index goes to
+ * *state (may be NULL; -1 when nx = 0, the result then 0). */
+double aerolin_largest_xdot(const aerolin_model *m, const double *xd, int *state);
+/* The unit of der(state) into buf: the state's unit per second ("ft/s" gives
+ * "ft/s^2", "rad" gives "rad/s", none gives "1/s"). */
+void aerolin_rate_unit(const aerolin_model *m, int state, char *buf, size_t size);
+
+/* A warning about an analysis, for people (message) and programs (the rest).
+ * Codes `aerolin` uses (docs/json.md, "warnings"):
+ *   "not_equilibrium"  linearised at a point that is not an equilibrium;
+ *                      subject = the state with the largest |der(s)|, values
+ *                      {"der(s)": value, "tolerance": AEROLIN_EQUILIBRIUM_TOLERANCE}
+ *   "carried_point"    a trim started from the model's first named point and
+ *                      kept some of its values fixed; subject = the point,
+ *                      values = those variables and their values
+ *   "unused_parameter" a parameter no equation or output uses; subject = it */
+typedef struct aerolin_warning {
+    const char *code;
+    const char *subject;
+    const char *message;             /* one line, no newline */
+    int nvalues;
+    const char *const *value_names;  /* nvalues names */
+    const double *values;            /* nvalues finite values */
+} aerolin_warning;
+
+/* A JSON array of warning objects {"code", "subject", "message", "values":
+ * {name: number}}; [] for n = 0. No trailing newline (to embed as "warnings").
+ * AEROLIN_NONFINITE (nothing printed) if a value is not finite. */
+int aerolin_print_warnings_json(const aerolin_warning *w, int n, FILE *out);
+
+/* s (NULL: "") as a JSON string, quotes included: '"', '\\' and control characters escaped
+ * (\n, \t, \r by name, the others as \u00XX); other bytes, UTF-8 included, as they are. The one
+ * escaper of every JSON printer here, for programs that write their own JSON around them. */
+void aerolin_print_json_string(const char *s, FILE *out);
+
+/* ---- the full JSON report (schema 3) ---------------------------------------
  * What `aerolin linearize --format json` prints (docs/json.md): the schema-1
- * object of aerolin_print_linear_json with "schema": 2 and, after
+ * object of aerolin_print_linear_json with "schema": 3 and, after
  * "derivative_units", these keys in this order:
  *   "axes":          "body" or "stability": the axes of the u v w and p q r
  *                    components in "point" and "xdot", of A, B, C and of
  *                    "derivatives" (lin as rotated by aerolin_axes_transform)
- *   "alpha0":        the angle from body axes to those axes (rad; 0 for body)
+ *   "alpha0":        the angle from body axes to those axes (rad; 0 for body);
+ *                    kept for schema-2 readers, the same as "axes_rotation"
  *   "flight_derivatives": object name -> value, the aerolin_flight_derivatives
  *                    table in those axes (X_u ... N'_dr, CL_alpha ...); {} if
  *                    not given
@@ -1006,6 +1066,10 @@ int aerolin_print_modes_json(const aerolin_mode_set *s, FILE *out);
  *                    modes follow, or null
  *   "modes":         the array of aerolin_print_modes_json, or null if not
  *                    computed
+ * schema 3 adds, at the end:
+ *   "axes_rotation": the same angle as "alpha0" under a name that says what it
+ *                    is: the rotation of the axes, not a trim result (rad)
+ *   "warnings":      aerolin_print_warnings_json of report->warnings ([] if none)
  * As for schema 1, every value is checked before anything is printed
  * (AEROLIN_NONFINITE names the first non-finite one; the trim condition number
  * of a singular Jacobian is the one documented null). */
@@ -1015,6 +1079,8 @@ typedef struct aerolin_report {
     const aerolin_flight_derivs *flight;     /* may be NULL */
     const aerolin_trim_report *trim;         /* may be NULL */
     const aerolin_mode_set *modes;           /* may be NULL */
+    const aerolin_warning *warnings;         /* nwarnings of them; may be NULL */
+    int nwarnings;
 } aerolin_report;
 
 /* report NULL: body axes, nothing else (every added key empty or null). */

@@ -528,13 +528,18 @@ int aerolin_print_modes_text(const aerolin_mode_set *s, int eigenvectors, FILE *
     fprintf(out, "%-26s %11s %13s %11s %13s %13s  %s\n", "Pole", "Damping", "Frequency",
             "Period", "Time Constant", "T1/2 or T2", "Mode");
     fprintf(out, "%-26s %11s %13s %11s %13s %13s\n", "", "", "(rad/s)", "(s)", "(s)", "(s)");
+    /* the noise floor of the pole's columns (aerolin.h, "report printers") */
+    double re_max = 0.0;
+    for (int k = 0; k < s->nmodes; k++)
+        re_max = fabs(s->modes[k].re) > re_max ? fabs(s->modes[k].re) : re_max;
     for (int k = 0; k < s->nmodes; k++) {
         const aerolin_mode *m = &s->modes[k];
         char pole[64], period[32], tau[32], half[32];
+        double re = aerolin_text_value(m->re, re_max);
         if (m->im > 0.0)
-            snprintf(pole, sizeof pole, "%10.4e +- %.4ei", m->re, m->im);
+            snprintf(pole, sizeof pole, "%10.4e +- %.4ei", re, m->im);
         else
-            snprintf(pole, sizeof pole, "%10.4e", m->re);
+            snprintf(pole, sizeof pole, "%10.4e", re);
         snprintf(period, sizeof period, m->period > 0 ? "%.4g" : "-", m->period);
         snprintf(tau, sizeof tau, m->tau > 0 ? "%.4g" : "-", m->tau);
         if (m->t_half > 0)
@@ -552,27 +557,18 @@ int aerolin_print_modes_text(const aerolin_mode_set *s, int eigenvectors, FILE *
             fprintf(out, "\n%s (%.4g%+.4gi): eigenvector relative to %s (magnitude, phase deg, "
                          "scaled share)\n",
                     m->name, m->re, m->im, s->state_names[m->ref]);
+            double mag_max = 0.0;
             for (int i = 0; i < s->n; i++)
-                fprintf(out, "  %-10s %12.5g %9.2f %8.4f\n", s->state_names[i], m->magnitude[i],
-                        m->phase_deg[i], m->share[i]);
+                mag_max = m->magnitude[i] > mag_max ? m->magnitude[i] : mag_max;
+            for (int i = 0; i < s->n; i++)
+                fprintf(out, "  %-10s %12.5g %9.2f %8.4f\n", s->state_names[i],
+                        aerolin_text_value(m->magnitude[i], mag_max), m->phase_deg[i],
+                        m->share[i]);
         }
     }
     return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;
 }
 
-static void json_string(FILE *out, const char *s)
-{
-    fputc('"', out);
-    for (const unsigned char *c = (const unsigned char *)s; *c; c++) {
-        if (*c == '"' || *c == '\\')
-            fprintf(out, "\\%c", *c);
-        else if (*c < 0x20)
-            fprintf(out, "\\u%04x", *c);
-        else
-            fputc(*c, out);
-    }
-    fputc('"', out);
-}
 
 static void json_number_or_null(FILE *out, const char *key, double v, int applicable)
 {
@@ -593,7 +589,7 @@ int aerolin_print_modes_json(const aerolin_mode_set *s, FILE *out)
         const aerolin_mode *m = &s->modes[k];
         fputs(k ? ",\n {" : "{", out);
         fputs("\"name\": ", out);
-        json_string(out, m->name);
+        aerolin_print_json_string(m->name, out);
         fprintf(out, ", \"named\": %s, \"re\": %.17g, \"im\": %.17g, \"wn\": %.17g, "
                      "\"zeta\": %.17g",
                 m->named ? "true" : "false", m->re, m->im, m->wn, m->zeta);
@@ -602,12 +598,12 @@ int aerolin_print_modes_json(const aerolin_mode_set *s, FILE *out)
         json_number_or_null(out, "t_double", m->t_double, m->re > 0.0);
         json_number_or_null(out, "tau", m->tau, m->re != 0.0);
         fputs(", \"reference\": ", out);
-        json_string(out, s->state_names[m->ref]);
+        aerolin_print_json_string(s->state_names[m->ref], out);
         fputs(", \"eigenvector\": {", out);
         for (int i = 0; i < s->n; i++) {
             if (i)
                 fputs(", ", out);
-            json_string(out, s->state_names[i]);
+            aerolin_print_json_string(s->state_names[i], out);
             fprintf(out, ": {\"magnitude\": %.17g, \"phase_deg\": %.17g}", m->magnitude[i],
                     m->phase_deg[i]);
         }

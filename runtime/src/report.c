@@ -1,4 +1,4 @@
-/* report.c - text and JSON printers of a linearisation (JSON schemas 1 and 2), and the text summary of a Jacobian check. */
+/* report.c - text and JSON printers of a linearisation (JSON schemas 1 and 3), and the text summary of a Jacobian check. */
 #include "rt_internal.h"
 
 #include <math.h>
@@ -83,7 +83,8 @@ static void text_matrix(FILE *out, const char *title, const double *M, int rows,
     for (int i = 0; i < rows; i++) {
         fprintf(out, "  %-*s", rw, row_names[i]);
         for (int j = 0; j < cols; j++)
-            fprintf(out, " %*.6g", cw, M[i + j * rows]);
+            fprintf(out, " %*.6g", cw,
+                    aerolin_text_value(M[i + j * rows], rt_column_max(M + j * rows, rows, 1)));
         fprintf(out, "\n");
     }
 }
@@ -121,9 +122,10 @@ int aerolin_print_linear_text(aerolin_ws *ws, const aerolin_linear *lin, FILE *o
                  "residual %.3g)\n",
             lin->iterations, lin->iterations == 1 ? "" : "s", lin->residual);
     int w = max_len(m->state_names, nx, 1);
+    double xd_max = rt_column_max(lin->xd, nx, 1);
     for (int i = 0; i < nx; i++)
         fprintf(out, "    der(%s)%*s = %.12g\n", m->state_names[i],
-                w - (int)strlen(m->state_names[i]), "", lin->xd[i] + 0.0);
+                w - (int)strlen(m->state_names[i]), "", aerolin_text_value(lin->xd[i], xd_max));
     if (m->ny > 0) {
         fprintf(out, "\n");
         text_values(out, "outputs", m->output_names, m->output_units, lin->y, m->ny);
@@ -146,10 +148,12 @@ int aerolin_print_linear_text(aerolin_ws *ws, const aerolin_linear *lin, FILE *o
             if (l > dw)
                 dw = l;
         }
+        double d_max = rt_column_max(lin->deriv, m->nderiv, 1);
         for (int k = 0; k < m->nderiv; k++) {
             const aerolin_derivative *d = &m->derivatives[k];
             const char *unit = d->unit ? d->unit : "";
-            fprintf(out, "    %-*s = %-16.12g %s%s%s\n", dw, d->name, lin->deriv[k] + 0.0,
+            fprintf(out, "    %-*s = %-16.12g %s%s%s\n", dw, d->name,
+                    aerolin_text_value(lin->deriv[k], d_max),
                     unit[0] ? "[" : "", unit, unit[0] ? "]" : "");
         }
     }
@@ -157,26 +161,6 @@ int aerolin_print_linear_text(aerolin_ws *ws, const aerolin_linear *lin, FILE *o
 }
 
 /* ---- JSON ----------------------------------------------------------------- */
-
-static void json_string(FILE *out, const char *s)
-{
-    fputc('"', out);
-    for (const unsigned char *c = (const unsigned char *)(s ? s : ""); *c; c++) {
-        switch (*c) {
-        case '"': fputs("\\\"", out); break;
-        case '\\': fputs("\\\\", out); break;
-        case '\n': fputs("\\n", out); break;
-        case '\t': fputs("\\t", out); break;
-        case '\r': fputs("\\r", out); break;
-        default:
-            if (*c < 0x20)
-                fprintf(out, "\\u%04x", *c);
-            else
-                fputc(*c, out);
-        }
-    }
-    fputc('"', out);
-}
 
 static void json_number(FILE *out, double v)
 {
@@ -186,12 +170,12 @@ static void json_number(FILE *out, double v)
 static void json_names(FILE *out, const char *key, const char *const *names, int n, int units)
 {
     fprintf(out, "  ");
-    json_string(out, key);
+    aerolin_print_json_string(key, out);
     fprintf(out, ": [");
     for (int i = 0; i < n; i++) {
         if (i)
             fputs(", ", out);
-        json_string(out, units ? rt_unit(names, i) : names[i]);
+        aerolin_print_json_string(units ? rt_unit(names, i) : names[i], out);
     }
     fprintf(out, "],\n");
 }
@@ -202,7 +186,7 @@ static void json_map_entries(FILE *out, int *first, const char *const *names, co
     for (int i = 0; i < n; i++) {
         fputs(*first ? "\n    " : ",\n    ", out);
         *first = 0;
-        json_string(out, names[i]);
+        aerolin_print_json_string(names[i], out);
         fputs(": ", out);
         json_number(out, v[i]);
     }
@@ -213,7 +197,7 @@ static void json_map(FILE *out, const char *key, const char *const *names, const
 {
     int first = 1;
     fprintf(out, "  ");
-    json_string(out, key);
+    aerolin_print_json_string(key, out);
     fputs(": {", out);
     json_map_entries(out, &first, names, v, n);
     fputs(first ? "},\n" : "\n  },\n", out);
@@ -223,7 +207,7 @@ static void json_matrix(FILE *out, const char *key, const double *M, int rows, i
                         int last)
 {
     fprintf(out, "  ");
-    json_string(out, key);
+    aerolin_print_json_string(key, out);
     fputs(": [", out);
     for (int i = 0; i < rows; i++) {
         fputs(i ? ",\n    [" : "\n    [", out);
@@ -245,10 +229,10 @@ static void json_linear_keys(aerolin_ws *ws, const aerolin_linear *lin, int sche
     const aerolin_model *m = ws->m;
     int nx = m->nx, nu = m->nu, ny = m->ny;
     fprintf(out, "{\n  \"schema\": %d,\n  \"model\": ", schema);
-    json_string(out, m->name);
+    aerolin_print_json_string(m->name, out);
     fputs(",\n  \"point_name\": ", out);
     if (ws->point_name)
-        json_string(out, ws->point_name);
+        aerolin_print_json_string(ws->point_name, out);
     else
         fputs("null", out);
     fputs(",\n", out);
@@ -275,7 +259,7 @@ static void json_linear_keys(aerolin_ws *ws, const aerolin_linear *lin, int sche
     fputs("  \"derivatives\": {", out);
     for (int k = 0; k < m->nderiv; k++) {
         fputs(k ? ",\n    " : "\n    ", out);
-        json_string(out, m->derivatives[k].name);
+        aerolin_print_json_string(m->derivatives[k].name, out);
         fputs(": ", out);
         json_number(out, lin->deriv[k]);
     }
@@ -283,9 +267,9 @@ static void json_linear_keys(aerolin_ws *ws, const aerolin_linear *lin, int sche
     fputs("  \"derivative_units\": {", out);
     for (int k = 0; k < m->nderiv; k++) {
         fputs(k ? ",\n    " : "\n    ", out);
-        json_string(out, m->derivatives[k].name);
+        aerolin_print_json_string(m->derivatives[k].name, out);
         fputs(": ", out);
-        json_string(out, m->derivatives[k].unit ? m->derivatives[k].unit : "");
+        aerolin_print_json_string(m->derivatives[k].unit ? m->derivatives[k].unit : "", out);
     }
     fputs(m->nderiv ? "\n  }" : "}", out);
 }
@@ -342,6 +326,16 @@ static int validate_report(aerolin_ws *ws, const aerolin_report *r)
         if ((rc = finite_value(ws, "trim", "max scaled residual", t->max_scaled_residual)))
             return rc;
     }
+    if (r->nwarnings < 0 || (r->nwarnings > 0 && !r->warnings))
+        return rt_fail(ws, AEROLIN_ERR_ARGUMENT, "warnings missing");
+    for (int k = 0; k < r->nwarnings; k++) {
+        const aerolin_warning *w = &r->warnings[k];
+        if (w->nvalues < 0 || (w->nvalues > 0 && (!w->value_names || !w->values)))
+            return rt_fail(ws, AEROLIN_ERR_ARGUMENT, "warning %d: values missing", k);
+        for (int i = 0; i < w->nvalues; i++)
+            if ((rc = finite_value(ws, "warning value", w->value_names[i], w->values[i])))
+                return rc;
+    }
     const aerolin_mode_set *s = r->modes;
     if (s) {
         if (s->n < 1 || s->nmodes < 0 || (s->nmodes > 0 && !s->modes) || !s->state_names)
@@ -376,9 +370,9 @@ int aerolin_print_report_json(aerolin_ws *ws, const aerolin_linear *lin,
         return rc;
     if (!out)
         return rt_fail(ws, AEROLIN_ERR_ARGUMENT, "no output stream");
-    json_linear_keys(ws, lin, 2, out);
+    json_linear_keys(ws, lin, 3, out);
     fputs(",\n  \"axes\": ", out);
-    json_string(out, aerolin_axes_name(r->axes));
+    aerolin_print_json_string(aerolin_axes_name(r->axes), out);
     fputs(",\n  \"alpha0\": ", out);
     json_number(out, r->alpha0);
     fputs(",\n  \"flight_derivatives\": ", out);
@@ -397,7 +391,7 @@ int aerolin_print_report_json(aerolin_ws *ws, const aerolin_linear *lin,
     }
     fputs(",\n  \"modes_system\": ", out);
     if (r->modes)
-        json_string(out, aerolin_subsystem_name(r->modes->which));
+        aerolin_print_json_string(aerolin_subsystem_name(r->modes->which), out);
     else
         fputs("null", out);
     fputs(",\n  \"modes\": ", out);
@@ -407,6 +401,11 @@ int aerolin_print_report_json(aerolin_ws *ws, const aerolin_linear *lin,
     } else {
         fputs("null", out);
     }
+    fputs(",\n  \"axes_rotation\": ", out);
+    json_number(out, r->alpha0);
+    fputs(",\n  \"warnings\": ", out);
+    if ((rc = aerolin_print_warnings_json(r->warnings, r->nwarnings, out)) != AEROLIN_OK)
+        return rt_fail(ws, rc, "cannot print the warnings");
     fputs("\n}\n", out);
     return finish(ws, out);
 }

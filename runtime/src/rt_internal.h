@@ -8,12 +8,14 @@
  *
  *   status.c         status names (the bottom: it calls nothing)
  *   number.c         aerolin_parse_number, rt_parse_span: the one decimal grammar
- *   rt_util.c        rt_fail, rt_unit, rt_colname, rt_scan, rt_step_scale, rt_load_point
+ *   rt_util.c        rt_fail, rt_unit, rt_colname, rt_scan, rt_step_scale, rt_load_point,
+ *                    the text noise floor, rt_rate_unit
  *   model_call.c     rt_call_*: the model's f, out, jac, out_jac
  *   trim_problems.c  the descriptor's named trim problems: their check, aerolin_trim_problem_find
  *   workspace.c      aerolin_ws_create (validates the descriptor), message, arrays, step scales
  *   point.c          names, named points and assignments into the workspace's current point
  *   linearize.c      xdot by Newton; A, B, C, D        then numjac.c, check.c
+ *   warnings.c       the equilibrium test of a point, the warnings' JSON
  *   trim_*.c         condition, trim (the problem), eval, report, solve, kinds, print:
  *                    the order and what each holds are in trim_internal.h
  *   modes.c          eigen-analysis and mode names; knows neither the workspace nor the axes
@@ -113,6 +115,13 @@ RT_HIDDEN int rt_scan(aerolin_ws *ws, const char *block, const double *v, rt_row
 
 /* The step scale s_j = max(|v|, scale). */
 RT_HIDDEN double rt_step_scale(double v, double scale);
+
+/* The largest |v[i*stride]| of n values (0 for none): a column's scale for
+ * aerolin_text_value. */
+RT_HIDDEN double rt_column_max(const double *v, int n, int stride);
+
+/* The unit of der(state): the state's unit per second ("ft/s" -> "ft/s^2"). */
+RT_HIDDEN void rt_rate_unit(const aerolin_model *m, int state, char *buf, size_t size);
 
 /* Loads named point pt (NULL = none) into x, u, p: zeros and defaults first. */
 RT_HIDDEN void rt_load_point(const aerolin_model *m, const aerolin_point *pt, double *x, double *u,

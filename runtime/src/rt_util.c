@@ -1,9 +1,10 @@
-/* rt_util.c - the helpers every runtime module shares: the workspace message, names for messages, NaN scans, step scales and loading a point. */
+/* rt_util.c - the helpers every runtime module shares: the workspace message, names for messages, NaN scans, step scales, loading a point, the text noise floor and rate units. */
 #include "rt_internal.h"
 
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 int rt_fail(aerolin_ws *ws, int status, const char *fmt, ...)
 {
@@ -71,4 +72,59 @@ void rt_load_point(const aerolin_model *m, const aerolin_point *pt, double *x, d
         double *target = pv->kind == AEROLIN_KIND_STATE ? x : pv->kind == AEROLIN_KIND_INPUT ? u : p;
         target[pv->index] = pv->value;
     }
+}
+
+/* The noise floor of the text printers (aerolin.h, "report printers"): relative to the
+ * column, because an absolute floor would erase a genuinely small column (a trim residual
+ * list, a slow mode) while 1e-12 of the largest entry is far below any data printed with
+ * 6 or 12 significant digits. */
+double aerolin_text_value(double v, double column_max)
+{
+    if (fabs(v) < AEROLIN_TEXT_NOISE_FLOOR * fabs(column_max))
+        return 0.0;
+    return v + 0.0; /* -0 + 0 is +0 */
+}
+
+double rt_column_max(const double *v, int n, int stride)
+{
+    double most = 0.0;
+    for (int i = 0; i < n; i++)
+        if (fabs(v[(size_t)i * (size_t)stride]) > most)
+            most = fabs(v[(size_t)i * (size_t)stride]);
+    return most;
+}
+
+/* The unit of der(s): s's unit per second ("ft/s" gives "ft/s^2", none gives "1/s"). */
+void rt_rate_unit(const aerolin_model *m, int state, char *buf, size_t size)
+{
+    const char *u = rt_unit(m->state_units, state);
+    size_t n = strlen(u);
+    if (n == 0)
+        snprintf(buf, size, "1/s");
+    else if (n >= 2 && strcmp(u + n - 2, "/s") == 0)
+        snprintf(buf, size, "%s^2", u);
+    else
+        snprintf(buf, size, "%s/s", u);
+}
+
+/* The JSON string escaper of every printer (aerolin.h); here, at the bottom layer, so that each
+ * printer can use it without a call cycle. */
+void aerolin_print_json_string(const char *s, FILE *out)
+{
+    fputc('"', out);
+    for (const unsigned char *c = (const unsigned char *)(s ? s : ""); *c; c++) {
+        switch (*c) {
+        case '"': fputs("\\\"", out); break;
+        case '\\': fputs("\\\\", out); break;
+        case '\n': fputs("\\n", out); break;
+        case '\t': fputs("\\t", out); break;
+        case '\r': fputs("\\r", out); break;
+        default:
+            if (*c < 0x20)
+                fprintf(out, "\\u%04x", *c);
+            else
+                fputc(*c, out);
+        }
+    }
+    fputc('"', out);
 }

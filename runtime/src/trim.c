@@ -267,14 +267,7 @@ static void equation_unit(const aerolin_trim *t, int kind, int index, char *buf,
                  : index == Q_TURN_RATE ? "rad/s"
                                         : "rad");
     } else {
-        const char *u = rt_unit(m->state_units, index);
-        size_t n = strlen(u);
-        if (n == 0)
-            snprintf(buf, size, "1/s");
-        else if (n >= 2 && strcmp(u + n - 2, "/s") == 0)
-            snprintf(buf, size, "%s^2", u);
-        else
-            snprintf(buf, size, "%s/s", u);
+        rt_rate_unit(m, index, buf, size);
     }
 }
 

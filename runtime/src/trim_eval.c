@@ -189,7 +189,7 @@ double rt_trim_max_scaled(const aerolin_trim *t, const double *r, int *worst)
 /* Default absolute tolerances of the unscaled residuals, in each equation's own unit (see
  * aerolin.h): physical sizes fixed in advance, never taken from the iterate, so that
  * equation scales that the initial guess made huge cannot hide a residual. */
-#define TOL_XDOT 1e-6   /* der(s): s's unit per second (ft/s^2, rad/s^2, ...) */
+#define TOL_XDOT AEROLIN_EQUILIBRIUM_TOLERANCE /* der(s): s's unit per second (ft/s^2, rad/s^2...) */
 #define TOL_SPEED 1e-6  /* V: the unit of u */
 #define TOL_ANGLE 1e-9  /* alpha, beta, gamma (rad), turn_rate (rad/s) */
 #define TOL_OUTPUT 1e-8 /* an output: times max(1, |target|), in its unit */

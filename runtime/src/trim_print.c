@@ -71,20 +71,6 @@ int aerolin_print_trim_text(const aerolin_trim_report *r, FILE *out)
     return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;
 }
 
-static void json_string(FILE *out, const char *s)
-{
-    fputc('"', out);
-    for (; s && *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\')
-            fprintf(out, "\\%c", ch);
-        else if (ch < 0x20)
-            fprintf(out, "\\u%04x", ch);
-        else
-            fputc(ch, out);
-    }
-    fputc('"', out);
-}
 
 static void json_number(FILE *out, double v)
 {
@@ -99,11 +85,11 @@ static void json_map(FILE *out, const char *key, const char *const *names, int n
                      const aerolin_trim_report *r, double (*get)(const aerolin_trim_report *, int))
 {
     fprintf(out, ", ");
-    json_string(out, key);
+    aerolin_print_json_string(key, out);
     fputs(": {", out);
     for (int i = 0; i < n; i++) {
         fputs(i ? ", " : "", out);
-        json_string(out, names[i]);
+        aerolin_print_json_string(names[i], out);
         fputs(": ", out);
         json_number(out, get(r, i));
     }
@@ -125,11 +111,11 @@ int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out)
     if (!r || !out)
         return AEROLIN_ERR_ARGUMENT;
     fputs("{\"kind\": ", out);
-    json_string(out, aerolin_trim_kind_name(r->kind));
+    aerolin_print_json_string(aerolin_trim_kind_name(r->kind), out);
     fprintf(out, ", \"status\": %d, \"status_name\": ", r->status);
-    json_string(out, aerolin_status_name(r->status));
+    aerolin_print_json_string(aerolin_status_name(r->status), out);
     fputs(", \"message\": ", out);
-    json_string(out, r->message);
+    aerolin_print_json_string(r->message, out);
     fputs(", \"condition\": {", out);
     int first = 1;
     for (int k = 0; k < RT_TRIM_NFIELDS; k++) {
@@ -137,7 +123,7 @@ int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out)
         if (!rt_trim_given(v))
             continue;
         fputs(first ? "" : ", ", out);
-        json_string(out, rt_trim_fields[k].name);
+        aerolin_print_json_string(rt_trim_fields[k].name, out);
         fputs(": ", out);
         json_number(out, v);
         first = 0;
@@ -150,7 +136,7 @@ int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out)
     for (int j = 0; j < r->nfree; j++)
         if (r->free_at_bound[j]) {
             fputs(first ? "" : ", ", out);
-            json_string(out, r->free_names[j]);
+            aerolin_print_json_string(r->free_names[j], out);
             first = 0;
         }
     fputc(']', out);
@@ -165,22 +151,22 @@ int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out)
     json_number(out, r->condition_number);
     fputs(", \"problem\": ", out);
     if (r->problem)
-        json_string(out, r->problem);
+        aerolin_print_json_string(r->problem, out);
     else
         fputs("null", out);
     fputs(", \"warnings\": [", out);
     for (int k = 0; k < r->nwarnings; k++) {
         fputs(k ? ", " : "", out);
-        json_string(out, r->warnings[k]);
+        aerolin_print_json_string(r->warnings[k], out);
     }
     fputc(']', out);
     json_map(out, "tolerances", r->eq_names, r->neq, r, get_tolerance);
     fputs(", \"units\": {", out);
     for (int i = 0; i < r->neq; i++) {
         fputs(i ? ", " : "", out);
-        json_string(out, r->eq_names[i]);
+        aerolin_print_json_string(r->eq_names[i], out);
         fputs(": ", out);
-        json_string(out, r->eq_units[i]);
+        aerolin_print_json_string(r->eq_units[i], out);
     }
     fputs("}}", out);
     return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;

@@ -86,7 +86,9 @@ def test_trim_level():
     if not doc:
         return
     t, pt = doc["trim"], doc["point"]
-    check(doc["schema"] == 2 and doc["model"] == "navion", "trim document schema 2 of navion")
+    check(doc["schema"] == 3 and doc["model"] == "navion", "trim document schema 3 of navion")
+    check(list(doc) == ["schema", "model", "point_name", "point", "trim", "warnings"],
+          "trim document keys (docs/json.md): %s" % list(doc))
     check(t["status"] == 0 and t["status_name"] == "AEROLIN_OK" and t["kind"] == "level",
           "trim status ok (%s, %s)" % (t["status_name"], t["message"]))
     worst = max(abs(r) for r in t["residuals"].values())
@@ -241,8 +243,8 @@ def check_published(modes, label):
 def test_modes():
     doc = run_json("modes", NAVION, "--trim", "level", "--set", "V=176", "--format", "json")
     if doc:
-        check(doc["schema"] == 2 and doc["trim"]["status"] == 0 and doc["modes_system"] == "full",
-              "modes JSON: schema 2, trimmed, full system")
+        check(doc["schema"] == 3 and doc["trim"]["status"] == 0 and doc["modes_system"] == "full",
+              "modes JSON: schema 3, trimmed, full system")
         check_published(doc["modes"], "trim V=176, full 8x8")
     status, out, err = run("modes", NAVION, "--trim", "level", "--set", "V=176")
     check(all(n in out for n in PUBLISHED_ROOTS) and "Damping" in out and "Frequency" in out,
@@ -299,14 +301,16 @@ def test_axes():
 SCHEMA1 = ["schema", "model", "point_name", "states", "inputs", "outputs", "parameters",
            "state_units", "input_units", "output_units", "parameter_units", "point", "xdot", "y",
            "A", "B", "C", "D", "derivatives", "derivative_units"]
-ADDED = ["axes", "alpha0", "flight_derivatives", "trim", "modes_system", "modes"]
+ADDED = ["axes", "alpha0", "flight_derivatives", "trim", "modes_system", "modes"]  # schema 2
+ADDED3 = ["axes_rotation", "warnings"]                                             # schema 3
 
 
 def test_linearize_json():
     doc = run_json("linearize", NAVION, "--point", "reference", "--format", "json")
     if doc:
-        check(list(doc) == SCHEMA1 + ADDED, "schema 2 keys in order: %s" % list(doc)[len(SCHEMA1):])
-        check(doc["schema"] == 2 and doc["trim"] is None and doc["point_name"] == "reference" and
+        check(list(doc) == SCHEMA1 + ADDED + ADDED3,
+              "schema 3 keys in order: %s" % list(doc)[len(SCHEMA1):])
+        check(doc["schema"] == 3 and doc["trim"] is None and doc["point_name"] == "reference" and
               len(doc["modes"]) == 5, "at a point: trim null, five modes")
         check(rel(doc["flight_derivatives"]["X_u"], -0.0451) < 0.005,
               "X_u at the reference is CR-96008's -0.0451 (%.5g)" % doc["flight_derivatives"]["X_u"])
@@ -575,16 +579,27 @@ def test_trim_domain():
 
 def test_trim_failed_analysis():
     # Level flight at 176 ft/s needs about 336 lbf of thrust: capped at 100 lbf no equilibrium
-    # exists. The trim fails, and neither linearize nor modes analyses the point (no table, no
-    # JSON on stdout, exit 1); the message gives the residual, its unit and the tolerances.
+    # exists. The trim fails, and neither linearize nor modes analyses the point (no table,
+    # exit 1); the message gives the residual, its unit and the tolerances. In JSON, stdout
+    # holds the trim document `aerolin trim --format json` prints (issue 9), never A or modes.
     cap = ["--trim", "level", "--set", "V=176", "--free", "thrust[0,100]"]
     for cmd in ("modes", "linearize"):
         for fmt in ("text", "json"):
             status, out, err = run(cmd, NAVION, *(cap + ["--format", fmt]), expect=1)
-            check(out == "" and "did not vanish" in err and "tolerance" in err and
-                  "ft/s^2" in err,
-                  "%s --trim (%s) after a failed trim: the failure on stderr, nothing on stdout"
-                  % (cmd, fmt))
+            check("did not vanish" in err and "tolerance" in err and "ft/s^2" in err,
+                  "%s --trim (%s) after a failed trim: the failure on stderr" % (cmd, fmt))
+            if fmt == "text":
+                check(out == "", "%s --trim (text) after a failed trim: nothing on stdout" % cmd)
+                continue
+            try:
+                doc = json.loads(out)
+                check(list(doc) == ["schema", "model", "point_name", "point", "trim", "warnings"]
+                      and doc["trim"]["status"] != 0 and doc["trim"]["at_bound"] == ["thrust"],
+                      "%s --trim (json) after a failed trim: the trim document, thrust at its "
+                      "bound" % cmd)
+            except (ValueError, KeyError) as e:
+                check(False, "%s --trim (json) after a failed trim prints the trim document (%s)"
+                      % (cmd, e))
     # trim itself still prints the failed report (JSON with the status), exit 1
     status, out, err = run("trim", NAVION, "--kind", "level", "--set", "V=176", "--free",
                            "thrust[0,100]", "--format", "json", expect=1)

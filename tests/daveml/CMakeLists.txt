@@ -62,3 +62,8 @@ add_test(NAME daveml_refuse_threeD_ungridded
          COMMAND daveml_test --refuse ${daveml_data}/examples/threeD_ungridded.dml
                  "threeD_ungridded.dml:71: error: <ungriddedTableDef>: ungridded tables are not supported"
                  "threeD_ungridded.dml:136: error: <ungriddedTableRef>: ungridded tables are not supported")
+
+# daveml_test runs `aerolin verify` as a library, not from the installed layout the command finds
+# its templates in (cli/paths.c): point it at the source templates.
+get_property(daveml_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${daveml_tests} PROPERTIES ENVIRONMENT "AEROLIN_TEMPLATES=${AEROLIN_TEMPLATE_DIR}")

@@ -233,8 +233,14 @@ def t_messages():
     rc, _, err = run("gen", "models/navion.aero", "-o", f)
     check(rc == 1 and "is not a directory" in err and "does not exist" not in err,
           "-o FILE says 'is not a directory': " + err.strip())
-    rc, _, err = run("gen", "models/navion.aero", "-o", os.path.join(WORK, "missing"))
-    check(rc == 1 and "does not exist" in err, "-o MISSING says 'does not exist': " + err.strip())
+    # A missing -o DIR is created with its parents; one that cannot be (under a file) is named.
+    missing = os.path.join(WORK, "missing", "deeper")
+    rc, _, err = run("gen", "models/navion.aero", "-o", missing)
+    check(rc == 0 and os.path.isfile(os.path.join(missing, "navion.c")),
+          "-o MISSING/DEEPER is created: " + err.strip())
+    rc, _, err = run("gen", "models/navion.aero", "-o", os.path.join(f, "sub"))
+    check(rc == 1 and "cannot create the output directory" in err,
+          "-o FILE/SUB says it cannot create it: " + err.strip())
     check(read(f) == b"x", "the regular file is untouched")
 
 

@@ -7,7 +7,8 @@ endif()
 # with dlopen): 1-D to 5-D, clamp and linear extrapolation, cubic, derivatives, CSV, DAVE-ML.
 add_executable(tables_test test_tables.c)
 target_include_directories(tables_test PRIVATE ${AEROLIN_TEMPLATE_DIR})
-target_compile_definitions(tables_test PRIVATE TABLES_CC="${CMAKE_C_COMPILER}")
+target_compile_definitions(tables_test PRIVATE TABLES_CC="${CMAKE_C_COMPILER}"
+                                               AEROLIN_TEMPLATE_DIR="${AEROLIN_TEMPLATE_DIR}")
 target_link_libraries(tables_test PRIVATE aerolin_cli)
 set(tables_env "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
 add_test(NAME tables_generated COMMAND tables_test WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
@@ -24,12 +25,8 @@ foreach(model ${tables_bad})
 endforeach()
 
 # A small aircraft with tabulated aerodynamics: its build-time derivative check must pass (the
-# test tables_plane_check). The CSV it reads regenerates it too.
-aerolin_add_model(tables_plane MODEL tests/tables/tables_plane.aero)
-if(TARGET aerolin)
-  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/aerolin_models/tables_plane/tables_plane.c
-                     APPEND DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tables_plane_cm.csv)
-endif()
+# test tables_plane_check). The CSV it reads regenerates it too (the generator's depfile lists it).
+aerolin_add_model(tables_plane MODEL tables_plane.aero)
 
 # The check's breakpoint warning, on that model with a point moved onto breakpoints.
 add_executable(tables_check_test test_tables_check.c)

@@ -1,0 +1,84 @@
+/* helper_main.c - the helper programs main.c execs (aerolin-gen, aerolin-run): run one subcommand of the aerolin_cli library.
+ *
+ * Built twice (cli/CMakeLists.txt): with AEROLIN_HELPER_GEN_ONLY it is aerolin-gen, which links only
+ * what gen and explain need (no LAPACKE/OpenBLAS: they are what costs at start-up); otherwise
+ * aerolin-run with every subcommand. argv is the command's own: argv[1] is the subcommand. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "explain_cmd.h"
+#ifndef AEROLIN_HELPER_GEN_ONLY
+#include "verify.h"
+#endif
+
+/* What every command that loads a compiled model adds to its usage (load.c has the cache). */
+static const char usage_cache[] =
+    "  --no-cache        compile the model afresh: neither use nor fill the\n"
+    "                    compiled-model cache ($AEROLIN_CACHE_DIR, docs/cli.md)\n";
+
+typedef struct command {
+    const char *name, *usage;
+    int (*run)(int, char **);
+    int loads_model; /* takes --no-cache */
+} command;
+
+static const command commands[] = {
+    {"gen", cli_usage_gen, cli_gen, 0},
+    {"explain", cli_usage_explain, cli_explain, 0},
+#ifndef AEROLIN_HELPER_GEN_ONLY
+    {"linearize", cli_usage_linearize, cli_linearize, 1},
+    {"trim", cli_usage_trim, cli_trim, 1},
+    {"modes", cli_usage_modes, cli_modes, 1},
+    {"check", cli_usage_check, cli_check, 1},
+    {"verify", aero_verify_usage, aero_verify_main, 0},
+#endif
+};
+
+static int wants_help(int argc, char **argv)
+{
+    for (int i = 0; i < argc; i++)
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h"))
+            return 1;
+    return 0;
+}
+
+/* Removes every --no-cache from argv (the subcommands' own parsers do not know it) and turns the
+ * cache off if there was one. Returns the new argc. */
+static int take_no_cache(int argc, char **argv)
+{
+    int n = 0;
+    for (int i = 0; i < argc; i++) {
+        if (!strcmp(argv[i], "--no-cache"))
+            cli_model_cache = 0;
+        else
+            argv[n++] = argv[i];
+    }
+    argv[n] = NULL;
+    return n;
+}
+
+int main(int argc, char **argv)
+{
+    cli_running_helper = 1; /* templates are found from LIBEXECDIR/aerolin (paths.c) */
+    if (argc < 2) {
+        fputs("aerolin: this helper program is run by the `aerolin` command (see aerolin --help)\n",
+              stderr);
+        return CLI_EXIT_USAGE;
+    }
+    for (size_t k = 0; k < sizeof commands / sizeof commands[0]; k++) {
+        const command *c = &commands[k];
+        if (strcmp(argv[1], c->name))
+            continue;
+        if (wants_help(argc - 2, argv + 2)) {
+            fputs(c->usage, stdout);
+            if (c->loads_model)
+                fputs(usage_cache, stdout);
+            return 0;
+        }
+        int n = c->loads_model ? take_no_cache(argc - 2, argv + 2) : argc - 2;
+        return c->run(n, argv + 2);
+    }
+    fprintf(stderr, "aerolin: unknown command '%s' (see aerolin --help)\n", argv[1]);
+    return CLI_EXIT_USAGE;
+}
