@@ -18,6 +18,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_util.h"
 #include "navion.h"
 
 #define NPOINTS 64          /* a power of two: the index is i & (NPOINTS - 1) */
@@ -33,47 +34,14 @@ typedef struct workspace {
     double *x, *xd, *u;     /* NPOINTS points, each nx / nx / nu long */
     double *p;              /* np, the defaults with the point's overrides */
     double *f, *fx, *fxd, *fu, *y, *yx, *yxd, *yu;   /* outputs */
-    double *fd_x, *fd_u;    /* FD Jacobian, nx*nx and nx*nu */
-    double *xw, *uw, *fp, *fm; /* FD scratch */
+    bench_fd fd;            /* FD Jacobian (nx*nx, nx*nu) and its scratch */
 } workspace;
+
+static unsigned long long rng_state = BENCH_RNG_SEED;
 
 enum kernel { K_F, K_JAC, K_EVAL, K_FD, NKERNELS };
 static const char *const kernel_names[NKERNELS] = {"f", "jac (fx fxd fu)", "eval (all)",
                                                    "central-diff jac"};
-
-static double now_ns(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
-}
-
-/* The usual central-difference step: cbrt(eps) relative, made exactly representable. */
-static double fd_step(double v) {
-    double h = cbrt(DBL_EPSILON) * fmax(1.0, fabs(v));
-    volatile double t = v + h;
-    return t - v;
-}
-
-/* df/dx and df/du at fixed xd by central differences: 2*(nx+nu) evaluations of f. */
-static int fd_jacobian(const workspace *w, const double *x, const double *xd, const double *u) {
-    const aerolin_model *m = w->m;
-    int nx = w->nx, nu = w->nu, rc = 0;
-    memcpy(w->xw, x, (size_t)nx * sizeof *x);
-    memcpy(w->uw, u, (size_t)nu * sizeof *u);
-    for (int j = 0; j < nx + nu; j++) {
-        double *v = j < nx ? &w->xw[j] : &w->uw[j - nx];
-        double *col = j < nx ? w->fd_x + (size_t)j * nx : w->fd_u + (size_t)(j - nx) * nx;
-        double v0 = *v, h = fd_step(v0);
-        *v = v0 + h;
-        rc |= m->f(w->xw, xd, w->uw, w->p, w->fp);
-        *v = v0 - h;
-        rc |= m->f(w->xw, xd, w->uw, w->p, w->fm);
-        *v = v0;
-        for (int i = 0; i < nx; i++)
-            col[i] = (w->fp[i] - w->fm[i]) / (2 * h);
-    }
-    return rc;
-}
 
 static int run_kernel(const workspace *w, int k, long i) {
     long pt = i & (NPOINTS - 1);
@@ -93,8 +61,8 @@ static int run_kernel(const workspace *w, int k, long i) {
         sink += w->fx[i % (w->nx * w->nx)] + w->y[i % w->ny];
         break;
     default:
-        rc = fd_jacobian(w, x, xd, u);
-        sink += w->fd_x[i % (w->nx * w->nx)];
+        rc = bench_fd_jacobian(w->m, &w->fd, x, xd, u, w->p);
+        sink += w->fd.fd_x[i % (w->nx * w->nx)];
         break;
     }
     return rc;
@@ -102,31 +70,10 @@ static int run_kernel(const workspace *w, int k, long i) {
 
 /* ns per call over one batch of n calls. */
 static double time_batch(const workspace *w, int k, long n, int *rc) {
-    double t0 = now_ns();
+    double t0 = bench_now_ns();
     for (long i = 0; i < n; i++)
         *rc |= run_kernel(w, k, i);
-    return (now_ns() - t0) / (double)n;
-}
-
-static int cmp_double(const void *a, const void *b) {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* Sorts v (n > 0) and returns its median. */
-static double median(double *v, int n) {
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-/* xorshift64*: a fixed, portable sequence so every run times the same inputs. */
-static unsigned long long rng_state = 0x9E3779B97F4A7C15ull;
-static double uniform_pm1(void) {
-    rng_state ^= rng_state >> 12;
-    rng_state ^= rng_state << 25;
-    rng_state ^= rng_state >> 27;
-    unsigned long long r = rng_state * 2685821657736338717ull;
-    return (double)(r >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+    return (bench_now_ns() - t0) / (double)n;
 }
 
 /* The spread of the scattered points, by state/input name (others: 0.05 of their unit). */
@@ -138,15 +85,6 @@ static double spread(const char *name) {
         if (strcmp(table[k].name, name) == 0)
             return table[k].half_width;
     return 0.05;
-}
-
-static double *alloc(size_t n) {
-    double *v = calloc(n ? n : 1, sizeof *v);
-    if (!v) {
-        fprintf(stderr, "aerolin_bench: out of memory\n");
-        exit(1);
-    }
-    return v;
 }
 
 static int all_finite(const double *v, int n) {
@@ -186,24 +124,24 @@ int main(int argc, char **argv) {
         fprintf(stderr, "aerolin_bench: the model needs states, inputs and outputs\n");
         return 1;
     }
-    w.x = alloc((size_t)NPOINTS * nx);
-    w.xd = alloc((size_t)NPOINTS * nx);
-    w.u = alloc((size_t)NPOINTS * nu);
-    w.p = alloc((size_t)np);
-    w.f = alloc((size_t)nx);
-    w.fx = alloc((size_t)nx * nx);
-    w.fxd = alloc((size_t)nx * nx);
-    w.fu = alloc((size_t)nx * nu);
-    w.y = alloc((size_t)ny);
-    w.yx = alloc((size_t)ny * nx);
-    w.yxd = alloc((size_t)ny * nx);
-    w.yu = alloc((size_t)ny * nu);
-    w.fd_x = alloc((size_t)nx * nx);
-    w.fd_u = alloc((size_t)nx * nu);
-    w.xw = alloc((size_t)nx);
-    w.uw = alloc((size_t)nu);
-    w.fp = alloc((size_t)nx);
-    w.fm = alloc((size_t)nx);
+    w.x = bench_alloc((size_t)NPOINTS * nx, "aerolin_bench");
+    w.xd = bench_alloc((size_t)NPOINTS * nx, "aerolin_bench");
+    w.u = bench_alloc((size_t)NPOINTS * nu, "aerolin_bench");
+    w.p = bench_alloc((size_t)np, "aerolin_bench");
+    w.f = bench_alloc((size_t)nx, "aerolin_bench");
+    w.fx = bench_alloc((size_t)nx * nx, "aerolin_bench");
+    w.fxd = bench_alloc((size_t)nx * nx, "aerolin_bench");
+    w.fu = bench_alloc((size_t)nx * nu, "aerolin_bench");
+    w.y = bench_alloc((size_t)ny, "aerolin_bench");
+    w.yx = bench_alloc((size_t)ny * nx, "aerolin_bench");
+    w.yxd = bench_alloc((size_t)ny * nx, "aerolin_bench");
+    w.yu = bench_alloc((size_t)ny * nu, "aerolin_bench");
+    w.fd.fd_x = bench_alloc((size_t)nx * nx, "aerolin_bench");
+    w.fd.fd_u = bench_alloc((size_t)nx * nu, "aerolin_bench");
+    w.fd.xw = bench_alloc((size_t)nx, "aerolin_bench");
+    w.fd.uw = bench_alloc((size_t)nu, "aerolin_bench");
+    w.fd.fp = bench_alloc((size_t)nx, "aerolin_bench");
+    w.fd.fm = bench_alloc((size_t)nx, "aerolin_bench");
 
     /* The reference point (states, inputs, parameter overrides) ... */
     const aerolin_point *ref = NULL;
@@ -214,7 +152,7 @@ int main(int argc, char **argv) {
         fprintf(stderr, "aerolin_bench: the model has no operating point 'reference'\n");
         return 1;
     }
-    double *x0 = alloc((size_t)nx), *u0 = alloc((size_t)nu);
+    double *x0 = bench_alloc((size_t)nx, "aerolin_bench"), *u0 = bench_alloc((size_t)nu, "aerolin_bench");
     memcpy(w.p, m->param_defaults, (size_t)np * sizeof *w.p);
     for (int k = 0; k < ref->nvalues; k++) {
         const aerolin_point_value *pv = &ref->values[k];
@@ -229,9 +167,9 @@ int main(int argc, char **argv) {
     for (int k = 0; k < NPOINTS; k++) {
         double *x = w.x + (size_t)k * nx, *xd = w.xd + (size_t)k * nx, *u = w.u + (size_t)k * nu;
         for (int i = 0; i < nx; i++)
-            x[i] = x0[i] + spread(m->state_names[i]) * uniform_pm1();
+            x[i] = x0[i] + spread(m->state_names[i]) * bench_uniform_pm1(&rng_state);
         for (int i = 0; i < nu; i++)
-            u[i] = u0[i] + spread(m->input_names[i]) * uniform_pm1();
+            u[i] = u0[i] + spread(m->input_names[i]) * bench_uniform_pm1(&rng_state);
         for (int it = 0; it < 20; it++) {
             if (m->f(x, xd, u, w.p, w.f) != 0 || !all_finite(w.f, nx)) {
                 fprintf(stderr, "aerolin_bench: f failed or is not finite at point %d\n", k);
@@ -250,10 +188,10 @@ int main(int argc, char **argv) {
         const double *x = w.x + (size_t)k * nx, *xd = w.xd + (size_t)k * nx;
         const double *u = w.u + (size_t)k * nu;
         rc |= m->jac(x, xd, u, w.p, w.fx, w.fxd, w.fu);
-        rc |= fd_jacobian(&w, x, xd, u);
+        rc |= bench_fd_jacobian(w.m, &w.fd, x, xd, u, w.p);
         for (int j = 0; j < nx + nu; j++) {
             const double *a = j < nx ? w.fx + (size_t)j * nx : w.fu + (size_t)(j - nx) * nx;
-            const double *b = j < nx ? w.fd_x + (size_t)j * nx : w.fd_u + (size_t)(j - nx) * nx;
+            const double *b = j < nx ? w.fd.fd_x + (size_t)j * nx : w.fd.fd_u + (size_t)(j - nx) * nx;
             double colmax = 0, diffmax = 0;
             for (int i = 0; i < nx; i++) {
                 colmax = fmax(colmax, fabs(a[i]));
@@ -293,7 +231,7 @@ int main(int argc, char **argv) {
         }
         batch[k] = n;
     }
-    double *samples = alloc((size_t)NKERNELS * reps);
+    double *samples = bench_alloc((size_t)NKERNELS * reps, "aerolin_bench");
     for (int r = 0; r < reps; r++)
         for (int s = 0; s < NKERNELS; s++) {
             int k = (r + s) % NKERNELS;
@@ -307,7 +245,7 @@ int main(int argc, char **argv) {
     enum { R_JAC_F, R_EVAL_JAC, R_FD_JAC, R_FD_F, NRATIOS };
     static const int ratio_of[NRATIOS][2] = {{K_JAC, K_F}, {K_EVAL, K_JAC}, {K_FD, K_JAC},
                                              {K_FD, K_F}};
-    double *ratios = alloc((size_t)NRATIOS * reps);
+    double *ratios = bench_alloc((size_t)NRATIOS * reps, "aerolin_bench");
     for (int q = 0; q < NRATIOS; q++)
         for (int r = 0; r < reps; r++)
             ratios[(size_t)q * reps + r] = samples[(size_t)ratio_of[q][0] * reps + r] /
@@ -315,12 +253,12 @@ int main(int argc, char **argv) {
     double med[NKERNELS], lo[NKERNELS], hi[NKERNELS], ratio_med[NRATIOS];
     for (int k = 0; k < NKERNELS; k++) {
         double *v = samples + (size_t)k * reps;
-        med[k] = median(v, reps);
+        med[k] = bench_median(v, reps);
         lo[k] = v[0];
         hi[k] = v[reps - 1];
     }
     for (int q = 0; q < NRATIOS; q++)
-        ratio_med[q] = median(ratios + (size_t)q * reps, reps);
+        ratio_med[q] = bench_median(ratios + (size_t)q * reps, reps);
 
     printf("aerolin_bench: model %s (%s), from %s\n", m->name, m->generator, m->model_file);
     printf("nx %d, nu %d, ny %d, np %d; %d input points; %d interleaved repetitions, medians\n",
@@ -345,7 +283,7 @@ int main(int argc, char **argv) {
     free(x0);
     free(u0);
     double *bufs[] = {w.x, w.xd, w.u, w.p, w.f, w.fx, w.fxd, w.fu, w.y, w.yx, w.yxd, w.yu,
-                      w.fd_x, w.fd_u, w.xw, w.uw, w.fp, w.fm};
+                      w.fd.fd_x, w.fd.fd_u, w.fd.xw, w.fd.uw, w.fd.fp, w.fd.fm};
     for (size_t k = 0; k < sizeof bufs / sizeof bufs[0]; k++)
         free(bufs[k]);
     /* Central differences with this step are good to about 1e-8 here; far worse means the
