@@ -1,5 +1,6 @@
 /* print.c - the canonical printer: terms and factors in an order that does not depend on GiNaC's, as text and LaTeX. */
 #include <ctype.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,12 +31,22 @@ static int render_power(xctx *X, gx_ex e, int free_sign, int *flipped, rendered 
 /* Shortest decimal that reads back as the same double. */
 static void format_double(double v, char *buf, size_t size)
 {
+    if (v == floor(v) && fabs(v) < 1e15) { /* 100, not 1e+02 */
+        snprintf(buf, size, "%.0f", v);
+        return;
+    }
     for (int p = 1; p <= 17; p++) {
         snprintf(buf, size, "%.*g", p, v);
         if (strtod(buf, NULL) == v)
             return;
     }
 }
+
+/* An exact number is shown exactly up to these sizes, beyond them as the shortest decimal of its
+ * double: the report's numbers are exact (see gx_exact), and a float of the model, such as 5.66,
+ * is the exact rational of its binary value, 6372569313636631/1125899906842624. */
+#define SHOWN_EXACT_MAX 1000000000000000L /* 10^15 */
+#define SHOWN_DEN_MAX 1000000000L
 
 static int render_number(xctx *X, gx_ex e, rendered *out)
 {
@@ -46,6 +57,11 @@ static int render_number(xctx *X, gx_ex e, rendered *out)
         return -1;
     aero_buf t = {0}, x = {0};
     out->prec = P_ATOM;
+    if (is_int && (ival > SHOWN_EXACT_MAX || ival < -SHOWN_EXACT_MAX))
+        is_int = 0, num = den = 0;
+    else if (!is_int && den > 0 && (den > SHOWN_DEN_MAX || num > SHOWN_EXACT_MAX ||
+                                    num < -SHOWN_EXACT_MAX))
+        num = den = 0;
     if (is_int) {
         out->neg = ival < 0;
         aero_buf_printf(&t, "%lu", ival < 0 ? 0UL - (unsigned long)ival : (unsigned long)ival);
@@ -57,11 +73,11 @@ static int render_number(xctx *X, gx_ex e, rendered *out)
         aero_buf_printf(&x, "\\frac{%lu}{%ld}", a, den);
         out->prec = P_PROD;
     } else if (num == 0 && den == 0 && gx_kind_of(X->g, e) == GX_NUMERIC && v == v) {
-        /* A float, or an exact number too large for a long: GiNaC prints both exactly. */
-        char *gt = gx_to_text(X->g, e);
-        int exact = gt && !strchr(gt, '.') && !strchr(gt, 'E') && !strchr(gt, 'e');
+        /* A float, or an exact number too large to show exactly (see SHOWN_EXACT_MAX): its
+         * shortest decimal; GiNaC's exact text only when it is beyond a double. */
+        char *gt = isfinite(v) ? NULL : gx_to_text(X->g, e);
         out->neg = v < 0;
-        if (exact) {
+        if (gt && !strchr(gt, '.') && !strchr(gt, 'E') && !strchr(gt, 'e')) {
             aero_buf_puts(&t, gt + (gt[0] == '-'));
             char *gl = gx_to_latex(X->g, e);
             aero_buf_puts(&x, gl ? gl + (gl[0] == '-') : t.s ? t.s : "");
@@ -263,6 +279,58 @@ static void join_factors_tex(aero_buf *b, const char *coef, item *f, int n, int 
         aero_buf_puts(b, "1");
 }
 
+/* The numeric coefficient of a term (1 if it has none). */
+static gx_ex term_coefficient(gx_ctx *g, gx_ex t)
+{
+    gx_kind k = gx_kind_of(g, t);
+    if (k == GX_NUMERIC)
+        return t;
+    int n = k == GX_MUL ? gx_nops(g, t) : 0;
+    for (int i = 0; i < n; i++) {
+        gx_ex f = gx_op(g, t, i);
+        if (f >= 0 && gx_kind_of(g, f) == GX_NUMERIC)
+            return f;
+    }
+    return gx_integer(g, 1);
+}
+
+/* A factor sum s (exponent 1 or -1) whose integer coefficients are too large to read, as gx_exact
+ * leaves the primitive sums of float coefficients (68719476736*alt + 1433181211460616192): *k is
+ * its coefficient of least magnitude and *scaled is s/k, shown instead (alt + 20855531.49606299)
+ * while the product's coefficient takes k. 0 when s is readable as it is. */
+static int readable_sum(gx_ctx *g, gx_ex s, gx_ex *scaled, gx_ex *k)
+{
+    int n = gx_kind_of(g, s) == GX_ADD ? gx_nops(g, s) : 0, large = 0;
+    gx_ex least = -1;
+    double least_abs = 0;
+    for (int i = 0; i < n; i++) {
+        gx_ex t = gx_op(g, s, i), c = t >= 0 ? term_coefficient(g, t) : -1;
+        double v = 0;
+        int is_int = 0;
+        long ival = 0;
+        if (c < 0 || gx_numeric(g, c, &v, &is_int, &ival, NULL, NULL) != 0 || !isfinite(v) || v == 0)
+            return 0;
+        if (!is_int || ival > SHOWN_DEN_MAX || ival < -SHOWN_DEN_MAX)
+            large = 1;
+        if (least < 0 || fabs(v) < least_abs) {
+            least = v < 0 ? gx_mul(g, c, gx_integer(g, -1)) : c;
+            least_abs = fabs(v);
+        }
+    }
+    if (!large || least < 0)
+        return 0;
+    gx_ex sum = gx_integer(g, 0);
+    for (int i = 0; i < n && sum >= 0; i++) {
+        gx_ex t = gx_op(g, s, i);
+        sum = t < 0 ? -1 : gx_add(g, sum, gx_div(g, t, least));
+    }
+    if (sum < 0)
+        return 0;
+    *scaled = sum;
+    *k = least;
+    return 1;
+}
+
 /* e is a product (or a single power with a negative exponent): coefficient, numerator factors,
  * denominator factors (negative powers, shown with positive exponents). */
 static int render_product(xctx *X, gx_ex e, rendered *out)
@@ -273,7 +341,7 @@ static int render_product(xctx *X, gx_ex e, rendered *out)
         return -1;
     item *num = calloc((size_t)nops, sizeof *num), *den = calloc((size_t)nops, sizeof *den);
     int nnum = 0, nden = 0, rc = num && den ? 0 : -1, sign_flips = 0;
-    gx_ex coef = -1;
+    gx_ex coef = -1, scale = gx_integer(g, 1); /* scale: what readable_sum took out */
     for (int k = 0; k < nops && rc == 0; k++) {
         gx_ex f = nops == 1 && gx_kind_of(g, e) != GX_MUL ? e : gx_op(g, e, k);
         if (f < 0) {
@@ -292,6 +360,11 @@ static int render_product(xctx *X, gx_ex e, rendered *out)
             gx_ex base = gx_op(g, f, 0);
             gx_ex pos = base < 0 ? -1 : v == -1 ? base
                                                : gx_pow(g, base, gx_mul(g, expo, gx_integer(g, -1)));
+            gx_ex scaled, k;
+            if (v == -1 && pos >= 0 && readable_sum(g, pos, &scaled, &k)) {
+                pos = scaled;
+                scale = gx_div(g, scale, k);
+            }
             int flipped = 0;
             rc = pos < 0 ? -1 : factor_item(X, pos, &den[nden], &flipped);
             if (rc == 0)
@@ -299,6 +372,11 @@ static int render_product(xctx *X, gx_ex e, rendered *out)
             sign_flips ^= flipped;
         } else {
             int flipped = 0;
+            gx_ex scaled, k;
+            if (readable_sum(g, f, &scaled, &k)) {
+                f = scaled;
+                scale = gx_mul(g, scale, k);
+            }
             rc = factor_item(X, f, &num[nnum], &flipped);
             if (rc == 0)
                 nnum++;
@@ -306,8 +384,12 @@ static int render_product(xctx *X, gx_ex e, rendered *out)
         }
     }
     rendered c = {0};
+    if (rc == 0 && (scale < 0 || gx_is_zero(g, gx_sub(g, scale, gx_integer(g, 1))) != 1))
+        coef = scale < 0 ? -1 : coef >= 0 ? gx_mul(g, coef, scale) : scale;
     if (rc == 0 && coef >= 0)
         rc = render_number(X, coef, &c);
+    else if (rc == 0 && scale < 0)
+        rc = -1;
     if (rc == 0) {
         qsort(num, (size_t)nnum, sizeof *num, cmp_factor);
         qsort(den, (size_t)nden, sizeof *den, cmp_factor);
@@ -675,7 +757,9 @@ int xp_render(xctx *X, gx_ex e, rendered *out)
 char *xp_print_ex(xctx *X, gx_ex e, int latex)
 {
     rendered r;
-    if (xp_render(X, e, &r) != 0) {
+    /* Exact numbers and primitive powers of sums (see gx_exact): the same form in every run. */
+    e = e >= 0 ? gx_exact(X->g, e) : -1;
+    if (e < 0 || xp_render(X, e, &r) != 0) {
         xp_rendered_free(&r);
         return NULL;
     }

@@ -82,6 +82,10 @@ static int term_negative(gx_ctx *g, gx_ex t)
     return 0;
 }
 
+/* The coefficients whose gcd can be taken out of a sum: the ones the printer shows exactly. */
+enum { CONTENT_DEN_MAX = 1000000000 };
+#define CONTENT_NUM_MAX 1000000000000000L
+
 /* s (a sum) = content * primitive: the content holds the exact rational gcd of the coefficients
  * and the common powers of symbols, with the sign that leaves the primitive with no more minus
  * signs than plus signs (on a tie: a plus sign on its first term in printed order). */
@@ -107,7 +111,10 @@ static int sum_content(xctx *X, gx_ex s, gx_ex *content, gx_ex *primitive)
         long num = 0, den = 0;
         int is_int = 0;
         long ival = 0;
-        if (gx_numeric(g, coef, NULL, &is_int, &ival, &num, &den) != 0 || den <= 0)
+        /* A float of the model is an exact rational with a large power of two below (see
+         * gx_exact): taking it out as content would only scale the sum by that power. */
+        if (gx_numeric(g, coef, NULL, &is_int, &ival, &num, &den) != 0 || den <= 0 ||
+            den > CONTENT_DEN_MAX || num > CONTENT_NUM_MAX || num < -CONTENT_NUM_MAX)
             exact = 0;
         if (exact) {
             cg = gcd_long(cg, num);
@@ -540,6 +547,7 @@ static int rational_exact(xctx *X, gx_ex e)
  * on GiNaC's term order, so the report is the same in every run. */
 gx_ex xp_simplest(xctx *X, gx_ex e, int at_point)
 {
+    e = gx_exact(X->g, e); /* exact numbers: expand() and normal() then ignore GiNaC's term order */
     size_t len = printed_length(X, e);
     if (len == SIZE_MAX)
         return -1;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <climits>
+#include <cln/real.h>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -286,6 +287,87 @@ gx_ex gx_subs(gx_ctx *ctx, gx_ex e, int n, const gx_ex *syms, const gx_ex *vals)
 gx_ex gx_expand(gx_ctx *ctx, gx_ex e) {
     GX_TRY(ctx, -1)
     return ctx->put(ctx->get(e).expand());
+    GX_CATCH(ctx, -1)
+}
+
+// Bottom-up: a float becomes the exact rational of its value, and a node of numbers only that
+// GiNaC keeps unevaluated (sqrt(2), sin(1/20), a number times such a power) the exact rational of
+// its float value. Algebra on the result is exact, so it does not depend on the order GiNaC
+// combines terms in (its hash order, which moves from run to run with the addresses of type names).
+struct exact_map : GiNaC::map_function {
+    static bool numbers_only(const ex &e, int depth) {
+        if (is_a<numeric>(e)) return true;
+        if (depth == 0 || is_a<GiNaC::symbol>(e) || e.nops() == 0) return false;
+        for (std::size_t i = 0; i < e.nops(); ++i)
+            if (!numbers_only(e.op(i), depth - 1)) return false;
+        return true;
+    }
+    static ex exact_number(const numeric &n) {
+        if (n.is_rational() || !n.is_real()) return n;
+        return numeric(cln::rational(cln::the<cln::cl_R>(n.to_cl_N())));
+    }
+    // GiNaC takes the integer content out of a sum raised to an integer power only when the
+    // sum's first term in its (hash) order has an integer coefficient. Taken out always, the
+    // power is the same in every run: the primitive sum (up to a sign, which the printer fixes).
+    // The same rule applies to a sum that is a factor of a product (mul::eval).
+    static bool primitive_sum(const ex &sum, ex &primitive, numeric &content) {
+        if (!is_a<GiNaC::add>(sum)) return false;
+        for (std::size_t i = 0; i < sum.nops(); ++i) {
+            const ex &t = sum.op(i);
+            const ex c = is_a<GiNaC::mul>(t) ? t.op(t.nops() - 1) : t;
+            if (is_a<numeric>(c) && !ex_to<numeric>(c).is_rational()) return false;
+        }
+        content = sum.integer_content();
+        if (content.is_zero() || content.is_equal(1)) return false;
+        const ex inverse = content.inverse();
+        exvector terms;
+        for (std::size_t i = 0; i < sum.nops(); ++i) terms.push_back(sum.op(i) * inverse);
+        primitive = GiNaC::dynallocate<GiNaC::add>(terms);
+        return true;
+    }
+    static ex primitive_power(const ex &p) {
+        const ex &expo = p.op(1);
+        ex primitive;
+        numeric content;
+        if (!is_a<numeric>(expo) || !ex_to<numeric>(expo).is_integer() ||
+            !primitive_sum(p.op(0), primitive, content))
+            return p;
+        return GiNaC::pow(primitive, expo) * GiNaC::pow(content, expo);
+    }
+    static ex primitive_factors(const ex &m) {
+        exvector factors;
+        bool changed = false;
+        for (std::size_t i = 0; i < m.nops(); ++i) {
+            ex primitive;
+            numeric content;
+            if (primitive_sum(m.op(i), primitive, content)) {
+                factors.push_back(primitive);
+                factors.push_back(content);
+                changed = true;
+            } else {
+                factors.push_back(m.op(i));
+            }
+        }
+        return changed ? ex(GiNaC::dynallocate<GiNaC::mul>(factors)) : m;
+    }
+    ex operator()(const ex &e) override {
+        if (is_a<numeric>(e)) return exact_number(ex_to<numeric>(e));
+        if (is_a<GiNaC::symbol>(e) || e.nops() == 0) return e;
+        ex inner = e.map(*this);
+        if (is_a<GiNaC::power>(inner)) inner = primitive_power(inner);
+        else if (is_a<GiNaC::mul>(inner)) inner = primitive_factors(inner);
+        if (!is_a<numeric>(inner) && numbers_only(inner, 2)) {
+            ex v = inner.evalf();
+            if (is_a<numeric>(v) && ex_to<numeric>(v).is_real()) return exact_number(ex_to<numeric>(v));
+        }
+        return is_a<numeric>(inner) ? exact_number(ex_to<numeric>(inner)) : inner;
+    }
+};
+
+gx_ex gx_exact(gx_ctx *ctx, gx_ex e) {
+    GX_TRY(ctx, -1)
+    exact_map to_exact;
+    return ctx->put(to_exact(ctx->get(e)));
     GX_CATCH(ctx, -1)
 }
 

@@ -113,6 +113,13 @@ gx_ex gx_right_limits(gx_ctx *ctx, gx_ex e);
 gx_ex gx_subs(gx_ctx *ctx, gx_ex e, int n, const gx_ex *syms, const gx_ex *vals);
 gx_ex gx_expand(gx_ctx *ctx, gx_ex e);
 gx_ex gx_normal(gx_ctx *ctx, gx_ex e);  /* rational normal form */
+/* e with every float replaced by the exact rational of its value, and every subexpression of
+ * numbers only that stays unevaluated (sqrt(2), sin(1/20)) by the exact rational of its value:
+ * sums and products of the result are exact, so they do not depend on GiNaC's term order. An
+ * integer power of a sum is written primitive sum^n * content^n (GiNaC takes the content out only
+ * when the sum's first term in its hash order has an integer coefficient). For reports only: the
+ * generated code keeps the model's floats. */
+gx_ex gx_exact(gx_ctx *ctx, gx_ex e);
 int gx_is_zero(gx_ctx *ctx, gx_ex e);   /* 1 if e is literally 0 */
 /* 1 if e depends on symbol sym. */
 int gx_has(gx_ctx *ctx, gx_ex e, gx_ex sym);

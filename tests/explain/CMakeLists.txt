@@ -1,4 +1,4 @@
-# tests/explain - the derivation report (generator/explain/): textbook derivations, Navion, determinism.
+# tests/explain - the derivation report (generator/explain/): textbook derivations, Navion, determinism (also of the F-16 through the command).
 if(NOT TARGET aerolin_gen)
   return()
 endif()
@@ -42,6 +42,24 @@ foreach(model models/navion.aero tests/explain/textbook.aero)
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endforeach()
 endforeach()
+
+# The F-16 (floats everywhere, table lookups, nested if()s) through the command, eight processes
+# per format: before its numbers were exact (gx_exact), two or three different reports came out
+# of six runs, the float sums rounded in GiNaC's run-dependent term order.
+# The sanitizer build (AEROLIN_SANITIZE) runs it three times: a run there takes eight times as long.
+set(explain_cli_runs 8)
+if(AEROLIN_SANITIZE)
+  set(explain_cli_runs 3)
+endif()
+if(TARGET aerolin)
+  foreach(format text markdown)
+    add_test(NAME explain_deterministic_f16_cli_${format}
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:aerolin> -DMODEL=models/f16.aero
+                     -DFORMAT=${format} -DRUNS=${explain_cli_runs} -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/deterministic_cli.cmake
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endforeach()
+endif()
 
 get_property(explain_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${explain_tests} PROPERTIES ENVIRONMENT "${explain_env}")
