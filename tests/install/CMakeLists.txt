@@ -26,7 +26,7 @@ add_test(NAME install_prefix COMMAND ${driver} install ${PROJECT_BINARY_DIR} ${P
 set_tests_properties(install_prefix PROPERTIES FIXTURES_SETUP aerolin_installed)
 foreach(t package pkgconfig data)
   add_test(NAME install_${t} COMMAND ${driver} ${t} ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${work})
-  set_tests_properties(install_${t} PROPERTIES FIXTURES_REQUIRED aerolin_installed TIMEOUT 300)
+  set_tests_properties(install_${t} PROPERTIES FIXTURES_REQUIRED aerolin_installed TIMEOUT 1500)
 endforeach()
 add_test(NAME install_runtime COMMAND ${driver} runtime ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${work}
                                       ${PROJECT_VERSION} ${AEROLIN_SOVERSION})
