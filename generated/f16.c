@@ -1163,7 +1163,7 @@ static int f16_breakpoint_hits(const double *x, const double *xd, const double *
     const double t5 = 20855531.49606299*p[0];
     const double t6 = t5*t4;
     const double t7 = 65616.79790026246 - t6;
-    const double t8 = t3/(1.1832159566199232*sqrt(3089.813552355926*((36089.238845144355 - t6) > 0 ? (288.15 - 0.0019812*(t6)) : (t7 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t7))))); /* Mach */
+    const double t8 = t3/(1.1832159566199232*sqrt(3089.813552355926*((36089.238845144355 - t6) > 0 ? (288.15 - 0.0019812*t6) : (t7 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t7))))); /* Mach */
     a[3] = t8;
     a[4] = p[0];
     a[5] = t8;
@@ -1252,7 +1252,7 @@ int f16_f(const double *x, const double *xd, const double *u,
     const double t10 = t9*t8;
     const double t11 = 36089.238845144355 - t10;
     const double t12 = 65616.79790026246 - t10;
-    const double t13 = (t11 > 0 ? (288.15 - 0.0019812*(t10)) : (t12 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t12))); /* T_air */
+    const double t13 = (t11 > 0 ? (288.15 - 0.0019812*t10) : (t12 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t12))); /* T_air */
     const double t14 = 0.5*t0*(0.00032364412384608724*(t11 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t13, 5.255876113278519)) : (t12 > 0 ? (472.6804836782062*exp(4.806342836661621e-05*t11)) : (114.34542724437398*pow(0.004615739672282484*t13, -34.16319473631037))))/t13); /* qbar */
     const double t15 = 3e+02*t14;
     const double t16 = 5e+01 - u[0];
@@ -1261,46 +1261,47 @@ int f16_f(const double *x, const double *xd, const double *u,
     const double t19 = f16_lookup__prop_T_IDLE_table(t17, p[0]); /* prop_T_IDLE */
     const double t20 = f16_lookup__prop_T_MAX_table(t17, p[0]); /* prop_T_MAX */
     f[0] = x[1]*x[5] + 0.001569465730323412*(t15*(t3*t5 + t7) + (t16 > 0 ? (t19 - 0.02*u[0]*(t19 - t18)) : (0.02*t16*(t18 - t20) + t18))) - p[2]*sin(x[7]) - x[2]*x[4]; /* der(u) */
-    const double t21 = 0.03333333333333333*(57.29577951308232*u[3]); /* aero_drdr */
-    const double t22 = 0.05*(57.29577951308232*u[2]); /* aero_dail */
+    const double t21 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
+    const double t22 = 0.05*57.29577951308232*u[2]; /* aero_dail */
     const double t23 = asin(x[1]/t1); /* beta */
     const double t24 = 57.29577951308232*t23; /* aero_beta */
     const double t25 = f16_lookup__aero_CYp_table_def(t4); /* aero_cyp */
     const double t26 = f16_lookup__aero_CYr_table_def(t4); /* aero_cyr */
     const double t27 = 3e+01*t2; /* aero_b2v */
     const double t28 = (x[3]*t25 + x[5]*t26)*t27 - (0.02*t24 - 0.086*t21 - 0.021*t22); /* aero_cy */
-    const double t29 = sin(x[6]);
-    const double t30 = cos(x[7]);
-    const double t31 = p[2]*t30;
-    f[1] = 0.001569465730323412*(t15*t28) + t31*t29 + x[2]*x[3] - x[0]*x[5]; /* der(v) */
-    const double t32 = f16_lookup__aero_CZ0_table_def(t4); /* aero_czt */
-    const double t33 = f16_lookup__aero_CZq_table_def(t4); /* aero_czq */
-    const double t34 = (1.0 - 0.00030461741909055623*(t24*t24))*t32 - 0.19*(0.04*t6) + t3*t33; /* aero_cz */
-    const double t35 = cos(x[6]);
-    f[2] = 0.001569465730323412*(t15*t34) + t31*t35 + x[0]*x[4] - x[1]*x[3]; /* der(w) */
-    const double t36 = f16_lookup__aero_dndr_table_def(t24, t4); /* aero_dcndr */
-    const double t37 = f16_lookup__aero_dnda_table_def(t24, t4); /* aero_dcnda */
-    const double t38 = fabs(t24); /* aero_absbeta */
-    const double t39 = f16_lookup__aero_Cn0_table_def(t38, t4); /* aero_absCn0 */
-    const double t40 = f16_lookup__aero_Cnp_table_def(t4); /* aero_cnp */
-    const double t41 = f16_lookup__aero_Cnr_table_def(t4); /* aero_cnr */
-    const double t42 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
-    const double t43 = 9e+03*t14;
-    const double t44 = 982.0*x[4];
-    const double t45 = t44*x[5] + 46318.0*x[3]*x[4] - t43*(t21*t36 + t22*t37 + ((-t24) > 0 ? (-t39) : t39) + (x[3]*t40 + x[5]*t41)*t27 - 0.03333333333333333*(t28*t42)) - p[3]*x[4]; /* -Nz_tot */
-    const double t46 = f16_lookup__aero_dldr_table_def(t24, t4); /* aero_dcldr */
-    const double t47 = f16_lookup__aero_dlda_table_def(t24, t4); /* aero_dclda */
-    const double t48 = f16_lookup__aero_Cl0_table_def(t38, t4); /* aero_absCl0 */
-    const double t49 = f16_lookup__aero_Clp_table_def(t4); /* aero_clp */
-    const double t50 = f16_lookup__aero_Clr_table_def(t4); /* aero_clr */
-    const double t51 = 7286.0*x[4]*x[5] - t43*(t21*t46 + t22*t47 + ((-t24) > 0 ? (-t48) : t48) + (x[3]*t49 + x[5]*t50)*t27) - t44*x[3]; /* -Lx_tot */
-    f[3] = 1.6715887265354995e-09*(-982.0*t45 - 6.31e+04*t51); /* der(p) */
-    const double t52 = f16_lookup__aero_Cmq_table_def(t4); /* aero_cmq */
-    const double t53 = f16_lookup__aero_Cm0_table_def(t6, t4); /* aero_cmt */
-    f[4] = 1.7916651736123554e-05*(982.0*(x[5]*x[5] - x[3]*x[3]) + 3396.0*(t3*t52 + t53 + 0.08833922261484099*(t34*t42))*t14 + 53604.0*x[3]*x[5] - p[3]*x[5]); /* der(q) */
-    f[5] = 1.6715887265354995e-09*(-982.0*t51 - 9496.0*t45); /* der(r) */
-    f[6] = x[3] + (x[4]*t29 + x[5]*t35)*tan(x[7]); /* der(phi) */
-    f[7] = x[4]*t35 - x[5]*t29; /* der(theta) */
+    const double t29 = 0.001569465730323412*t15;
+    const double t30 = sin(x[6]);
+    const double t31 = cos(x[7]);
+    const double t32 = p[2]*t31;
+    f[1] = t29*t28 + t32*t30 + x[2]*x[3] - x[0]*x[5]; /* der(v) */
+    const double t33 = f16_lookup__aero_CZ0_table_def(t4); /* aero_czt */
+    const double t34 = f16_lookup__aero_CZq_table_def(t4); /* aero_czq */
+    const double t35 = (1.0 - 0.00030461741909055623*(t24*t24))*t33 - 0.04*0.19*t6 + t3*t34; /* aero_cz */
+    const double t36 = cos(x[6]);
+    f[2] = t29*t35 + t32*t36 + x[0]*x[4] - x[1]*x[3]; /* der(w) */
+    const double t37 = f16_lookup__aero_dndr_table_def(t24, t4); /* aero_dcndr */
+    const double t38 = f16_lookup__aero_dnda_table_def(t24, t4); /* aero_dcnda */
+    const double t39 = fabs(t24); /* aero_absbeta */
+    const double t40 = f16_lookup__aero_Cn0_table_def(t39, t4); /* aero_absCn0 */
+    const double t41 = f16_lookup__aero_Cnp_table_def(t4); /* aero_cnp */
+    const double t42 = f16_lookup__aero_Cnr_table_def(t4); /* aero_cnr */
+    const double t43 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
+    const double t44 = 9e+03*t14;
+    const double t45 = 982.0*x[4];
+    const double t46 = t45*x[5] + 46318.0*x[3]*x[4] - t44*(t21*t37 + t22*t38 + ((-t24) > 0 ? (-t40) : t40) + (x[3]*t41 + x[5]*t42)*t27 - 0.03333333333333333*t28*t43) - p[3]*x[4]; /* -Nz_tot */
+    const double t47 = f16_lookup__aero_dldr_table_def(t24, t4); /* aero_dcldr */
+    const double t48 = f16_lookup__aero_dlda_table_def(t24, t4); /* aero_dclda */
+    const double t49 = f16_lookup__aero_Cl0_table_def(t39, t4); /* aero_absCl0 */
+    const double t50 = f16_lookup__aero_Clp_table_def(t4); /* aero_clp */
+    const double t51 = f16_lookup__aero_Clr_table_def(t4); /* aero_clr */
+    const double t52 = 7286.0*x[4]*x[5] - t44*(t21*t47 + t22*t48 + ((-t24) > 0 ? (-t49) : t49) + (x[3]*t50 + x[5]*t51)*t27) - t45*x[3]; /* -Lx_tot */
+    f[3] = 1.6715887265354995e-09*(-982.0*t46 - 6.31e+04*t52); /* der(p) */
+    const double t53 = f16_lookup__aero_Cmq_table_def(t4); /* aero_cmq */
+    const double t54 = f16_lookup__aero_Cm0_table_def(t6, t4); /* aero_cmt */
+    f[4] = 1.7916651736123554e-05*(982.0*(x[5]*x[5] - x[3]*x[3]) + 3396.0*(t3*t53 + t54 + 0.08833922261484099*t35*t43)*t14 + 53604.0*x[3]*x[5] - p[3]*x[5]); /* der(q) */
+    f[5] = 1.6715887265354995e-09*(-982.0*t52 - 9496.0*t46); /* der(r) */
+    f[6] = x[3] + (x[4]*t30 + x[5]*t36)*tan(x[7]); /* der(phi) */
+    f[7] = x[4]*t36 - x[5]*t30; /* der(theta) */
     return 0;
 }
 
@@ -1322,7 +1323,7 @@ int f16_jac(const double *x, const double *xd, const double *u,
     const double t11 = t10*t9;
     const double t12 = 36089.238845144355 - t11;
     const double t13 = 65616.79790026246 - t11;
-    const double t14 = (t12 > 0 ? (288.15 - 0.0019812*(t11)) : (t13 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t13))); /* T_air */
+    const double t14 = (t12 > 0 ? (288.15 - 0.0019812*t11) : (t13 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t13))); /* T_air */
     const double t15 = 1.0/(1.1832159566199232*sqrt(3089.813552355926*t14));
     const double t16 = t8*t15;
     const double t17 = t6*t15; /* Mach */
@@ -1331,213 +1332,234 @@ int f16_jac(const double *x, const double *xd, const double *u,
     const double t19 = 5e+01 - u[0];
     const double t20 = (t19 > 0 ? 1.0 : 0.0);
     const double t21 = t1*t20;
-    const double t22 = 0.02*t19;
-    const double t23 = (t19 > 0 ? 0.0 : 1.0);
-    const double t24 = t0*t20 + (1.0 + t22)*t23;
-    double t25[3];
-    f16_lookup__prop_T_MIL_table__grad(t17, p[0], t25); /* prop_T_MIL */
+    const double t22 = t21*t18[1];
+    const double t23 = 0.02*t19;
+    const double t24 = (t19 > 0 ? 0.0 : 1.0);
+    const double t25 = t0*t20 + (1.0 + t23)*t24;
     double t26[3];
-    f16_lookup__prop_T_MAX_table__grad(t17, p[0], t26); /* prop_T_MAX */
-    const double t27 = t22*t23;
-    const double t28 = 2.0*fmax(t6, 0.1); /* aero_tvt */
-    const double t29 = 1.0/t28;
-    const double t30 = 11.32*x[4];
-    const double t31 = t30*t29; /* aero_cq2v */
-    const double t32 = 57.29577951308232*atan2(x[2], x[0]); /* aero_alpha */
-    double t33[2];
-    f16_lookup__aero_CXq_table_def__grad(t32, t33); /* aero_cxq */
-    const double t34 = 57.29577951308232*u[1]; /* aero_el */
-    double t35[3];
-    f16_lookup__aero_CX_table_def__grad(t34, t32, t35); /* aero_cxt */
-    const double t36 = t31*t33[0] + t35[0]; /* aero_cx */
-    const double t37 = 0.00032364412384608724*(t12 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t14, 5.255876113278519)) : (t13 > 0 ? (472.6804836782062*exp(4.806342836661621e-05*t12)) : (114.34542724437398*pow(0.004615739672282484*t14, -34.16319473631037))))/t14; /* rho */
-    const double t38 = t37*t6;
-    const double t39 = t38*t8;
-    const double t40 = 3e+02*t36;
-    const double t41 = ((t6 - 0.1) >= 0 ? 1.0 : 0.0);
-    const double t42 = 2.0*(t8*t41);
-    const double t43 = t29*t29;
-    const double t44 = t30*t43;
-    const double t45 = t44*t42;
-    const double t46 = 1.0/(t2 + t4);
-    const double t47 = 57.29577951308232*(x[2]*t46);
-    const double t48 = 0.5*t5*t37; /* qbar */
-    const double t49 = 3e+02*t48;
-    fx[0] = 0.001569465730323412*(t40*t39 - (t27*(t16*t26[1]) - t21*(t16*t18[1]) - t24*(t16*t25[1])) - t49*(t45*t33[0] + t31*(t47*t33[1]) + t47*t35[2])); /* X_u */
-    const double t50 = 0.03333333333333333*(57.29577951308232*u[3]); /* aero_drdr */
-    const double t51 = 0.05*(57.29577951308232*u[2]); /* aero_dail */
-    const double t52 = x[1]*t7;
-    const double t53 = asin(t52); /* beta */
-    const double t54 = 57.29577951308232*t53; /* aero_beta */
-    double t55[2];
-    f16_lookup__aero_CYp_table_def__grad(t32, t55); /* aero_cyp */
-    double t56[2];
-    f16_lookup__aero_CYr_table_def__grad(t32, t56); /* aero_cyr */
-    const double t57 = x[3]*t55[0] + x[5]*t56[0];
-    const double t58 = 3e+01*t29; /* aero_b2v */
-    const double t59 = t57*t58 - (0.02*t54 - 0.086*t50 - 0.021*t51); /* aero_cy */
-    const double t60 = t7*t7;
-    const double t61 = 1.0 - t3*t60;
-    const double t62 = 1.0/sqrt(t61);
-    const double t63 = x[1]*t60;
-    const double t64 = t63*t62;
-    const double t65 = 57.29577951308232*(t64*t8);
-    const double t66 = x[3]*t58;
-    const double t67 = x[5]*t58;
-    const double t68 = 3e+01*t43;
-    const double t69 = t68*t42;
-    const double t70 = t66*(t47*t55[1]) + t67*(t47*t56[1]) + t57*t69 - 0.02*t65;
-    fx[1] = -x[5] - 0.001569465730323412*(3e+02*(t70*t48 - t59*t39)); /* Y_u */
-    const double t71 = 1.0 - 0.00030461741909055623*(t54*t54);
-    double t72[2];
-    f16_lookup__aero_CZ0_table_def__grad(t32, t72); /* aero_czt */
-    double t73[2];
-    f16_lookup__aero_CZq_table_def__grad(t32, t73); /* aero_czq */
-    const double t74 = t71*t72[0] - 0.19*(0.04*t34) + t31*t73[0]; /* aero_cz */
-    const double t75 = 0.0006092348381811125*t54;
-    const double t76 = t75*t72[0];
-    const double t77 = t45*t73[0] + t31*(t47*t73[1]) - (t76*t65 - t71*(t47*t72[1]));
-    fx[2] = x[4] - 0.001569465730323412*(3e+02*(t77*t48 - t74*t39)); /* Z_u */
-    double t78[3];
-    f16_lookup__aero_dndr_table_def__grad(t54, t32, t78); /* aero_dcndr */
-    double t79[3];
-    f16_lookup__aero_dnda_table_def__grad(t54, t32, t79); /* aero_dcnda */
-    const double t80 = fabs(t54); /* aero_absbeta */
-    double t81[3];
-    f16_lookup__aero_Cn0_table_def__grad(t80, t32, t81); /* aero_absCn0 */
+    f16_lookup__prop_T_MIL_table__grad(t17, p[0], t26); /* prop_T_MIL */
+    const double t27 = t25*t26[1];
+    double t28[3];
+    f16_lookup__prop_T_MAX_table__grad(t17, p[0], t28); /* prop_T_MAX */
+    const double t29 = t23*t24;
+    const double t30 = t29*t28[1];
+    const double t31 = 2.0*fmax(t6, 0.1); /* aero_tvt */
+    const double t32 = 1.0/t31;
+    const double t33 = 11.32*x[4];
+    const double t34 = t33*t32; /* aero_cq2v */
+    const double t35 = 57.29577951308232*atan2(x[2], x[0]); /* aero_alpha */
+    double t36[2];
+    f16_lookup__aero_CXq_table_def__grad(t35, t36); /* aero_cxq */
+    const double t37 = 57.29577951308232*u[1]; /* aero_el */
+    double t38[3];
+    f16_lookup__aero_CX_table_def__grad(t37, t35, t38); /* aero_cxt */
+    const double t39 = t34*t36[0] + t38[0]; /* aero_cx */
+    const double t40 = 0.00032364412384608724*(t12 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t14, 5.255876113278519)) : (t13 > 0 ? (472.6804836782062*exp(4.806342836661621e-05*t12)) : (114.34542724437398*pow(0.004615739672282484*t14, -34.16319473631037))))/t14; /* rho */
+    const double t41 = t40*t6;
+    const double t42 = t41*t8;
+    const double t43 = 3e+02*t39;
+    const double t44 = ((t6 - 0.1) >= 0 ? 1.0 : 0.0);
+    const double t45 = 2.0*t44;
+    const double t46 = t45*t8;
+    const double t47 = t32*t32;
+    const double t48 = t33*t47;
+    const double t49 = t48*t46;
+    const double t50 = 1.0/(t2 + t4);
+    const double t51 = 57.29577951308232*t50;
+    const double t52 = t51*x[2];
+    const double t53 = t34*t52;
+    const double t54 = 0.5*t5*t40; /* qbar */
+    const double t55 = 3e+02*t54;
+    fx[0] = 0.001569465730323412*(t43*t42 - (t30*t16 - t22*t16 - t27*t16) - t55*(t49*t36[0] + t53*t36[1] + t52*t38[2])); /* X_u */
+    const double t56 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
+    const double t57 = 0.05*57.29577951308232*u[2]; /* aero_dail */
+    const double t58 = x[1]*t7;
+    const double t59 = asin(t58); /* beta */
+    const double t60 = 57.29577951308232*t59; /* aero_beta */
+    double t61[2];
+    f16_lookup__aero_CYp_table_def__grad(t35, t61); /* aero_cyp */
+    double t62[2];
+    f16_lookup__aero_CYr_table_def__grad(t35, t62); /* aero_cyr */
+    const double t63 = x[3]*t61[0] + x[5]*t62[0];
+    const double t64 = 3e+01*t32; /* aero_b2v */
+    const double t65 = t63*t64 - (0.02*t60 - 0.086*t56 - 0.021*t57); /* aero_cy */
+    const double t66 = t7*t7;
+    const double t67 = 1.0 - t3*t66;
+    const double t68 = 1.0/sqrt(t67);
+    const double t69 = 57.29577951308232*t68;
+    const double t70 = x[1]*t66;
+    const double t71 = t69*t70;
+    const double t72 = t71*t8;
+    const double t73 = x[3]*t64;
+    const double t74 = t73*t52;
+    const double t75 = x[5]*t64;
+    const double t76 = t75*t52;
+    const double t77 = 3e+01*t47;
+    const double t78 = t77*t46;
+    const double t79 = t74*t61[1] + t76*t62[1] + t63*t78 - 0.02*t72;
+    const double t80 = 0.001569465730323412*3e+02;
+    fx[1] = -x[5] - t80*(t79*t54 - t65*t42); /* Y_u */
+    const double t81 = 1.0 - 0.00030461741909055623*(t60*t60);
     double t82[2];
-    f16_lookup__aero_Cnp_table_def__grad(t32, t82); /* aero_cnp */
+    f16_lookup__aero_CZ0_table_def__grad(t35, t82); /* aero_czt */
     double t83[2];
-    f16_lookup__aero_Cnr_table_def__grad(t32, t83); /* aero_cnr */
-    const double t84 = x[3]*t82[0] + x[5]*t83[0];
-    const double t85 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
-    const double t86 = t50*t78[0] + t51*t79[0] + ((-t54) > 0 ? (-t81[0]) : t81[0]) + t84*t58 - 0.03333333333333333*(t59*t85); /* Cn */
-    const double t87 = ((-t54) > 0 ? 0.0 : 1.0) - ((-t54) > 0 ? 1.0 : 0.0);
-    const double t88 = ((t54) >= 0 ? 1.0 : -1.0);
-    const double t89 = t65*t88;
-    const double t90 = 0.03333333333333333*t85;
-    const double t91 = 9e+03*((t87*(t47*t81[2] + t89*t81[1]) + (t65*t79[1] + t47*t79[2])*t51 + (t65*t78[1] + t47*t78[2])*t50 + t66*(t47*t82[1]) + t67*(t47*t83[1]) + t84*t69 - t90*t70)*t48 - t86*t39);
+    f16_lookup__aero_CZq_table_def__grad(t35, t83); /* aero_czq */
+    const double t84 = t81*t82[0] - 0.04*0.19*t37 + t34*t83[0]; /* aero_cz */
+    const double t85 = t81*t82[1];
+    const double t86 = 0.0006092348381811125*t60;
+    const double t87 = t86*t82[0];
+    const double t88 = t49*t83[0] + t53*t83[1] - (t87*t72 - t85*t52);
+    fx[2] = x[4] - t80*(t88*t54 - t84*t42); /* Z_u */
+    double t89[3];
+    f16_lookup__aero_dndr_table_def__grad(t60, t35, t89); /* aero_dcndr */
+    double t90[3];
+    f16_lookup__aero_dnda_table_def__grad(t60, t35, t90); /* aero_dcnda */
+    const double t91 = fabs(t60); /* aero_absbeta */
     double t92[3];
-    f16_lookup__aero_dldr_table_def__grad(t54, t32, t92); /* aero_dcldr */
-    double t93[3];
-    f16_lookup__aero_dlda_table_def__grad(t54, t32, t93); /* aero_dclda */
-    double t94[3];
-    f16_lookup__aero_Cl0_table_def__grad(t80, t32, t94); /* aero_absCl0 */
-    double t95[2];
-    f16_lookup__aero_Clp_table_def__grad(t32, t95); /* aero_clp */
-    double t96[2];
-    f16_lookup__aero_Clr_table_def__grad(t32, t96); /* aero_clr */
-    const double t97 = x[3]*t95[0] + x[5]*t96[0];
-    const double t98 = t50*t92[0] + t51*t93[0] + ((-t54) > 0 ? (-t94[0]) : t94[0]) + t97*t58; /* aero_cl */
-    const double t99 = 9e+03*((t87*(t47*t94[2] + t89*t94[1]) + (t65*t93[1] + t47*t93[2])*t51 + (t65*t92[1] + t47*t92[2])*t50 + t66*(t47*t95[1]) + t67*(t47*t96[1]) + t97*t69)*t48 - t98*t39);
-    fx[3] = -1.6415001294578605e-06*t91 - 0.00010547724864439002*t99; /* L_u */
-    double t100[2];
-    f16_lookup__aero_Cmq_table_def__grad(t32, t100); /* aero_cmq */
-    double t101[3];
-    f16_lookup__aero_Cm0_table_def__grad(t34, t32, t101); /* aero_cmt */
-    const double t102 = t31*t100[0] + t101[0] + 0.08833922261484099*(t74*t85); /* Cm */
-    const double t103 = 0.08833922261484099*t85;
-    fx[4] = -1.7916651736123554e-05*(3396.0*((t45*t100[0] + t31*(t47*t100[1]) + t47*t101[2] + t103*t77)*t48 - t102*t39)); /* M_u */
-    fx[5] = -1.6415001294578605e-06*t99 - 1.5873406547181105e-05*t91; /* N_u */
-    const double t104 = t52*t15;
-    const double t105 = 2.0*(t52*t41);
-    const double t106 = t44*t105;
-    const double t107 = t38*t52;
-    fx[8] = x[5] + 0.001569465730323412*(t21*(t104*t18[1]) + t24*(t104*t25[1]) - t27*(t104*t26[1]) + t40*t107 - t49*(t106*t33[0])); /* X_v */
-    const double t108 = 57.29577951308232*((t63*t52 - t7)*t62);
-    const double t109 = t68*t105;
-    const double t110 = t57*t109 - 0.02*t108;
-    fx[9] = -0.001569465730323412*(3e+02*(t110*t48 - t59*t107)); /* Y_v */
-    const double t111 = t106*t73[0] - t76*t108;
-    fx[10] = -x[3] - 0.001569465730323412*(3e+02*(t111*t48 - t74*t107)); /* Z_v */
-    const double t112 = t108*t88;
-    const double t113 = 9e+03*(t86*t107 + (t90*t110 - (t87*(t112*t81[1]) + t50*(t108*t78[1]) + t51*(t108*t79[1]) + t84*t109))*t48);
-    const double t114 = 9e+03*((t87*(t112*t94[1]) + t50*(t108*t92[1]) + t51*(t108*t93[1]) + t97*t109)*t48 - t98*t107);
-    fx[11] = 1.6415001294578605e-06*t113 - 0.00010547724864439002*t114; /* L_v */
-    fx[12] = 1.7916651736123554e-05*(3396.0*(t102*t107 - (t103*t111 + t106*t100[0])*t48)); /* M_v */
-    fx[13] = 1.5873406547181105e-05*t113 - 1.6415001294578605e-06*t114; /* N_v */
-    const double t115 = x[2]*t7;
-    const double t116 = t115*t15;
-    const double t117 = 2.0*(t115*t41);
-    const double t118 = t44*t117;
-    const double t119 = 57.29577951308232*(x[0]*t46);
-    const double t120 = t38*t115;
-    fx[16] = 0.001569465730323412*(t21*(t116*t18[1]) + t24*(t116*t25[1]) - t27*(t116*t26[1]) + t49*(t31*(t119*t33[1]) + t119*t35[2] - t118*t33[0]) + t40*t120) - x[4]; /* X_w */
-    const double t121 = 57.29577951308232*(t64*t115);
-    const double t122 = t68*t117;
-    const double t123 = t57*t122 - t66*(t119*t55[1]) - t67*(t119*t56[1]) - 0.02*t121;
-    fx[17] = x[3] + 0.001569465730323412*(3e+02*(t59*t120 - t123*t48)); /* Y_w */
-    const double t124 = t118*t73[0] - (t76*t121 + t71*(t119*t72[1])) - t31*(t119*t73[1]);
-    fx[18] = -0.001569465730323412*(3e+02*(t124*t48 - t74*t120)); /* Z_w */
-    const double t125 = t121*t88;
-    const double t126 = 9e+03*(((t119*t79[2] - t121*t79[1])*t51 + (t119*t78[2] - t121*t78[1])*t50 + (t119*t81[2] - t125*t81[1])*t87 + t66*(t119*t82[1]) + t67*(t119*t83[1]) - t84*t122 + t90*t123)*t48 + t86*t120);
-    const double t127 = 9e+03*(((t119*t93[2] - t121*t93[1])*t51 + (t119*t92[2] - t121*t92[1])*t50 - (t125*t94[1] - t119*t94[2])*t87 + t66*(t119*t95[1]) + t67*(t119*t96[1]) - t97*t122)*t48 + t98*t120);
-    fx[19] = 1.6415001294578605e-06*t126 + 0.00010547724864439002*t127; /* L_w */
-    fx[20] = -1.7916651736123554e-05*(3396.0*((t103*t124 - (t31*(t119*t100[1]) + t119*t101[2] - t118*t100[0]))*t48 - t102*t120)); /* M_w */
-    fx[21] = 1.6415001294578605e-06*t127 + 1.5873406547181105e-05*t126; /* N_w */
-    const double t128 = t58*t55[0];
-    fx[25] = x[2] + 0.001569465730323412*(t49*t128); /* Y_p */
+    f16_lookup__aero_Cn0_table_def__grad(t91, t35, t92); /* aero_absCn0 */
+    double t93[2];
+    f16_lookup__aero_Cnp_table_def__grad(t35, t93); /* aero_cnp */
+    double t94[2];
+    f16_lookup__aero_Cnr_table_def__grad(t35, t94); /* aero_cnr */
+    const double t95 = x[3]*t93[0] + x[5]*t94[0];
+    const double t96 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
+    const double t97 = 0.03333333333333333*t96;
+    const double t98 = t56*t89[0] + t57*t90[0] + ((-t60) > 0 ? (-t92[0]) : t92[0]) + t95*t64 - t97*t65; /* Cn */
+    const double t99 = ((-t60) > 0 ? 0.0 : 1.0) - ((-t60) > 0 ? 1.0 : 0.0);
+    const double t100 = ((t60) >= 0 ? 1.0 : -1.0);
+    const double t101 = t72*t100;
+    const double t102 = 9e+03*((t99*(t52*t92[2] + t101*t92[1]) + (t72*t90[1] + t52*t90[2])*t57 + (t72*t89[1] + t52*t89[2])*t56 + t74*t93[1] + t76*t94[1] + t95*t78 - t97*t79)*t54 - t98*t42);
+    double t103[3];
+    f16_lookup__aero_dldr_table_def__grad(t60, t35, t103); /* aero_dcldr */
+    double t104[3];
+    f16_lookup__aero_dlda_table_def__grad(t60, t35, t104); /* aero_dclda */
+    double t105[3];
+    f16_lookup__aero_Cl0_table_def__grad(t91, t35, t105); /* aero_absCl0 */
+    double t106[2];
+    f16_lookup__aero_Clp_table_def__grad(t35, t106); /* aero_clp */
+    double t107[2];
+    f16_lookup__aero_Clr_table_def__grad(t35, t107); /* aero_clr */
+    const double t108 = x[3]*t106[0] + x[5]*t107[0];
+    const double t109 = t56*t103[0] + t57*t104[0] + ((-t60) > 0 ? (-t105[0]) : t105[0]) + t108*t64; /* aero_cl */
+    const double t110 = 9e+03*((t99*(t52*t105[2] + t101*t105[1]) + (t72*t104[1] + t52*t104[2])*t57 + (t72*t103[1] + t52*t103[2])*t56 + t74*t106[1] + t76*t107[1] + t108*t78)*t54 - t109*t42);
+    fx[3] = -1.6415001294578605e-06*t102 - 0.00010547724864439002*t110; /* L_u */
+    double t111[2];
+    f16_lookup__aero_Cmq_table_def__grad(t35, t111); /* aero_cmq */
+    double t112[3];
+    f16_lookup__aero_Cm0_table_def__grad(t37, t35, t112); /* aero_cmt */
+    const double t113 = 0.08833922261484099*t96;
+    const double t114 = t34*t111[0] + t112[0] + t113*t84; /* Cm */
+    const double t115 = 1.7916651736123554e-05*3396.0;
+    fx[4] = -t115*((t49*t111[0] + t53*t111[1] + t52*t112[2] + t113*t88)*t54 - t114*t42); /* M_u */
+    fx[5] = -1.6415001294578605e-06*t110 - 1.5873406547181105e-05*t102; /* N_u */
+    const double t116 = t58*t15;
+    const double t117 = t45*t58;
+    const double t118 = t48*t117;
+    const double t119 = t41*t58;
+    fx[8] = x[5] + 0.001569465730323412*(t22*t116 + t27*t116 - t30*t116 + t43*t119 - t55*t118*t36[0]); /* X_v */
+    const double t120 = t69*(t70*t58 - t7);
+    const double t121 = t77*t117;
+    const double t122 = t63*t121 - 0.02*t120;
+    fx[9] = -t80*(t122*t54 - t65*t119); /* Y_v */
+    const double t123 = t118*t83[0] - t87*t120;
+    fx[10] = -x[3] - t80*(t123*t54 - t84*t119); /* Z_v */
+    const double t124 = t120*t100;
+    const double t125 = t99*t124;
+    const double t126 = t56*t120;
+    const double t127 = t57*t120;
+    const double t128 = 9e+03*(t98*t119 + (t97*t122 - (t125*t92[1] + t126*t89[1] + t127*t90[1] + t95*t121))*t54);
+    const double t129 = 9e+03*((t125*t105[1] + t126*t103[1] + t127*t104[1] + t108*t121)*t54 - t109*t119);
+    fx[11] = 1.6415001294578605e-06*t128 - 0.00010547724864439002*t129; /* L_v */
+    fx[12] = t115*(t114*t119 - (t113*t123 + t118*t111[0])*t54); /* M_v */
+    fx[13] = 1.5873406547181105e-05*t128 - 1.6415001294578605e-06*t129; /* N_v */
+    const double t130 = x[2]*t7;
+    const double t131 = t130*t15;
+    const double t132 = t45*t130;
+    const double t133 = t48*t132;
+    const double t134 = t51*x[0];
+    const double t135 = t34*t134;
+    const double t136 = t41*t130;
+    fx[16] = 0.001569465730323412*(t22*t131 + t27*t131 - t30*t131 + t55*(t135*t36[1] + t134*t38[2] - t133*t36[0]) + t43*t136) - x[4]; /* X_w */
+    const double t137 = t73*t134;
+    const double t138 = t75*t134;
+    const double t139 = t71*t130;
+    const double t140 = t77*t132;
+    const double t141 = t63*t140 - t137*t61[1] - t138*t62[1] - 0.02*t139;
+    fx[17] = x[3] + t80*(t65*t136 - t141*t54); /* Y_w */
+    const double t142 = t133*t83[0] - (t87*t139 + t85*t134) - t135*t83[1];
+    fx[18] = -t80*(t142*t54 - t84*t136); /* Z_w */
+    const double t143 = t139*t100;
+    const double t144 = 9e+03*(((t134*t90[2] - t139*t90[1])*t57 + (t134*t89[2] - t139*t89[1])*t56 + (t134*t92[2] - t143*t92[1])*t99 + t137*t93[1] + t138*t94[1] - t95*t140 + t97*t141)*t54 + t98*t136);
+    const double t145 = 9e+03*(((t134*t104[2] - t139*t104[1])*t57 + (t134*t103[2] - t139*t103[1])*t56 - (t143*t105[1] - t134*t105[2])*t99 + t137*t106[1] + t138*t107[1] - t108*t140)*t54 + t109*t136);
+    fx[19] = 1.6415001294578605e-06*t144 + 0.00010547724864439002*t145; /* L_w */
+    fx[20] = -t115*((t113*t142 - (t135*t111[1] + t134*t112[2] - t133*t111[0]))*t54 - t114*t136); /* M_w */
+    fx[21] = 1.6415001294578605e-06*t145 + 1.5873406547181105e-05*t144; /* N_w */
+    const double t146 = t64*t61[0];
+    const double t147 = t80*t54;
+    fx[25] = x[2] + t147*t146; /* Y_p */
     fx[26] = -x[1]; /* Z_p */
-    const double t129 = 9e+03*t48;
-    const double t130 = t129*(t90*t128 - t58*t82[0]) + 46318.0*x[4];
-    const double t131 = 982.0*x[4];
-    const double t132 = t131 + t129*(t58*t95[0]);
-    fx[27] = 0.00010547724864439002*t132 - 1.6415001294578605e-06*t130; /* L_p */
+    const double t148 = 9e+03*t54;
+    const double t149 = t148*(t97*t146 - t64*t93[0]) + 46318.0*x[4];
+    const double t150 = 982.0*x[4];
+    const double t151 = t148*t64;
+    const double t152 = t150 + t151*t106[0];
+    fx[27] = 0.00010547724864439002*t152 - 1.6415001294578605e-06*t149; /* L_p */
     fx[28] = 1.7916651736123554e-05*(53604.0*x[5] - 1964.0*x[3]); /* M_p */
-    fx[29] = 1.6415001294578605e-06*t132 - 1.5873406547181105e-05*t130; /* N_p */
+    fx[29] = 1.6415001294578605e-06*t152 - 1.5873406547181105e-05*t149; /* N_p */
     fx[30] = 1.0; /* phi_p */
-    const double t133 = 11.32*t29;
-    fx[32] = 0.001569465730323412*(t49*(t133*t33[0])) - x[2]; /* X_q */
-    const double t134 = t133*t73[0];
-    fx[34] = x[0] + 0.001569465730323412*(t49*t134); /* Z_q */
-    const double t135 = 982.0*x[5] + 46318.0*x[3] - p[3];
-    const double t136 = 7286.0*x[5] - 982.0*x[3];
-    fx[35] = -1.6415001294578605e-06*t135 - 0.00010547724864439002*t136; /* L_q */
-    const double t137 = 3396.0*t48;
-    fx[36] = 1.7916651736123554e-05*(t137*(t103*t134 + t133*t100[0])); /* M_q */
-    fx[37] = -1.6415001294578605e-06*t136 - 1.5873406547181105e-05*t135; /* N_q */
-    const double t138 = sin(x[6]);
-    const double t139 = tan(x[7]);
-    fx[38] = t138*t139; /* phi_q */
-    const double t140 = cos(x[6]);
-    fx[39] = t140; /* theta_q */
+    const double t153 = 11.32*t32;
+    fx[32] = t147*t153*t36[0] - x[2]; /* X_q */
+    const double t154 = t153*t83[0];
+    fx[34] = x[0] + t147*t154; /* Z_q */
+    const double t155 = 982.0*x[5] + 46318.0*x[3] - p[3];
+    const double t156 = 7286.0*x[5] - 982.0*x[3];
+    fx[35] = -1.6415001294578605e-06*t155 - 0.00010547724864439002*t156; /* L_q */
+    const double t157 = t115*t54;
+    fx[36] = t157*(t113*t154 + t153*t111[0]); /* M_q */
+    fx[37] = -1.6415001294578605e-06*t156 - 1.5873406547181105e-05*t155; /* N_q */
+    const double t158 = sin(x[6]);
+    const double t159 = tan(x[7]);
+    fx[38] = t158*t159; /* phi_q */
+    const double t160 = cos(x[6]);
+    fx[39] = t160; /* theta_q */
     fx[40] = x[1]; /* X_r */
-    const double t141 = t58*t56[0];
-    fx[41] = 0.001569465730323412*(t49*t141) - x[0]; /* Y_r */
-    const double t142 = t131 + t129*(t90*t141 - t58*t83[0]);
-    const double t143 = t129*(t58*t96[0]) - 7286.0*x[4];
-    fx[43] = 0.00010547724864439002*t143 - 1.6415001294578605e-06*t142; /* L_r */
+    const double t161 = t64*t62[0];
+    fx[41] = t147*t161 - x[0]; /* Y_r */
+    const double t162 = t150 + t148*(t97*t161 - t64*t94[0]);
+    const double t163 = t151*t107[0] - 7286.0*x[4];
+    fx[43] = 0.00010547724864439002*t163 - 1.6415001294578605e-06*t162; /* L_r */
     fx[44] = 1.7916651736123554e-05*(1964.0*x[5] + 53604.0*x[3] - p[3]); /* M_r */
-    fx[45] = 1.6415001294578605e-06*t143 - 1.5873406547181105e-05*t142; /* N_r */
-    fx[46] = t140*t139; /* phi_r */
-    fx[47] = -t138; /* theta_r */
-    const double t144 = cos(x[7]);
-    const double t145 = p[2]*t144;
-    fx[49] = t145*t140; /* Y_phi */
-    fx[50] = -t145*t138; /* Z_phi */
-    fx[54] = (x[4]*t140 - x[5]*t138)*t139; /* phi_phi */
-    const double t146 = x[4]*t138 + x[5]*t140;
-    fx[55] = -t146; /* theta_phi */
-    fx[56] = -t145; /* X_theta */
-    const double t147 = sin(x[7]);
-    const double t148 = p[2]*t147;
-    fx[57] = -t148*t138; /* Y_theta */
-    fx[58] = -t148*t140; /* Z_theta */
-    fx[62] = (1.0 + t139*t139)*t146; /* phi_theta */
-    fu[0] = -0.001569465730323412*(0.02*((t18[0] - t25[0])*t20 + (t25[0] - t26[0])*t23)); /* X_throttle */
-    fu[8] = 0.001569465730323412*(t49*(57.29577951308232*t35[1])); /* X_de */
-    fu[10] = -0.001569465730323412*(130.63437728982768*t48); /* Z_de */
-    fu[12] = -1.7916651736123554e-05*(t137*(0.03846713112185739*t85 - 57.29577951308232*t101[1])); /* M_de */
-    fu[17] = 0.001569465730323412*(18.048170546620934*t48); /* Y_da */
-    const double t149 = t129*(2.8647889756541165*t79[0] - 0.0020053522829578817*t85);
-    const double t150 = t129*(2.8647889756541165*t93[0]);
-    fu[19] = 1.6415001294578605e-06*t149 + 0.00010547724864439002*t150; /* L_da */
-    fu[21] = 1.6415001294578605e-06*t150 + 1.5873406547181105e-05*t149; /* N_da */
-    fu[25] = 0.001569465730323412*(49.27437038125079*t48); /* Y_dr */
-    const double t151 = t129*(1.909859317102744*t78[0] - 0.005474930042361199*t85);
-    const double t152 = t129*(1.909859317102744*t92[0]);
-    fu[27] = 1.6415001294578605e-06*t151 + 0.00010547724864439002*t152; /* L_dr */
-    fu[29] = 1.6415001294578605e-06*t152 + 1.5873406547181105e-05*t151; /* N_dr */
+    fx[45] = 1.6415001294578605e-06*t163 - 1.5873406547181105e-05*t162; /* N_r */
+    fx[46] = t160*t159; /* phi_r */
+    fx[47] = -t158; /* theta_r */
+    const double t164 = cos(x[7]);
+    const double t165 = p[2]*t164;
+    fx[49] = t165*t160; /* Y_phi */
+    fx[50] = -t165*t158; /* Z_phi */
+    fx[54] = (x[4]*t160 - x[5]*t158)*t159; /* phi_phi */
+    const double t166 = x[4]*t158 + x[5]*t160;
+    fx[55] = -t166; /* theta_phi */
+    fx[56] = -t165; /* X_theta */
+    const double t167 = sin(x[7]);
+    const double t168 = p[2]*t167;
+    fx[57] = -t168*t158; /* Y_theta */
+    fx[58] = -t168*t160; /* Z_theta */
+    fx[62] = (1.0 + t159*t159)*t166; /* phi_theta */
+    fu[0] = -0.001569465730323412*0.02*((t18[0] - t26[0])*t20 + (t26[0] - t28[0])*t24); /* X_throttle */
+    fu[8] = 57.29577951308232*t147*t38[1]; /* X_de */
+    const double t169 = 0.001569465730323412*t54;
+    fu[10] = -130.63437728982768*t169; /* Z_de */
+    fu[12] = -t157*(0.03846713112185739*t96 - 57.29577951308232*t112[1]); /* M_de */
+    fu[17] = 18.048170546620934*t169; /* Y_da */
+    const double t170 = t148*(2.8647889756541165*t90[0] - 0.0020053522829578817*t96);
+    const double t171 = 2.8647889756541165*t148*t104[0];
+    fu[19] = 1.6415001294578605e-06*t170 + 0.00010547724864439002*t171; /* L_da */
+    fu[21] = 1.6415001294578605e-06*t171 + 1.5873406547181105e-05*t170; /* N_da */
+    fu[25] = 49.27437038125079*t169; /* Y_dr */
+    const double t172 = t148*(1.909859317102744*t89[0] - 0.005474930042361199*t96);
+    const double t173 = 1.909859317102744*t148*t103[0];
+    fu[27] = 1.6415001294578605e-06*t172 + 0.00010547724864439002*t173; /* L_dr */
+    fu[29] = 1.6415001294578605e-06*t173 + 1.5873406547181105e-05*t172; /* N_dr */
     fx[6] = 0.0;
     fx[7] = 0.0;
     fx[14] = 0.0;
@@ -1654,7 +1676,7 @@ int f16_out(const double *x, const double *xd, const double *u,
     const double t2 = t1*t0;
     const double t3 = 36089.238845144355 - t2;
     const double t4 = 65616.79790026246 - t2;
-    const double t5 = (t3 > 0 ? (288.15 - 0.0019812*(t2)) : (t4 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t4))); /* T_air */
+    const double t5 = (t3 > 0 ? (288.15 - 0.0019812*t2) : (t4 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t4))); /* T_air */
     y[0] = t5; /* T_air */
     const double t6 = (t3 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t5, 5.255876113278519)) : (t4 > 0 ? (472.6804836782062*exp(4.806342836661621e-05*t3)) : (114.34542724437398*pow(0.004615739672282484*t5, -34.16319473631037)))); /* p_air */
     y[1] = t6; /* p_air */
@@ -1681,8 +1703,8 @@ int f16_out(const double *x, const double *xd, const double *u,
     const double t20 = f16_lookup__aero_CX_table_def(t19, t17); /* aero_cxt */
     const double t21 = t16*t18 + t20; /* aero_cx */
     y[9] = t21; /* CX */
-    const double t22 = 0.03333333333333333*(57.29577951308232*u[3]); /* aero_drdr */
-    const double t23 = 0.05*(57.29577951308232*u[2]); /* aero_dail */
+    const double t22 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
+    const double t23 = 0.05*57.29577951308232*u[2]; /* aero_dail */
     const double t24 = 57.29577951308232*t13; /* aero_beta */
     const double t25 = f16_lookup__aero_CYp_table_def(t17); /* aero_cyp */
     const double t26 = f16_lookup__aero_CYr_table_def(t17); /* aero_cyr */
@@ -1691,7 +1713,7 @@ int f16_out(const double *x, const double *xd, const double *u,
     y[10] = t28; /* CY */
     const double t29 = f16_lookup__aero_CZ0_table_def(t17); /* aero_czt */
     const double t30 = f16_lookup__aero_CZq_table_def(t17); /* aero_czq */
-    const double t31 = (1.0 - 0.00030461741909055623*(t24*t24))*t29 - 0.19*(0.04*t19) + t16*t30; /* aero_cz */
+    const double t31 = (1.0 - 0.00030461741909055623*(t24*t24))*t29 - 0.04*0.19*t19 + t16*t30; /* aero_cz */
     y[11] = t31; /* CZ */
     const double t32 = f16_lookup__aero_dldr_table_def(t24, t17); /* aero_dcldr */
     const double t33 = f16_lookup__aero_dlda_table_def(t24, t17); /* aero_dclda */
@@ -1714,8 +1736,8 @@ int f16_out(const double *x, const double *xd, const double *u,
     y[14] = t47; /* Cn_mrc */
     y[15] = t38; /* Cl */
     const double t48 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
-    y[16] = t41 + 0.08833922261484099*(t31*t48); /* Cm */
-    y[17] = t47 - 0.03333333333333333*(t28*t48); /* Cn */
+    y[16] = t41 + 0.08833922261484099*t31*t48; /* Cm */
+    y[17] = t47 - 0.03333333333333333*t28*t48; /* Cn */
     const double t49 = sin(t11);
     const double t50 = cos(t11);
     y[18] = t21*t49 - t31*t50; /* CL */
@@ -1757,7 +1779,7 @@ int f16_out_jac(const double *x, const double *xd, const double *u,
     const double t17 = t16*t15;
     const double t18 = 36089.238845144355 - t17;
     const double t19 = 65616.79790026246 - t17;
-    const double t20 = (t18 > 0 ? (288.15 - 0.0019812*(t17)) : (t19 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t19))); /* T_air */
+    const double t20 = (t18 > 0 ? (288.15 - 0.0019812*t17) : (t19 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t19))); /* T_air */
     const double t21 = 1.0/(1.1832159566199232*sqrt(3089.813552355926*t20));
     const double t22 = t6*t21;
     yx[7] = t22; /* Mach_u */
@@ -1765,257 +1787,270 @@ int f16_out_jac(const double *x, const double *xd, const double *u,
     const double t24 = t23*t4;
     yx[8] = t24*t6; /* qbar_u */
     const double t25 = ((t4 - 0.1) >= 0 ? 1.0 : 0.0);
-    const double t26 = 2.0*(t6*t25);
-    const double t27 = 2.0*fmax(t4, 0.1); /* aero_tvt */
-    const double t28 = 1.0/t27;
-    const double t29 = t28*t28;
-    const double t30 = 11.32*x[4];
-    const double t31 = t30*t29;
-    const double t32 = t31*t26;
-    const double t33 = atan2(x[2], x[0]); /* alpha */
-    const double t34 = 57.29577951308232*t33; /* aero_alpha */
-    double t35[2];
-    f16_lookup__aero_CXq_table_def__grad(t34, t35); /* aero_cxq */
-    const double t36 = t30*t28; /* aero_cq2v */
-    const double t37 = 57.29577951308232*t8;
-    const double t38 = 57.29577951308232*u[1]; /* aero_el */
-    double t39[3];
-    f16_lookup__aero_CX_table_def__grad(t38, t34, t39); /* aero_cxt */
-    const double t40 = t32*t35[0] + t36*(t37*t35[1]) + t37*t39[2];
-    yx[9] = -t40; /* CX_u */
-    const double t41 = 57.29577951308232*t14;
-    const double t42 = 3e+01*t28; /* aero_b2v */
-    double t43[2];
-    f16_lookup__aero_CYp_table_def__grad(t34, t43); /* aero_cyp */
-    const double t44 = x[3]*t42;
+    const double t26 = 2.0*t25;
+    const double t27 = t26*t6;
+    const double t28 = 2.0*fmax(t4, 0.1); /* aero_tvt */
+    const double t29 = 1.0/t28;
+    const double t30 = t29*t29;
+    const double t31 = 11.32*x[4];
+    const double t32 = t31*t30;
+    const double t33 = t32*t27;
+    const double t34 = atan2(x[2], x[0]); /* alpha */
+    const double t35 = 57.29577951308232*t34; /* aero_alpha */
+    double t36[2];
+    f16_lookup__aero_CXq_table_def__grad(t35, t36); /* aero_cxq */
+    const double t37 = t31*t29; /* aero_cq2v */
+    const double t38 = 57.29577951308232*t8;
+    const double t39 = t37*t38;
+    const double t40 = 57.29577951308232*u[1]; /* aero_el */
+    double t41[3];
+    f16_lookup__aero_CX_table_def__grad(t40, t35, t41); /* aero_cxt */
+    const double t42 = t33*t36[0] + t39*t36[1] + t38*t41[2];
+    yx[9] = -t42; /* CX_u */
+    const double t43 = 57.29577951308232*t14;
+    const double t44 = 3e+01*t29; /* aero_b2v */
     double t45[2];
-    f16_lookup__aero_CYr_table_def__grad(t34, t45); /* aero_cyr */
-    const double t46 = x[5]*t42;
-    const double t47 = x[3]*t43[0] + x[5]*t45[0];
-    const double t48 = 3e+01*t29;
-    const double t49 = t48*t26;
-    const double t50 = t44*(t37*t43[1]) + t46*(t37*t45[1]) + t47*t49 - 0.02*t41;
-    yx[10] = -t50; /* CY_u */
-    const double t51 = x[1]*t5;
-    const double t52 = asin(t51); /* beta */
-    const double t53 = 57.29577951308232*t52; /* aero_beta */
-    const double t54 = 1.0 - 0.00030461741909055623*(t53*t53);
-    double t55[2];
-    f16_lookup__aero_CZ0_table_def__grad(t34, t55); /* aero_czt */
-    const double t56 = 0.0006092348381811125*t53;
-    const double t57 = t56*t55[0];
-    double t58[2];
-    f16_lookup__aero_CZq_table_def__grad(t34, t58); /* aero_czq */
-    const double t59 = t32*t58[0] + t36*(t37*t58[1]) - (t57*t41 - t54*(t37*t55[1]));
-    yx[11] = -t59; /* CZ_u */
-    const double t60 = ((-t53) > 0 ? 0.0 : 1.0) - ((-t53) > 0 ? 1.0 : 0.0);
-    const double t61 = fabs(t53); /* aero_absbeta */
-    double t62[3];
-    f16_lookup__aero_Cl0_table_def__grad(t61, t34, t62);
-    const double t63 = ((t53) >= 0 ? 1.0 : -1.0);
-    const double t64 = t41*t63;
-    double t65[3];
-    f16_lookup__aero_dlda_table_def__grad(t53, t34, t65); /* aero_dclda */
-    const double t66 = 0.05*(57.29577951308232*u[2]); /* aero_dail */
+    f16_lookup__aero_CYp_table_def__grad(t35, t45); /* aero_cyp */
+    const double t46 = x[3]*t44;
+    const double t47 = t46*t38;
+    double t48[2];
+    f16_lookup__aero_CYr_table_def__grad(t35, t48); /* aero_cyr */
+    const double t49 = x[5]*t44;
+    const double t50 = t49*t38;
+    const double t51 = x[3]*t45[0] + x[5]*t48[0];
+    const double t52 = 3e+01*t30;
+    const double t53 = t52*t27;
+    const double t54 = t47*t45[1] + t50*t48[1] + t51*t53 - 0.02*t43;
+    yx[10] = -t54; /* CY_u */
+    const double t55 = x[1]*t5;
+    const double t56 = asin(t55); /* beta */
+    const double t57 = 57.29577951308232*t56; /* aero_beta */
+    const double t58 = 1.0 - 0.00030461741909055623*(t57*t57);
+    double t59[2];
+    f16_lookup__aero_CZ0_table_def__grad(t35, t59); /* aero_czt */
+    const double t60 = t58*t59[1];
+    const double t61 = 0.0006092348381811125*t57;
+    const double t62 = t61*t59[0];
+    double t63[2];
+    f16_lookup__aero_CZq_table_def__grad(t35, t63); /* aero_czq */
+    const double t64 = t33*t63[0] + t39*t63[1] - (t62*t43 - t60*t38);
+    yx[11] = -t64; /* CZ_u */
+    const double t65 = ((-t57) > 0 ? 0.0 : 1.0) - ((-t57) > 0 ? 1.0 : 0.0);
+    const double t66 = fabs(t57); /* aero_absbeta */
     double t67[3];
-    f16_lookup__aero_dldr_table_def__grad(t53, t34, t67); /* aero_dcldr */
-    const double t68 = 0.03333333333333333*(57.29577951308232*u[3]); /* aero_drdr */
-    double t69[2];
-    f16_lookup__aero_Clp_table_def__grad(t34, t69); /* aero_clp */
-    double t70[2];
-    f16_lookup__aero_Clr_table_def__grad(t34, t70); /* aero_clr */
-    const double t71 = x[3]*t69[0] + x[5]*t70[0];
-    const double t72 = -(t60*(t37*t62[2] + t64*t62[1]) + (t41*t65[1] + t37*t65[2])*t66 + (t41*t67[1] + t37*t67[2])*t68) - t44*(t37*t69[1]) - t46*(t37*t70[1]) - t71*t49;
-    yx[12] = t72; /* Cl_mrc_u */
-    double t73[2];
-    f16_lookup__aero_Cmq_table_def__grad(t34, t73); /* aero_cmq */
-    double t74[3];
-    f16_lookup__aero_Cm0_table_def__grad(t38, t34, t74);
-    const double t75 = t32*t73[0] + t36*(t37*t73[1]) + t37*t74[2];
-    yx[13] = -t75; /* Cm_mrc_u */
-    double t76[3];
-    f16_lookup__aero_Cn0_table_def__grad(t61, t34, t76);
-    double t77[3];
-    f16_lookup__aero_dnda_table_def__grad(t53, t34, t77); /* aero_dcnda */
-    double t78[3];
-    f16_lookup__aero_dndr_table_def__grad(t53, t34, t78); /* aero_dcndr */
-    double t79[2];
-    f16_lookup__aero_Cnp_table_def__grad(t34, t79); /* aero_cnp */
-    double t80[2];
-    f16_lookup__aero_Cnr_table_def__grad(t34, t80); /* aero_cnr */
-    const double t81 = x[3]*t79[0] + x[5]*t80[0];
-    const double t82 = t60*(t37*t76[2] + t64*t76[1]) + (t41*t77[1] + t37*t77[2])*t66 + (t41*t78[1] + t37*t78[2])*t68 + t44*(t37*t79[1]) + t46*(t37*t80[1]) + t81*t49;
-    yx[14] = -t82; /* Cn_mrc_u */
-    yx[15] = t72; /* Cl_u */
-    const double t83 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
-    const double t84 = 0.08833922261484099*t83;
-    yx[16] = -t75 - t84*t59; /* Cm_u */
-    const double t85 = 0.03333333333333333*t83;
-    yx[17] = t85*t50 - t82; /* Cn_u */
-    const double t86 = cos(t33);
-    const double t87 = t54*t55[0] - 0.19*(0.04*t38) + t36*t58[0]; /* aero_cz */
-    const double t88 = sin(t33);
-    const double t89 = t36*t35[0] + t39[0]; /* aero_cx */
-    const double t90 = t87*t88 + t89*t86;
-    yx[18] = t59*t86 - t90*t8 - t40*t88; /* CL_u */
-    const double t91 = cos(t52);
-    const double t92 = t88*t91;
-    const double t93 = sin(t52);
-    const double t94 = (t47*t42 - (0.02*t53 - 0.086*t68 - 0.021*t66))*t91 - t90*t93;
-    const double t95 = t87*t86 - t89*t88; /* -CL */
-    const double t96 = t95*t91;
-    const double t97 = t91*t86;
-    yx[19] = t92*t59 + t94*t14 + t96*t8 + t50*t93 + t97*t40; /* CD_u */
-    const double t98 = 0.02*u[0];
-    const double t99 = 1.0 - t98;
-    const double t100 = t4*t21; /* Mach */
-    double t101[3];
-    f16_lookup__prop_T_IDLE_table__grad(t100, p[0], t101); /* prop_T_IDLE */
-    const double t102 = 5e+01 - u[0];
-    const double t103 = (t102 > 0 ? 1.0 : 0.0);
-    const double t104 = t99*t103;
-    const double t105 = 0.02*t102;
-    const double t106 = (t102 > 0 ? 0.0 : 1.0);
-    const double t107 = t98*t103 + (1.0 + t105)*t106;
-    double t108[3];
-    f16_lookup__prop_T_MIL_table__grad(t100, p[0], t108); /* prop_T_MIL */
-    double t109[3];
-    f16_lookup__prop_T_MAX_table__grad(t100, p[0], t109); /* prop_T_MAX */
-    const double t110 = t105*t106;
-    yx[20] = t104*(t22*t101[1]) + t107*(t22*t108[1]) - t110*(t22*t109[1]); /* engine_thrust_u */
-    const double t111 = sin(x[7]);
-    const double t112 = sin(x[6]);
-    const double t113 = cos(x[7]);
-    const double t114 = x[1]*t112;
-    const double t115 = cos(x[6]);
-    const double t116 = x[2]*t115;
-    const double t117 = t114*t113 + t116*t113 - x[0]*t111;
-    const double t118 = t117*t9;
-    const double t119 = 1.0 - t117*t117*t9;
-    const double t120 = 1.0/sqrt(t119);
-    yx[21] = (t118*t6 + t5*t111)*t120; /* gamma_u */
-    yx[26] = t51; /* V_v */
-    const double t121 = t12*t51 - t5;
-    const double t122 = t121*t11;
-    yx[28] = -t122; /* beta_v */
-    const double t123 = t51*t21;
-    yx[29] = t123; /* Mach_v */
-    yx[30] = t24*t51; /* qbar_v */
-    const double t124 = 2.0*(t51*t25);
-    const double t125 = t31*t124;
-    const double t126 = t125*t35[0];
-    yx[31] = -t126; /* CX_v */
-    const double t127 = 57.29577951308232*t122;
-    const double t128 = t48*t124;
-    const double t129 = t47*t128 - 0.02*t127;
-    yx[32] = -t129; /* CY_v */
-    const double t130 = t125*t58[0] - t57*t127;
-    yx[33] = -t130; /* CZ_v */
-    const double t131 = t127*t63;
-    const double t132 = -(t60*(t131*t62[1]) + t68*(t127*t67[1]) + t66*(t127*t65[1])) - t71*t128;
-    yx[34] = t132; /* Cl_mrc_v */
-    const double t133 = t125*t73[0];
-    yx[35] = -t133; /* Cm_mrc_v */
-    const double t134 = -(t60*(t131*t76[1]) + t68*(t127*t78[1]) + t66*(t127*t77[1])) - t81*t128;
-    yx[36] = t134; /* Cn_mrc_v */
-    yx[37] = t132; /* Cl_v */
-    yx[38] = -t84*t130 - t133; /* Cm_v */
-    yx[39] = t134 + t85*t129; /* Cn_v */
-    yx[40] = t130*t86 - t126*t88; /* CL_v */
-    yx[41] = t94*t122 + t129*t93 + t92*t130 + t97*t126; /* CD_v */
-    yx[42] = t104*(t123*t101[1]) + t107*(t123*t108[1]) - t110*(t123*t109[1]); /* engine_thrust_v */
-    const double t135 = t5*t113;
-    yx[43] = (t118*t51 - t135*t112)*t120; /* gamma_v */
-    const double t136 = x[2]*t5;
-    yx[48] = t136; /* V_w */
-    const double t137 = x[0]*t7;
-    yx[49] = t137; /* alpha_w */
-    const double t138 = t13*t136;
-    yx[50] = -t138; /* beta_w */
-    const double t139 = t136*t21;
-    yx[51] = t139; /* Mach_w */
-    yx[52] = t24*t136; /* qbar_w */
-    const double t140 = 2.0*(t136*t25);
-    const double t141 = t31*t140;
-    const double t142 = 57.29577951308232*t137;
-    const double t143 = t36*(t142*t35[1]) + t142*t39[2] - t141*t35[0];
-    yx[53] = t143; /* CX_w */
-    const double t144 = 57.29577951308232*t138;
-    const double t145 = t48*t140;
-    const double t146 = t47*t145 - t44*(t142*t43[1]) - t46*(t142*t45[1]) - 0.02*t144;
-    yx[54] = -t146; /* CY_w */
-    const double t147 = t141*t58[0] - (t57*t144 + t54*(t142*t55[1])) - t36*(t142*t58[1]);
-    yx[55] = -t147; /* CZ_w */
-    const double t148 = t144*t63;
-    const double t149 = (t142*t65[2] - t144*t65[1])*t66 + (t142*t67[2] - t144*t67[1])*t68 - (t148*t62[1] - t142*t62[2])*t60 + t44*(t142*t69[1]) + t46*(t142*t70[1]) - t71*t145;
-    yx[56] = t149; /* Cl_mrc_w */
-    const double t150 = t36*(t142*t73[1]) + t142*t74[2] - t141*t73[0];
-    yx[57] = t150; /* Cm_mrc_w */
-    const double t151 = (t142*t77[2] - t144*t77[1])*t66 + (t142*t78[2] - t144*t78[1])*t68 + (t142*t76[2] - t148*t76[1])*t60 + t44*(t142*t79[1]) + t46*(t142*t80[1]) - t81*t145;
-    yx[58] = t151; /* Cn_mrc_w */
-    yx[59] = t149; /* Cl_w */
-    yx[60] = t150 - t84*t147; /* Cm_w */
-    yx[61] = t151 + t85*t146; /* Cn_w */
-    yx[62] = t147*t86 + t143*t88 + t90*t137; /* CL_w */
-    yx[63] = t146*t93 + t92*t147 + t94*t138 - t96*t137 - t97*t143; /* CD_w */
-    yx[64] = t104*(t139*t101[1]) + t107*(t139*t108[1]) - t110*(t139*t109[1]); /* engine_thrust_w */
-    yx[65] = (t118*t136 - t135*t115)*t120; /* gamma_w */
-    const double t152 = t42*t43[0];
-    yx[76] = t152; /* CY_p */
-    const double t153 = t42*t69[0];
-    yx[78] = t153; /* Cl_mrc_p */
-    const double t154 = t42*t79[0];
-    yx[80] = t154; /* Cn_mrc_p */
-    yx[81] = t153; /* Cl_p */
-    yx[83] = t154 - t85*t152; /* Cn_p */
-    yx[85] = -t152*t93; /* CD_p */
-    const double t155 = 11.32*t28;
-    const double t156 = t155*t35[0];
-    yx[97] = t156; /* CX_q */
-    const double t157 = t155*t58[0];
-    yx[99] = t157; /* CZ_q */
-    const double t158 = t155*t73[0];
-    yx[101] = t158; /* Cm_mrc_q */
-    yx[104] = t84*t157 + t158; /* Cm_q */
-    yx[106] = t156*t88 - t157*t86; /* CL_q */
-    yx[107] = (-t156*t86 - t157*t88)*t91; /* CD_q */
-    const double t159 = t42*t45[0];
-    yx[120] = t159; /* CY_r */
-    const double t160 = t42*t70[0];
-    yx[122] = t160; /* Cl_mrc_r */
-    const double t161 = t42*t80[0];
-    yx[124] = t161; /* Cn_mrc_r */
-    yx[125] = t160; /* Cl_r */
-    yx[127] = t161 - t85*t159; /* Cn_r */
-    yx[129] = -t159*t93; /* CD_r */
-    const double t162 = t120*t5;
-    yx[153] = -t162*((x[1]*t115 - x[2]*t112)*t113); /* gamma_phi */
-    yx[175] = t162*(x[0]*t113 + t114*t111 + t116*t111); /* gamma_theta */
-    yu[20] = 0.02*(-(t101[0] - t108[0])*t103 - (t108[0] - t109[0])*t106); /* engine_thrust_throttle */
-    const double t163 = 57.29577951308232*t39[1];
-    yu[31] = t163; /* CX_de */
+    f16_lookup__aero_Cl0_table_def__grad(t66, t35, t67);
+    const double t68 = ((t57) >= 0 ? 1.0 : -1.0);
+    const double t69 = t43*t68;
+    double t70[3];
+    f16_lookup__aero_dlda_table_def__grad(t57, t35, t70); /* aero_dclda */
+    const double t71 = 0.05*57.29577951308232*u[2]; /* aero_dail */
+    double t72[3];
+    f16_lookup__aero_dldr_table_def__grad(t57, t35, t72); /* aero_dcldr */
+    const double t73 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
+    double t74[2];
+    f16_lookup__aero_Clp_table_def__grad(t35, t74); /* aero_clp */
+    double t75[2];
+    f16_lookup__aero_Clr_table_def__grad(t35, t75); /* aero_clr */
+    const double t76 = x[3]*t74[0] + x[5]*t75[0];
+    const double t77 = -(t65*(t38*t67[2] + t69*t67[1]) + (t43*t70[1] + t38*t70[2])*t71 + (t43*t72[1] + t38*t72[2])*t73) - t47*t74[1] - t50*t75[1] - t76*t53;
+    yx[12] = t77; /* Cl_mrc_u */
+    double t78[2];
+    f16_lookup__aero_Cmq_table_def__grad(t35, t78); /* aero_cmq */
+    double t79[3];
+    f16_lookup__aero_Cm0_table_def__grad(t40, t35, t79);
+    const double t80 = t33*t78[0] + t39*t78[1] + t38*t79[2];
+    yx[13] = -t80; /* Cm_mrc_u */
+    double t81[3];
+    f16_lookup__aero_Cn0_table_def__grad(t66, t35, t81);
+    double t82[3];
+    f16_lookup__aero_dnda_table_def__grad(t57, t35, t82); /* aero_dcnda */
+    double t83[3];
+    f16_lookup__aero_dndr_table_def__grad(t57, t35, t83); /* aero_dcndr */
+    double t84[2];
+    f16_lookup__aero_Cnp_table_def__grad(t35, t84); /* aero_cnp */
+    double t85[2];
+    f16_lookup__aero_Cnr_table_def__grad(t35, t85); /* aero_cnr */
+    const double t86 = x[3]*t84[0] + x[5]*t85[0];
+    const double t87 = t65*(t38*t81[2] + t69*t81[1]) + (t43*t82[1] + t38*t82[2])*t71 + (t43*t83[1] + t38*t83[2])*t73 + t47*t84[1] + t50*t85[1] + t86*t53;
+    yx[14] = -t87; /* Cn_mrc_u */
+    yx[15] = t77; /* Cl_u */
+    const double t88 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
+    const double t89 = 0.08833922261484099*t88;
+    yx[16] = -t80 - t89*t64; /* Cm_u */
+    const double t90 = 0.03333333333333333*t88;
+    yx[17] = t90*t54 - t87; /* Cn_u */
+    const double t91 = cos(t34);
+    const double t92 = t58*t59[0] - 0.04*0.19*t40 + t37*t63[0]; /* aero_cz */
+    const double t93 = sin(t34);
+    const double t94 = t37*t36[0] + t41[0]; /* aero_cx */
+    const double t95 = t92*t93 + t94*t91;
+    yx[18] = t64*t91 - t95*t8 - t42*t93; /* CL_u */
+    const double t96 = cos(t56);
+    const double t97 = t93*t96;
+    const double t98 = sin(t56);
+    const double t99 = (t51*t44 - (0.02*t57 - 0.086*t73 - 0.021*t71))*t96 - t95*t98;
+    const double t100 = t92*t91 - t94*t93; /* -CL */
+    const double t101 = t100*t96;
+    const double t102 = t96*t91;
+    yx[19] = t97*t64 + t99*t14 + t101*t8 + t54*t98 + t102*t42; /* CD_u */
+    const double t103 = 0.02*u[0];
+    const double t104 = 1.0 - t103;
+    const double t105 = t4*t21; /* Mach */
+    double t106[3];
+    f16_lookup__prop_T_IDLE_table__grad(t105, p[0], t106); /* prop_T_IDLE */
+    const double t107 = 5e+01 - u[0];
+    const double t108 = (t107 > 0 ? 1.0 : 0.0);
+    const double t109 = t104*t108;
+    const double t110 = t109*t106[1];
+    const double t111 = 0.02*t107;
+    const double t112 = (t107 > 0 ? 0.0 : 1.0);
+    const double t113 = t103*t108 + (1.0 + t111)*t112;
+    double t114[3];
+    f16_lookup__prop_T_MIL_table__grad(t105, p[0], t114); /* prop_T_MIL */
+    const double t115 = t113*t114[1];
+    double t116[3];
+    f16_lookup__prop_T_MAX_table__grad(t105, p[0], t116); /* prop_T_MAX */
+    const double t117 = t111*t112;
+    const double t118 = t117*t116[1];
+    yx[20] = t110*t22 + t115*t22 - t118*t22; /* engine_thrust_u */
+    const double t119 = sin(x[7]);
+    const double t120 = sin(x[6]);
+    const double t121 = cos(x[7]);
+    const double t122 = x[1]*t120;
+    const double t123 = cos(x[6]);
+    const double t124 = x[2]*t123;
+    const double t125 = t122*t121 + t124*t121 - x[0]*t119;
+    const double t126 = t125*t9;
+    const double t127 = 1.0 - t125*t125*t9;
+    const double t128 = 1.0/sqrt(t127);
+    yx[21] = (t126*t6 + t5*t119)*t128; /* gamma_u */
+    yx[26] = t55; /* V_v */
+    const double t129 = t12*t55 - t5;
+    const double t130 = t129*t11;
+    yx[28] = -t130; /* beta_v */
+    const double t131 = t55*t21;
+    yx[29] = t131; /* Mach_v */
+    yx[30] = t24*t55; /* qbar_v */
+    const double t132 = t26*t55;
+    const double t133 = t32*t132;
+    const double t134 = t133*t36[0];
+    yx[31] = -t134; /* CX_v */
+    const double t135 = 57.29577951308232*t130;
+    const double t136 = t52*t132;
+    const double t137 = t51*t136 - 0.02*t135;
+    yx[32] = -t137; /* CY_v */
+    const double t138 = t133*t63[0] - t62*t135;
+    yx[33] = -t138; /* CZ_v */
+    const double t139 = t135*t68;
+    const double t140 = t65*t139;
+    const double t141 = t73*t135;
+    const double t142 = t71*t135;
+    const double t143 = -(t140*t67[1] + t141*t72[1] + t142*t70[1]) - t76*t136;
+    yx[34] = t143; /* Cl_mrc_v */
+    const double t144 = t133*t78[0];
+    yx[35] = -t144; /* Cm_mrc_v */
+    const double t145 = -(t140*t81[1] + t141*t83[1] + t142*t82[1]) - t86*t136;
+    yx[36] = t145; /* Cn_mrc_v */
+    yx[37] = t143; /* Cl_v */
+    yx[38] = -t89*t138 - t144; /* Cm_v */
+    yx[39] = t145 + t90*t137; /* Cn_v */
+    yx[40] = t138*t91 - t134*t93; /* CL_v */
+    yx[41] = t99*t130 + t137*t98 + t97*t138 + t102*t134; /* CD_v */
+    yx[42] = t110*t131 + t115*t131 - t118*t131; /* engine_thrust_v */
+    const double t146 = t5*t121;
+    yx[43] = (t126*t55 - t146*t120)*t128; /* gamma_v */
+    const double t147 = x[2]*t5;
+    yx[48] = t147; /* V_w */
+    const double t148 = x[0]*t7;
+    yx[49] = t148; /* alpha_w */
+    const double t149 = t13*t147;
+    yx[50] = -t149; /* beta_w */
+    const double t150 = t147*t21;
+    yx[51] = t150; /* Mach_w */
+    yx[52] = t24*t147; /* qbar_w */
+    const double t151 = t26*t147;
+    const double t152 = t32*t151;
+    const double t153 = 57.29577951308232*t148;
+    const double t154 = t37*t153;
+    const double t155 = t154*t36[1] + t153*t41[2] - t152*t36[0];
+    yx[53] = t155; /* CX_w */
+    const double t156 = t46*t153;
+    const double t157 = t49*t153;
+    const double t158 = 57.29577951308232*t149;
+    const double t159 = t52*t151;
+    const double t160 = t51*t159 - t156*t45[1] - t157*t48[1] - 0.02*t158;
+    yx[54] = -t160; /* CY_w */
+    const double t161 = t152*t63[0] - (t62*t158 + t60*t153) - t154*t63[1];
+    yx[55] = -t161; /* CZ_w */
+    const double t162 = t158*t68;
+    const double t163 = (t153*t70[2] - t158*t70[1])*t71 + (t153*t72[2] - t158*t72[1])*t73 - (t162*t67[1] - t153*t67[2])*t65 + t156*t74[1] + t157*t75[1] - t76*t159;
+    yx[56] = t163; /* Cl_mrc_w */
+    const double t164 = t154*t78[1] + t153*t79[2] - t152*t78[0];
+    yx[57] = t164; /* Cm_mrc_w */
+    const double t165 = (t153*t82[2] - t158*t82[1])*t71 + (t153*t83[2] - t158*t83[1])*t73 + (t153*t81[2] - t162*t81[1])*t65 + t156*t84[1] + t157*t85[1] - t86*t159;
+    yx[58] = t165; /* Cn_mrc_w */
+    yx[59] = t163; /* Cl_w */
+    yx[60] = t164 - t89*t161; /* Cm_w */
+    yx[61] = t165 + t90*t160; /* Cn_w */
+    yx[62] = t161*t91 + t155*t93 + t95*t148; /* CL_w */
+    yx[63] = t160*t98 + t97*t161 + t99*t149 - t101*t148 - t102*t155; /* CD_w */
+    yx[64] = t110*t150 + t115*t150 - t118*t150; /* engine_thrust_w */
+    yx[65] = (t126*t147 - t146*t123)*t128; /* gamma_w */
+    const double t166 = t44*t45[0];
+    yx[76] = t166; /* CY_p */
+    const double t167 = t44*t74[0];
+    yx[78] = t167; /* Cl_mrc_p */
+    const double t168 = t44*t84[0];
+    yx[80] = t168; /* Cn_mrc_p */
+    yx[81] = t167; /* Cl_p */
+    yx[83] = t168 - t90*t166; /* Cn_p */
+    yx[85] = -t166*t98; /* CD_p */
+    const double t169 = 11.32*t29;
+    const double t170 = t169*t36[0];
+    yx[97] = t170; /* CX_q */
+    const double t171 = t169*t63[0];
+    yx[99] = t171; /* CZ_q */
+    const double t172 = t169*t78[0];
+    yx[101] = t172; /* Cm_mrc_q */
+    yx[104] = t89*t171 + t172; /* Cm_q */
+    yx[106] = t170*t93 - t171*t91; /* CL_q */
+    yx[107] = (-t170*t91 - t171*t93)*t96; /* CD_q */
+    const double t173 = t44*t48[0];
+    yx[120] = t173; /* CY_r */
+    const double t174 = t44*t75[0];
+    yx[122] = t174; /* Cl_mrc_r */
+    const double t175 = t44*t85[0];
+    yx[124] = t175; /* Cn_mrc_r */
+    yx[125] = t174; /* Cl_r */
+    yx[127] = t175 - t90*t173; /* Cn_r */
+    yx[129] = -t173*t98; /* CD_r */
+    yx[153] = -t146*(x[1]*t123 - x[2]*t120)*t128; /* gamma_phi */
+    yx[175] = (x[0]*t121 + t122*t119 + t124*t119)*t128*t5; /* gamma_theta */
+    yu[20] = 0.02*(-(t106[0] - t114[0])*t108 - (t114[0] - t116[0])*t112); /* engine_thrust_throttle */
+    const double t176 = 57.29577951308232*t41[1];
+    yu[31] = t176; /* CX_de */
     yu[33] = -0.43544792429942564; /* CZ_de */
-    const double t164 = 57.29577951308232*t74[1];
-    yu[35] = t164; /* Cm_mrc_de */
-    yu[38] = t164 - 0.03846713112185739*t83; /* Cm_de */
-    yu[40] = 0.43544792429942564*t86 + t163*t88; /* CL_de */
-    yu[41] = (0.43544792429942564*t88 - t163*t86)*t91; /* CD_de */
+    const double t177 = 57.29577951308232*t79[1];
+    yu[35] = t177; /* Cm_mrc_de */
+    yu[38] = t177 - 0.03846713112185739*t88; /* Cm_de */
+    yu[40] = 0.43544792429942564*t91 + t176*t93; /* CL_de */
+    yu[41] = (0.43544792429942564*t93 - t176*t91)*t96; /* CD_de */
     yu[54] = 0.06016056848873645; /* CY_da */
-    const double t165 = 2.8647889756541165*t65[0];
-    yu[56] = t165; /* Cl_mrc_da */
-    const double t166 = 2.8647889756541165*t77[0];
-    yu[58] = t166; /* Cn_mrc_da */
-    yu[59] = t165; /* Cl_da */
-    yu[61] = t166 - 0.0020053522829578817*t83; /* Cn_da */
-    yu[63] = -0.06016056848873645*t93; /* CD_da */
+    const double t178 = 2.8647889756541165*t70[0];
+    yu[56] = t178; /* Cl_mrc_da */
+    const double t179 = 2.8647889756541165*t82[0];
+    yu[58] = t179; /* Cn_mrc_da */
+    yu[59] = t178; /* Cl_da */
+    yu[61] = t179 - 0.0020053522829578817*t88; /* Cn_da */
+    yu[63] = -0.06016056848873645*t98; /* CD_da */
     yu[76] = 0.16424790127083597; /* CY_dr */
-    const double t167 = 1.909859317102744*t67[0];
-    yu[78] = t167; /* Cl_mrc_dr */
-    const double t168 = 1.909859317102744*t78[0];
-    yu[80] = t168; /* Cn_mrc_dr */
-    yu[81] = t167; /* Cl_dr */
-    yu[83] = t168 - 0.005474930042361199*t83; /* Cn_dr */
-    yu[85] = -0.16424790127083597*t93; /* CD_dr */
+    const double t180 = 1.909859317102744*t72[0];
+    yu[78] = t180; /* Cl_mrc_dr */
+    const double t181 = 1.909859317102744*t83[0];
+    yu[80] = t181; /* Cn_mrc_dr */
+    yu[81] = t180; /* Cl_dr */
+    yu[83] = t181 - 0.005474930042361199*t88; /* Cn_dr */
+    yu[85] = -0.16424790127083597*t98; /* CD_dr */
     yx[0] = 0.0;
     yx[1] = 0.0;
     yx[2] = 0.0;
@@ -2394,11 +2429,11 @@ int f16_eval(const double *x, const double *xd, const double *u,
     const double t17 = t16*t15;
     const double t18 = 36089.238845144355 - t17;
     const double t19 = 65616.79790026246 - t17;
-    const double t20 = (t18 > 0 ? (288.15 - 0.0019812*(t17)) : (t19 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t19))); /* T_air */
+    const double t20 = (t18 > 0 ? (288.15 - 0.0019812*t17) : (t19 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t19))); /* T_air */
     const double t21 = (t18 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t20, 5.255876113278519)) : (t19 > 0 ? (472.6804836782062*exp(4.806342836661621e-05*t18)) : (114.34542724437398*pow(0.004615739672282484*t20, -34.16319473631037)))); /* p_air */
     const double t22 = 0.00032364412384608724*t21/t20; /* rho */
     const double t23 = 0.5*t3*t22; /* qbar */
-    const double t24 = 3e+02*t23;
+    const double t24 = 3e+02*t14;
     const double t25 = 5e+01 - u[0];
     const double t26 = 1.1832159566199232*sqrt(3089.813552355926*t20); /* a_sound */
     const double t27 = 1.0/t26;
@@ -2416,9 +2451,9 @@ int f16_eval(const double *x, const double *xd, const double *u,
     const double t36 = (t25 > 0 ? (t30[0] - t32*t31) : (t35*t34 + t29[0])); /* prop_FEX */
     const double t37 = sin(x[7]);
     const double t38 = p[2]*t37;
-    f[0] = x[1]*x[5] + 0.001569465730323412*(t24*t14 + t36) - t38 - x[2]*x[4]; /* der(u) */
-    const double t39 = 0.03333333333333333*(57.29577951308232*u[3]); /* aero_drdr */
-    const double t40 = 0.05*(57.29577951308232*u[2]); /* aero_dail */
+    f[0] = x[1]*x[5] + 0.001569465730323412*(t24*t23 + t36) - t38 - x[2]*x[4]; /* der(u) */
+    const double t39 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
+    const double t40 = 0.05*57.29577951308232*u[2]; /* aero_dail */
     const double t41 = 1.0/t4;
     const double t42 = x[1]*t41;
     const double t43 = asin(t42); /* beta */
@@ -2430,249 +2465,267 @@ int f16_eval(const double *x, const double *xd, const double *u,
     const double t47 = x[3]*t45[0] + x[5]*t46[0];
     const double t48 = 3e+01*t6; /* aero_b2v */
     const double t49 = t47*t48 - (0.02*t44 - 0.086*t39 - 0.021*t40); /* aero_cy */
-    const double t50 = sin(x[6]);
-    const double t51 = cos(x[7]);
-    const double t52 = p[2]*t51;
-    const double t53 = t52*t50;
-    f[1] = 0.001569465730323412*(t24*t49) + t53 + x[2]*x[3] - x[0]*x[5]; /* der(v) */
-    const double t54 = 1.0 - 0.00030461741909055623*(t44*t44);
-    double t55[2];
-    f16_lookup__aero_CZ0_table_def__grad(t10, t55); /* aero_czt */
-    double t56[2];
-    f16_lookup__aero_CZq_table_def__grad(t10, t56); /* aero_czq */
-    const double t57 = t54*t55[0] - 0.19*(0.04*t12) + t8*t56[0]; /* aero_cz */
-    const double t58 = cos(x[6]);
-    const double t59 = t52*t58;
-    f[2] = 0.001569465730323412*(t24*t57) + t59 + x[0]*x[4] - x[1]*x[3]; /* der(w) */
-    double t60[3];
-    f16_lookup__aero_dndr_table_def__grad(t44, t10, t60); /* aero_dcndr */
-    double t61[3];
-    f16_lookup__aero_dnda_table_def__grad(t44, t10, t61); /* aero_dcnda */
-    const double t62 = fabs(t44); /* aero_absbeta */
+    const double t50 = 0.001569465730323412*3e+02;
+    const double t51 = t50*t23;
+    const double t52 = sin(x[6]);
+    const double t53 = cos(x[7]);
+    const double t54 = p[2]*t53;
+    const double t55 = t54*t52;
+    f[1] = t51*t49 + t55 + x[2]*x[3] - x[0]*x[5]; /* der(v) */
+    const double t56 = 1.0 - 0.00030461741909055623*(t44*t44);
+    double t57[2];
+    f16_lookup__aero_CZ0_table_def__grad(t10, t57); /* aero_czt */
+    double t58[2];
+    f16_lookup__aero_CZq_table_def__grad(t10, t58); /* aero_czq */
+    const double t59 = t56*t57[0] - 0.04*0.19*t12 + t8*t58[0]; /* aero_cz */
+    const double t60 = cos(x[6]);
+    const double t61 = t54*t60;
+    f[2] = t51*t59 + t61 + x[0]*x[4] - x[1]*x[3]; /* der(w) */
+    double t62[3];
+    f16_lookup__aero_dndr_table_def__grad(t44, t10, t62); /* aero_dcndr */
     double t63[3];
-    f16_lookup__aero_Cn0_table_def__grad(t62, t10, t63); /* aero_absCn0 */
-    double t64[2];
-    f16_lookup__aero_Cnp_table_def__grad(t10, t64); /* aero_cnp */
-    double t65[2];
-    f16_lookup__aero_Cnr_table_def__grad(t10, t65); /* aero_cnr */
-    const double t66 = x[3]*t64[0] + x[5]*t65[0];
-    const double t67 = t39*t60[0] + t40*t61[0] + ((-t44) > 0 ? (-t63[0]) : t63[0]) + t66*t48; /* aero_cn */
-    const double t68 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
-    const double t69 = t67 - 0.03333333333333333*(t49*t68); /* Cn */
-    const double t70 = 9e+03*t23;
-    const double t71 = 982.0*x[4];
-    const double t72 = 46318.0*x[3];
-    const double t73 = t71*x[5] + t72*x[4] - t70*t69 - p[3]*x[4]; /* -Nz_tot */
-    double t74[3];
-    f16_lookup__aero_dldr_table_def__grad(t44, t10, t74); /* aero_dcldr */
-    double t75[3];
-    f16_lookup__aero_dlda_table_def__grad(t44, t10, t75); /* aero_dclda */
-    double t76[3];
-    f16_lookup__aero_Cl0_table_def__grad(t62, t10, t76); /* aero_absCl0 */
-    double t77[2];
-    f16_lookup__aero_Clp_table_def__grad(t10, t77); /* aero_clp */
-    double t78[2];
-    f16_lookup__aero_Clr_table_def__grad(t10, t78); /* aero_clr */
-    const double t79 = x[3]*t77[0] + x[5]*t78[0];
-    const double t80 = t39*t74[0] + t40*t75[0] + ((-t44) > 0 ? (-t76[0]) : t76[0]) + t79*t48; /* aero_cl */
-    const double t81 = 7286.0*x[4];
-    const double t82 = t81*x[5] - t70*t80 - t71*x[3]; /* -Lx_tot */
-    f[3] = 1.6715887265354995e-09*(-982.0*t73 - 6.31e+04*t82); /* der(p) */
-    double t83[2];
-    f16_lookup__aero_Cmq_table_def__grad(t10, t83); /* aero_cmq */
-    double t84[3];
-    f16_lookup__aero_Cm0_table_def__grad(t12, t10, t84); /* aero_cmt */
-    const double t85 = t8*t83[0] + t84[0]; /* aero_cm */
-    const double t86 = t85 + 0.08833922261484099*(t57*t68); /* Cm */
-    const double t87 = 3396.0*t23;
-    const double t88 = 53604.0*x[3];
-    f[4] = 1.7916651736123554e-05*(982.0*(x[5]*x[5] - x[3]*x[3]) + t87*t86 + t88*x[5] - p[3]*x[5]); /* der(q) */
-    f[5] = 1.6715887265354995e-09*(-982.0*t82 - 9496.0*t73); /* der(r) */
-    const double t89 = x[4]*t50 + x[5]*t58;
-    const double t90 = tan(x[7]);
-    f[6] = x[3] + t89*t90; /* der(phi) */
-    const double t91 = x[4]*t58 - x[5]*t50;
-    f[7] = t91; /* der(theta) */
-    const double t92 = 1.0 - t32;
-    const double t93 = x[0]*t41;
-    const double t94 = t93*t27;
-    const double t95 = (t25 > 0 ? 1.0 : 0.0);
-    const double t96 = t92*t95;
-    const double t97 = (t25 > 0 ? 0.0 : 1.0);
-    const double t98 = t32*t95 + (1.0 + t35)*t97;
-    const double t99 = t35*t97;
-    const double t100 = t99*(t94*t33[1]) - t96*(t94*t30[1]) - t98*(t94*t29[1]);
-    const double t101 = t22*t4;
-    const double t102 = t101*t93;
-    const double t103 = 3e+02*t14;
-    const double t104 = ((t4 - 0.1) >= 0 ? 1.0 : 0.0);
-    const double t105 = 2.0*(t93*t104);
-    const double t106 = t6*t6;
-    const double t107 = t7*t106;
-    const double t108 = t107*t105;
-    const double t109 = 1.0/(t0 + t2);
-    const double t110 = x[2]*t109;
-    const double t111 = 57.29577951308232*t110;
-    const double t112 = t108*t11[0] + t8*(t111*t11[1]) + t111*t13[2];
-    fx[0] = 0.001569465730323412*(t103*t102 - t100 - t24*t112); /* X_u */
-    const double t113 = t41*t41;
-    const double t114 = 1.0 - t1*t113;
-    const double t115 = 1.0/sqrt(t114);
-    const double t116 = x[1]*t113;
-    const double t117 = t116*t115;
-    const double t118 = t117*t93;
-    const double t119 = 57.29577951308232*t118;
-    const double t120 = x[3]*t48;
-    const double t121 = x[5]*t48;
-    const double t122 = 3e+01*t106;
-    const double t123 = t122*t105;
-    const double t124 = t120*(t111*t45[1]) + t121*(t111*t46[1]) + t47*t123 - 0.02*t119;
-    fx[1] = -x[5] - 0.001569465730323412*(3e+02*(t124*t23 - t49*t102)); /* Y_u */
-    const double t125 = 0.0006092348381811125*t44;
-    const double t126 = t125*t55[0];
-    const double t127 = t108*t56[0] + t8*(t111*t56[1]) - (t126*t119 - t54*(t111*t55[1]));
-    fx[2] = x[4] - 0.001569465730323412*(3e+02*(t127*t23 - t57*t102)); /* Z_u */
-    const double t128 = ((-t44) > 0 ? 0.0 : 1.0) - ((-t44) > 0 ? 1.0 : 0.0);
-    const double t129 = ((t44) >= 0 ? 1.0 : -1.0);
-    const double t130 = t119*t129;
-    const double t131 = t128*(t111*t63[2] + t130*t63[1]) + (t119*t61[1] + t111*t61[2])*t40 + (t119*t60[1] + t111*t60[2])*t39 + t120*(t111*t64[1]) + t121*(t111*t65[1]) + t66*t123;
-    const double t132 = 0.03333333333333333*t68;
-    const double t133 = t131 - t132*t124;
-    const double t134 = 9e+03*(t133*t23 - t69*t102);
-    const double t135 = t128*(t111*t76[2] + t130*t76[1]) + (t119*t75[1] + t111*t75[2])*t40 + (t119*t74[1] + t111*t74[2])*t39 + t120*(t111*t77[1]) + t121*(t111*t78[1]) + t79*t123;
-    const double t136 = 9e+03*(t135*t23 - t80*t102);
-    fx[3] = -1.6415001294578605e-06*t134 - 0.00010547724864439002*t136; /* L_u */
-    const double t137 = t108*t83[0] + t8*(t111*t83[1]) + t111*t84[2];
-    const double t138 = 0.08833922261484099*t68;
-    const double t139 = t137 + t138*t127;
-    fx[4] = -1.7916651736123554e-05*(3396.0*(t139*t23 - t86*t102)); /* M_u */
-    fx[5] = -1.6415001294578605e-06*t136 - 1.5873406547181105e-05*t134; /* N_u */
-    const double t140 = t42*t27;
-    const double t141 = t96*(t140*t30[1]) + t98*(t140*t29[1]) - t99*(t140*t33[1]);
-    const double t142 = 2.0*(t42*t104);
-    const double t143 = t107*t142;
-    const double t144 = t143*t11[0];
-    const double t145 = t101*t42;
-    fx[8] = x[5] + 0.001569465730323412*(t141 + t103*t145 - t24*t144); /* X_v */
-    const double t146 = t116*t42 - t41;
-    const double t147 = t146*t115;
-    const double t148 = 57.29577951308232*t147;
-    const double t149 = t122*t142;
-    const double t150 = t47*t149 - 0.02*t148;
-    fx[9] = -0.001569465730323412*(3e+02*(t150*t23 - t49*t145)); /* Y_v */
-    const double t151 = t143*t56[0] - t126*t148;
-    fx[10] = -x[3] - 0.001569465730323412*(3e+02*(t151*t23 - t57*t145)); /* Z_v */
-    const double t152 = t148*t129;
-    const double t153 = -(t128*(t152*t63[1]) + t39*(t148*t60[1]) + t40*(t148*t61[1])) - t66*t149;
-    const double t154 = t153 + t132*t150;
-    const double t155 = 9e+03*(t69*t145 + t154*t23);
-    const double t156 = t128*(t152*t76[1]) + t39*(t148*t74[1]) + t40*(t148*t75[1]) + t79*t149;
-    const double t157 = 9e+03*(t156*t23 - t80*t145);
-    fx[11] = 1.6415001294578605e-06*t155 - 0.00010547724864439002*t157; /* L_v */
-    const double t158 = t143*t83[0];
-    const double t159 = t138*t151 + t158;
-    fx[12] = 1.7916651736123554e-05*(3396.0*(t86*t145 - t159*t23)); /* M_v */
-    fx[13] = 1.5873406547181105e-05*t155 - 1.6415001294578605e-06*t157; /* N_v */
-    const double t160 = x[2]*t41;
-    const double t161 = t160*t27;
-    const double t162 = t96*(t161*t30[1]) + t98*(t161*t29[1]) - t99*(t161*t33[1]);
-    const double t163 = 2.0*(t160*t104);
-    const double t164 = t107*t163;
-    const double t165 = x[0]*t109;
-    const double t166 = 57.29577951308232*t165;
-    const double t167 = t8*(t166*t11[1]) + t166*t13[2] - t164*t11[0];
-    const double t168 = t101*t160;
-    fx[16] = 0.001569465730323412*(t162 + t24*t167 + t103*t168) - x[4]; /* X_w */
-    const double t169 = t117*t160;
-    const double t170 = 57.29577951308232*t169;
-    const double t171 = t122*t163;
-    const double t172 = t47*t171 - t120*(t166*t45[1]) - t121*(t166*t46[1]) - 0.02*t170;
-    fx[17] = x[3] + 0.001569465730323412*(3e+02*(t49*t168 - t172*t23)); /* Y_w */
-    const double t173 = t164*t56[0] - (t126*t170 + t54*(t166*t55[1])) - t8*(t166*t56[1]);
-    fx[18] = -0.001569465730323412*(3e+02*(t173*t23 - t57*t168)); /* Z_w */
-    const double t174 = t170*t129;
-    const double t175 = (t166*t61[2] - t170*t61[1])*t40 + (t166*t60[2] - t170*t60[1])*t39 + (t166*t63[2] - t174*t63[1])*t128 + t120*(t166*t64[1]) + t121*(t166*t65[1]) - t66*t171;
-    const double t176 = t175 + t132*t172;
-    const double t177 = 9e+03*(t176*t23 + t69*t168);
-    const double t178 = (t166*t75[2] - t170*t75[1])*t40 + (t166*t74[2] - t170*t74[1])*t39 - (t174*t76[1] - t166*t76[2])*t128 + t120*(t166*t77[1]) + t121*(t166*t78[1]) - t79*t171;
-    const double t179 = 9e+03*(t178*t23 + t80*t168);
-    fx[19] = 1.6415001294578605e-06*t177 + 0.00010547724864439002*t179; /* L_w */
-    const double t180 = t8*(t166*t83[1]) + t166*t84[2] - t164*t83[0];
-    const double t181 = t138*t173 - t180;
-    fx[20] = -1.7916651736123554e-05*(3396.0*(t181*t23 - t86*t168)); /* M_w */
-    fx[21] = 1.6415001294578605e-06*t179 + 1.5873406547181105e-05*t177; /* N_w */
-    const double t182 = t48*t45[0];
-    fx[25] = x[2] + 0.001569465730323412*(t24*t182); /* Y_p */
+    f16_lookup__aero_dnda_table_def__grad(t44, t10, t63); /* aero_dcnda */
+    const double t64 = fabs(t44); /* aero_absbeta */
+    double t65[3];
+    f16_lookup__aero_Cn0_table_def__grad(t64, t10, t65); /* aero_absCn0 */
+    double t66[2];
+    f16_lookup__aero_Cnp_table_def__grad(t10, t66); /* aero_cnp */
+    double t67[2];
+    f16_lookup__aero_Cnr_table_def__grad(t10, t67); /* aero_cnr */
+    const double t68 = x[3]*t66[0] + x[5]*t67[0];
+    const double t69 = t39*t62[0] + t40*t63[0] + ((-t44) > 0 ? (-t65[0]) : t65[0]) + t68*t48; /* aero_cn */
+    const double t70 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
+    const double t71 = 0.03333333333333333*t70;
+    const double t72 = t69 - t71*t49; /* Cn */
+    const double t73 = 9e+03*t23;
+    const double t74 = 982.0*x[4];
+    const double t75 = 46318.0*x[3];
+    const double t76 = t74*x[5] + t75*x[4] - t73*t72 - p[3]*x[4]; /* -Nz_tot */
+    double t77[3];
+    f16_lookup__aero_dldr_table_def__grad(t44, t10, t77); /* aero_dcldr */
+    double t78[3];
+    f16_lookup__aero_dlda_table_def__grad(t44, t10, t78); /* aero_dclda */
+    double t79[3];
+    f16_lookup__aero_Cl0_table_def__grad(t64, t10, t79); /* aero_absCl0 */
+    double t80[2];
+    f16_lookup__aero_Clp_table_def__grad(t10, t80); /* aero_clp */
+    double t81[2];
+    f16_lookup__aero_Clr_table_def__grad(t10, t81); /* aero_clr */
+    const double t82 = x[3]*t80[0] + x[5]*t81[0];
+    const double t83 = t39*t77[0] + t40*t78[0] + ((-t44) > 0 ? (-t79[0]) : t79[0]) + t82*t48; /* aero_cl */
+    const double t84 = 7286.0*x[4];
+    const double t85 = t84*x[5] - t73*t83 - t74*x[3]; /* -Lx_tot */
+    f[3] = 1.6715887265354995e-09*(-982.0*t76 - 6.31e+04*t85); /* der(p) */
+    double t86[2];
+    f16_lookup__aero_Cmq_table_def__grad(t10, t86); /* aero_cmq */
+    double t87[3];
+    f16_lookup__aero_Cm0_table_def__grad(t12, t10, t87); /* aero_cmt */
+    const double t88 = t8*t86[0] + t87[0]; /* aero_cm */
+    const double t89 = 0.08833922261484099*t70;
+    const double t90 = t88 + t89*t59; /* Cm */
+    const double t91 = 53604.0*x[3];
+    f[4] = 1.7916651736123554e-05*(982.0*(x[5]*x[5] - x[3]*x[3]) + 3396.0*t90*t23 + t91*x[5] - p[3]*x[5]); /* der(q) */
+    f[5] = 1.6715887265354995e-09*(-982.0*t85 - 9496.0*t76); /* der(r) */
+    const double t92 = x[4]*t52 + x[5]*t60;
+    const double t93 = tan(x[7]);
+    f[6] = x[3] + t92*t93; /* der(phi) */
+    const double t94 = x[4]*t60 - x[5]*t52;
+    f[7] = t94; /* der(theta) */
+    const double t95 = 1.0 - t32;
+    const double t96 = x[0]*t41;
+    const double t97 = t96*t27;
+    const double t98 = (t25 > 0 ? 1.0 : 0.0);
+    const double t99 = t95*t98;
+    const double t100 = t99*t30[1];
+    const double t101 = (t25 > 0 ? 0.0 : 1.0);
+    const double t102 = t32*t98 + (1.0 + t35)*t101;
+    const double t103 = t102*t29[1];
+    const double t104 = t35*t101;
+    const double t105 = t104*t33[1];
+    const double t106 = t105*t97 - t100*t97 - t103*t97;
+    const double t107 = t22*t4;
+    const double t108 = t107*t96;
+    const double t109 = ((t4 - 0.1) >= 0 ? 1.0 : 0.0);
+    const double t110 = 2.0*t109;
+    const double t111 = t110*t96;
+    const double t112 = t6*t6;
+    const double t113 = t7*t112;
+    const double t114 = t113*t111;
+    const double t115 = 1.0/(t0 + t2);
+    const double t116 = x[2]*t115;
+    const double t117 = 57.29577951308232*t116;
+    const double t118 = t8*t117;
+    const double t119 = t114*t11[0] + t118*t11[1] + t117*t13[2];
+    const double t120 = 3e+02*t23;
+    fx[0] = 0.001569465730323412*(t24*t108 - t106 - t120*t119); /* X_u */
+    const double t121 = t41*t41;
+    const double t122 = 1.0 - t1*t121;
+    const double t123 = 1.0/sqrt(t122);
+    const double t124 = x[1]*t121;
+    const double t125 = t124*t123;
+    const double t126 = t125*t96;
+    const double t127 = 57.29577951308232*t126;
+    const double t128 = x[3]*t48;
+    const double t129 = t128*t117;
+    const double t130 = x[5]*t48;
+    const double t131 = t130*t117;
+    const double t132 = 3e+01*t112;
+    const double t133 = t132*t111;
+    const double t134 = t129*t45[1] + t131*t46[1] + t47*t133 - 0.02*t127;
+    fx[1] = -x[5] - t50*(t134*t23 - t49*t108); /* Y_u */
+    const double t135 = t56*t57[1];
+    const double t136 = 0.0006092348381811125*t44;
+    const double t137 = t136*t57[0];
+    const double t138 = t114*t58[0] + t118*t58[1] - (t137*t127 - t135*t117);
+    fx[2] = x[4] - t50*(t138*t23 - t59*t108); /* Z_u */
+    const double t139 = ((-t44) > 0 ? 0.0 : 1.0) - ((-t44) > 0 ? 1.0 : 0.0);
+    const double t140 = ((t44) >= 0 ? 1.0 : -1.0);
+    const double t141 = t127*t140;
+    const double t142 = t139*(t117*t65[2] + t141*t65[1]) + (t127*t63[1] + t117*t63[2])*t40 + (t127*t62[1] + t117*t62[2])*t39 + t129*t66[1] + t131*t67[1] + t68*t133;
+    const double t143 = t142 - t71*t134;
+    const double t144 = 9e+03*(t143*t23 - t72*t108);
+    const double t145 = t139*(t117*t79[2] + t141*t79[1]) + (t127*t78[1] + t117*t78[2])*t40 + (t127*t77[1] + t117*t77[2])*t39 + t129*t80[1] + t131*t81[1] + t82*t133;
+    const double t146 = 9e+03*(t145*t23 - t83*t108);
+    fx[3] = -1.6415001294578605e-06*t144 - 0.00010547724864439002*t146; /* L_u */
+    const double t147 = t114*t86[0] + t118*t86[1] + t117*t87[2];
+    const double t148 = t147 + t89*t138;
+    const double t149 = 1.7916651736123554e-05*3396.0;
+    fx[4] = -t149*(t148*t23 - t90*t108); /* M_u */
+    fx[5] = -1.6415001294578605e-06*t146 - 1.5873406547181105e-05*t144; /* N_u */
+    const double t150 = t42*t27;
+    const double t151 = t100*t150 + t103*t150 - t105*t150;
+    const double t152 = t110*t42;
+    const double t153 = t113*t152;
+    const double t154 = t153*t11[0];
+    const double t155 = t107*t42;
+    fx[8] = x[5] + 0.001569465730323412*(t151 + t24*t155 - t120*t154); /* X_v */
+    const double t156 = t124*t42 - t41;
+    const double t157 = t156*t123;
+    const double t158 = 57.29577951308232*t157;
+    const double t159 = t132*t152;
+    const double t160 = t47*t159 - 0.02*t158;
+    fx[9] = -t50*(t160*t23 - t49*t155); /* Y_v */
+    const double t161 = t153*t58[0] - t137*t158;
+    fx[10] = -x[3] - t50*(t161*t23 - t59*t155); /* Z_v */
+    const double t162 = t158*t140;
+    const double t163 = t139*t162;
+    const double t164 = t39*t158;
+    const double t165 = t40*t158;
+    const double t166 = -(t163*t65[1] + t164*t62[1] + t165*t63[1]) - t68*t159;
+    const double t167 = t166 + t71*t160;
+    const double t168 = 9e+03*(t72*t155 + t167*t23);
+    const double t169 = t163*t79[1] + t164*t77[1] + t165*t78[1] + t82*t159;
+    const double t170 = 9e+03*(t169*t23 - t83*t155);
+    fx[11] = 1.6415001294578605e-06*t168 - 0.00010547724864439002*t170; /* L_v */
+    const double t171 = t153*t86[0];
+    const double t172 = t89*t161 + t171;
+    fx[12] = t149*(t90*t155 - t172*t23); /* M_v */
+    fx[13] = 1.5873406547181105e-05*t168 - 1.6415001294578605e-06*t170; /* N_v */
+    const double t173 = x[2]*t41;
+    const double t174 = t173*t27;
+    const double t175 = t100*t174 + t103*t174 - t105*t174;
+    const double t176 = t110*t173;
+    const double t177 = t113*t176;
+    const double t178 = x[0]*t115;
+    const double t179 = 57.29577951308232*t178;
+    const double t180 = t8*t179;
+    const double t181 = t180*t11[1] + t179*t13[2] - t177*t11[0];
+    const double t182 = t107*t173;
+    fx[16] = 0.001569465730323412*(t175 + t120*t181 + t24*t182) - x[4]; /* X_w */
+    const double t183 = t128*t179;
+    const double t184 = t130*t179;
+    const double t185 = t125*t173;
+    const double t186 = 57.29577951308232*t185;
+    const double t187 = t132*t176;
+    const double t188 = t47*t187 - t183*t45[1] - t184*t46[1] - 0.02*t186;
+    fx[17] = x[3] + t50*(t49*t182 - t188*t23); /* Y_w */
+    const double t189 = t177*t58[0] - (t137*t186 + t135*t179) - t180*t58[1];
+    fx[18] = -t50*(t189*t23 - t59*t182); /* Z_w */
+    const double t190 = t186*t140;
+    const double t191 = (t179*t63[2] - t186*t63[1])*t40 + (t179*t62[2] - t186*t62[1])*t39 + (t179*t65[2] - t190*t65[1])*t139 + t183*t66[1] + t184*t67[1] - t68*t187;
+    const double t192 = t191 + t71*t188;
+    const double t193 = 9e+03*(t192*t23 + t72*t182);
+    const double t194 = (t179*t78[2] - t186*t78[1])*t40 + (t179*t77[2] - t186*t77[1])*t39 - (t190*t79[1] - t179*t79[2])*t139 + t183*t80[1] + t184*t81[1] - t82*t187;
+    const double t195 = 9e+03*(t194*t23 + t83*t182);
+    fx[19] = 1.6415001294578605e-06*t193 + 0.00010547724864439002*t195; /* L_w */
+    const double t196 = t180*t86[1] + t179*t87[2] - t177*t86[0];
+    const double t197 = t89*t189 - t196;
+    fx[20] = -t149*(t197*t23 - t90*t182); /* M_w */
+    fx[21] = 1.6415001294578605e-06*t195 + 1.5873406547181105e-05*t193; /* N_w */
+    const double t198 = t48*t45[0];
+    fx[25] = x[2] + t51*t198; /* Y_p */
     fx[26] = -x[1]; /* Z_p */
-    const double t183 = t48*t64[0];
-    const double t184 = t132*t182 - t183;
-    const double t185 = t70*t184 + 46318.0*x[4];
-    const double t186 = t48*t77[0];
-    const double t187 = t71 + t70*t186;
-    fx[27] = 0.00010547724864439002*t187 - 1.6415001294578605e-06*t185; /* L_p */
+    const double t199 = t48*t66[0];
+    const double t200 = t71*t198 - t199;
+    const double t201 = t73*t200 + 46318.0*x[4];
+    const double t202 = t48*t80[0];
+    const double t203 = t74 + t73*t202;
+    fx[27] = 0.00010547724864439002*t203 - 1.6415001294578605e-06*t201; /* L_p */
     fx[28] = 1.7916651736123554e-05*(53604.0*x[5] - 1964.0*x[3]); /* M_p */
-    fx[29] = 1.6415001294578605e-06*t187 - 1.5873406547181105e-05*t185; /* N_p */
+    fx[29] = 1.6415001294578605e-06*t203 - 1.5873406547181105e-05*t201; /* N_p */
     fx[30] = 1.0; /* phi_p */
-    const double t188 = 11.32*t6;
-    const double t189 = t188*t11[0];
-    fx[32] = 0.001569465730323412*(t24*t189) - x[2]; /* X_q */
-    const double t190 = t188*t56[0];
-    fx[34] = x[0] + 0.001569465730323412*(t24*t190); /* Z_q */
-    const double t191 = 982.0*x[5] + t72 - p[3];
-    const double t192 = 7286.0*x[5] - 982.0*x[3];
-    fx[35] = -1.6415001294578605e-06*t191 - 0.00010547724864439002*t192; /* L_q */
-    const double t193 = t188*t83[0];
-    const double t194 = t138*t190 + t193;
-    fx[36] = 1.7916651736123554e-05*(t87*t194); /* M_q */
-    fx[37] = -1.6415001294578605e-06*t192 - 1.5873406547181105e-05*t191; /* N_q */
-    fx[38] = t50*t90; /* phi_q */
-    fx[39] = t58; /* theta_q */
+    const double t204 = 11.32*t6;
+    const double t205 = t204*t11[0];
+    fx[32] = t51*t205 - x[2]; /* X_q */
+    const double t206 = t204*t58[0];
+    fx[34] = x[0] + t51*t206; /* Z_q */
+    const double t207 = 982.0*x[5] + t75 - p[3];
+    const double t208 = 7286.0*x[5] - 982.0*x[3];
+    fx[35] = -1.6415001294578605e-06*t207 - 0.00010547724864439002*t208; /* L_q */
+    const double t209 = t204*t86[0];
+    const double t210 = t89*t206 + t209;
+    const double t211 = t149*t23;
+    fx[36] = t211*t210; /* M_q */
+    fx[37] = -1.6415001294578605e-06*t208 - 1.5873406547181105e-05*t207; /* N_q */
+    fx[38] = t52*t93; /* phi_q */
+    fx[39] = t60; /* theta_q */
     fx[40] = x[1]; /* X_r */
-    const double t195 = t48*t46[0];
-    fx[41] = 0.001569465730323412*(t24*t195) - x[0]; /* Y_r */
-    const double t196 = t48*t65[0];
-    const double t197 = t132*t195 - t196;
-    const double t198 = t71 + t70*t197;
-    const double t199 = t48*t78[0];
-    const double t200 = t70*t199 - t81;
-    fx[43] = 0.00010547724864439002*t200 - 1.6415001294578605e-06*t198; /* L_r */
-    fx[44] = 1.7916651736123554e-05*(1964.0*x[5] + t88 - p[3]); /* M_r */
-    fx[45] = 1.6415001294578605e-06*t200 - 1.5873406547181105e-05*t198; /* N_r */
-    fx[46] = t58*t90; /* phi_r */
-    fx[47] = -t50; /* theta_r */
-    fx[49] = t59; /* Y_phi */
-    fx[50] = -t53; /* Z_phi */
-    fx[54] = t91*t90; /* phi_phi */
-    fx[55] = -t89; /* theta_phi */
-    fx[56] = -t52; /* X_theta */
-    fx[57] = -t38*t50; /* Y_theta */
-    fx[58] = -t38*t58; /* Z_theta */
-    fx[62] = (1.0 + t90*t90)*t89; /* phi_theta */
-    const double t201 = t31*t95 + t34*t97;
-    const double t202 = 0.02*t201;
-    fu[0] = -0.001569465730323412*(t202); /* X_throttle */
-    const double t203 = 57.29577951308232*t13[1];
-    fu[8] = 0.001569465730323412*(t24*t203); /* X_de */
-    fu[10] = -0.001569465730323412*(130.63437728982768*t23); /* Z_de */
-    const double t204 = 57.29577951308232*t84[1];
-    const double t205 = 0.03846713112185739*t68 - t204;
-    fu[12] = -1.7916651736123554e-05*(t87*t205); /* M_de */
-    fu[17] = 0.001569465730323412*(18.048170546620934*t23); /* Y_da */
-    const double t206 = 2.8647889756541165*t61[0];
-    const double t207 = t206 - 0.0020053522829578817*t68;
-    const double t208 = t70*t207;
-    const double t209 = 2.8647889756541165*t75[0];
-    const double t210 = t70*t209;
-    fu[19] = 1.6415001294578605e-06*t208 + 0.00010547724864439002*t210; /* L_da */
-    fu[21] = 1.6415001294578605e-06*t210 + 1.5873406547181105e-05*t208; /* N_da */
-    fu[25] = 0.001569465730323412*(49.27437038125079*t23); /* Y_dr */
-    const double t211 = 1.909859317102744*t60[0];
-    const double t212 = t211 - 0.005474930042361199*t68;
-    const double t213 = t70*t212;
-    const double t214 = 1.909859317102744*t74[0];
-    const double t215 = t70*t214;
-    fu[27] = 1.6415001294578605e-06*t213 + 0.00010547724864439002*t215; /* L_dr */
-    fu[29] = 1.6415001294578605e-06*t215 + 1.5873406547181105e-05*t213; /* N_dr */
+    const double t212 = t48*t46[0];
+    fx[41] = t51*t212 - x[0]; /* Y_r */
+    const double t213 = t48*t67[0];
+    const double t214 = t71*t212 - t213;
+    const double t215 = t74 + t73*t214;
+    const double t216 = t48*t81[0];
+    const double t217 = t73*t216 - t84;
+    fx[43] = 0.00010547724864439002*t217 - 1.6415001294578605e-06*t215; /* L_r */
+    fx[44] = 1.7916651736123554e-05*(1964.0*x[5] + t91 - p[3]); /* M_r */
+    fx[45] = 1.6415001294578605e-06*t217 - 1.5873406547181105e-05*t215; /* N_r */
+    fx[46] = t60*t93; /* phi_r */
+    fx[47] = -t52; /* theta_r */
+    fx[49] = t61; /* Y_phi */
+    fx[50] = -t55; /* Z_phi */
+    fx[54] = t94*t93; /* phi_phi */
+    fx[55] = -t92; /* theta_phi */
+    fx[56] = -t54; /* X_theta */
+    fx[57] = -t38*t52; /* Y_theta */
+    fx[58] = -t38*t60; /* Z_theta */
+    fx[62] = (1.0 + t93*t93)*t92; /* phi_theta */
+    const double t218 = t31*t98 + t34*t101;
+    const double t219 = 0.02*t218;
+    fu[0] = -0.001569465730323412*t219; /* X_throttle */
+    const double t220 = 57.29577951308232*t13[1];
+    fu[8] = t51*t220; /* X_de */
+    const double t221 = 0.001569465730323412*t23;
+    fu[10] = -130.63437728982768*t221; /* Z_de */
+    const double t222 = 57.29577951308232*t87[1];
+    const double t223 = 0.03846713112185739*t70 - t222;
+    fu[12] = -t211*t223; /* M_de */
+    fu[17] = 18.048170546620934*t221; /* Y_da */
+    const double t224 = 2.8647889756541165*t63[0];
+    const double t225 = t224 - 0.0020053522829578817*t70;
+    const double t226 = t73*t225;
+    const double t227 = 2.8647889756541165*t78[0];
+    const double t228 = t73*t227;
+    fu[19] = 1.6415001294578605e-06*t226 + 0.00010547724864439002*t228; /* L_da */
+    fu[21] = 1.6415001294578605e-06*t228 + 1.5873406547181105e-05*t226; /* N_da */
+    fu[25] = 49.27437038125079*t221; /* Y_dr */
+    const double t229 = 1.909859317102744*t62[0];
+    const double t230 = t229 - 0.005474930042361199*t70;
+    const double t231 = t73*t230;
+    const double t232 = 1.909859317102744*t77[0];
+    const double t233 = t73*t232;
+    fu[27] = 1.6415001294578605e-06*t231 + 0.00010547724864439002*t233; /* L_dr */
+    fu[29] = 1.6415001294578605e-06*t233 + 1.5873406547181105e-05*t231; /* N_dr */
     y[0] = t20; /* T_air */
     y[1] = t21; /* p_air */
     y[2] = t22; /* rho */
@@ -2684,129 +2737,128 @@ int f16_eval(const double *x, const double *xd, const double *u,
     y[8] = t23; /* qbar */
     y[9] = t14; /* CX */
     y[10] = t49; /* CY */
-    y[11] = t57; /* CZ */
-    y[12] = t80; /* Cl_mrc */
-    y[13] = t85; /* Cm_mrc */
-    y[14] = t67; /* Cn_mrc */
-    y[15] = t80; /* Cl */
-    y[16] = t86; /* Cm */
-    y[17] = t69; /* Cn */
-    const double t216 = sin(t9);
-    const double t217 = cos(t9);
-    const double t218 = t57*t217 - t14*t216; /* -CL */
-    y[18] = -t218; /* CL */
-    const double t219 = sin(t43);
-    const double t220 = t57*t216 + t14*t217;
-    const double t221 = cos(t43);
-    y[19] = -t49*t219 - t220*t221; /* CD */
+    y[11] = t59; /* CZ */
+    y[12] = t83; /* Cl_mrc */
+    y[13] = t88; /* Cm_mrc */
+    y[14] = t69; /* Cn_mrc */
+    y[15] = t83; /* Cl */
+    y[16] = t90; /* Cm */
+    y[17] = t72; /* Cn */
+    const double t234 = sin(t9);
+    const double t235 = cos(t9);
+    const double t236 = t59*t235 - t14*t234; /* -CL */
+    y[18] = -t236; /* CL */
+    const double t237 = sin(t43);
+    const double t238 = t59*t234 + t14*t235;
+    const double t239 = cos(t43);
+    y[19] = -t49*t237 - t238*t239; /* CD */
     y[20] = t36; /* engine_thrust */
-    const double t222 = x[1]*t50;
-    const double t223 = x[2]*t58;
-    const double t224 = t222*t51 + t223*t51 - x[0]*t37;
-    y[21] = asin(-t224*t41); /* gamma */
-    yx[4] = t93; /* V_u */
-    yx[5] = -t110; /* alpha_u */
-    yx[6] = -t118; /* beta_u */
-    yx[7] = t94; /* Mach_u */
-    yx[8] = t102; /* qbar_u */
-    yx[9] = -t112; /* CX_u */
-    yx[10] = -t124; /* CY_u */
-    yx[11] = -t127; /* CZ_u */
-    const double t225 = -t135;
-    yx[12] = t225; /* Cl_mrc_u */
-    yx[13] = -t137; /* Cm_mrc_u */
-    yx[14] = -t131; /* Cn_mrc_u */
-    yx[15] = t225; /* Cl_u */
-    yx[16] = -t139; /* Cm_u */
-    yx[17] = -t133; /* Cn_u */
-    yx[18] = t127*t217 - t220*t110 - t112*t216; /* CL_u */
-    const double t226 = t216*t221;
-    const double t227 = t49*t221 - t220*t219;
-    const double t228 = t218*t221;
-    const double t229 = t221*t217;
-    yx[19] = t226*t127 + t227*t118 + t228*t110 + t124*t219 + t229*t112; /* CD_u */
-    yx[20] = -t100; /* engine_thrust_u */
-    const double t230 = t224*t113;
-    const double t231 = 1.0 - t224*t224*t113;
-    const double t232 = 1.0/sqrt(t231);
-    yx[21] = (t230*t93 + t41*t37)*t232; /* gamma_u */
+    const double t240 = x[1]*t52;
+    const double t241 = x[2]*t60;
+    const double t242 = t240*t53 + t241*t53 - x[0]*t37;
+    y[21] = asin(-t242*t41); /* gamma */
+    yx[4] = t96; /* V_u */
+    yx[5] = -t116; /* alpha_u */
+    yx[6] = -t126; /* beta_u */
+    yx[7] = t97; /* Mach_u */
+    yx[8] = t108; /* qbar_u */
+    yx[9] = -t119; /* CX_u */
+    yx[10] = -t134; /* CY_u */
+    yx[11] = -t138; /* CZ_u */
+    const double t243 = -t145;
+    yx[12] = t243; /* Cl_mrc_u */
+    yx[13] = -t147; /* Cm_mrc_u */
+    yx[14] = -t142; /* Cn_mrc_u */
+    yx[15] = t243; /* Cl_u */
+    yx[16] = -t148; /* Cm_u */
+    yx[17] = -t143; /* Cn_u */
+    yx[18] = t138*t235 - t238*t116 - t119*t234; /* CL_u */
+    const double t244 = t234*t239;
+    const double t245 = t49*t239 - t238*t237;
+    const double t246 = t236*t239;
+    const double t247 = t239*t235;
+    yx[19] = t244*t138 + t245*t126 + t246*t116 + t134*t237 + t247*t119; /* CD_u */
+    yx[20] = -t106; /* engine_thrust_u */
+    const double t248 = t242*t121;
+    const double t249 = 1.0 - t242*t242*t121;
+    const double t250 = 1.0/sqrt(t249);
+    yx[21] = (t248*t96 + t41*t37)*t250; /* gamma_u */
     yx[26] = t42; /* V_v */
-    yx[28] = -t147; /* beta_v */
-    yx[29] = t140; /* Mach_v */
-    yx[30] = t145; /* qbar_v */
-    yx[31] = -t144; /* CX_v */
-    yx[32] = -t150; /* CY_v */
-    yx[33] = -t151; /* CZ_v */
-    const double t233 = -t156;
-    yx[34] = t233; /* Cl_mrc_v */
-    yx[35] = -t158; /* Cm_mrc_v */
-    yx[36] = t153; /* Cn_mrc_v */
-    yx[37] = t233; /* Cl_v */
-    yx[38] = -t159; /* Cm_v */
-    yx[39] = t154; /* Cn_v */
-    yx[40] = t151*t217 - t144*t216; /* CL_v */
-    yx[41] = t227*t147 + t150*t219 + t226*t151 + t229*t144; /* CD_v */
-    yx[42] = t141; /* engine_thrust_v */
-    const double t234 = t41*t51;
-    yx[43] = (t230*t42 - t234*t50)*t232; /* gamma_v */
-    yx[48] = t160; /* V_w */
-    yx[49] = t165; /* alpha_w */
-    yx[50] = -t169; /* beta_w */
-    yx[51] = t161; /* Mach_w */
-    yx[52] = t168; /* qbar_w */
-    yx[53] = t167; /* CX_w */
-    yx[54] = -t172; /* CY_w */
-    yx[55] = -t173; /* CZ_w */
-    yx[56] = t178; /* Cl_mrc_w */
-    yx[57] = t180; /* Cm_mrc_w */
-    yx[58] = t175; /* Cn_mrc_w */
-    yx[59] = t178; /* Cl_w */
-    yx[60] = -t181; /* Cm_w */
-    yx[61] = t176; /* Cn_w */
-    yx[62] = t173*t217 + t167*t216 + t220*t165; /* CL_w */
-    yx[63] = t172*t219 + t226*t173 + t227*t169 - t228*t165 - t229*t167; /* CD_w */
-    yx[64] = t162; /* engine_thrust_w */
-    yx[65] = (t230*t160 - t234*t58)*t232; /* gamma_w */
-    yx[76] = t182; /* CY_p */
-    yx[78] = t186; /* Cl_mrc_p */
-    yx[80] = t183; /* Cn_mrc_p */
-    yx[81] = t186; /* Cl_p */
-    yx[83] = -t184; /* Cn_p */
-    yx[85] = -t182*t219; /* CD_p */
-    yx[97] = t189; /* CX_q */
-    yx[99] = t190; /* CZ_q */
-    yx[101] = t193; /* Cm_mrc_q */
-    yx[104] = t194; /* Cm_q */
-    yx[106] = t189*t216 - t190*t217; /* CL_q */
-    yx[107] = (-t189*t217 - t190*t216)*t221; /* CD_q */
-    yx[120] = t195; /* CY_r */
-    yx[122] = t199; /* Cl_mrc_r */
-    yx[124] = t196; /* Cn_mrc_r */
-    yx[125] = t199; /* Cl_r */
-    yx[127] = -t197; /* Cn_r */
-    yx[129] = -t195*t219; /* CD_r */
-    const double t235 = t232*t41;
-    yx[153] = -t235*((x[1]*t58 - x[2]*t50)*t51); /* gamma_phi */
-    yx[175] = t235*(x[0]*t51 + t222*t37 + t223*t37); /* gamma_theta */
-    yu[20] = -t202; /* engine_thrust_throttle */
-    yu[31] = t203; /* CX_de */
+    yx[28] = -t157; /* beta_v */
+    yx[29] = t150; /* Mach_v */
+    yx[30] = t155; /* qbar_v */
+    yx[31] = -t154; /* CX_v */
+    yx[32] = -t160; /* CY_v */
+    yx[33] = -t161; /* CZ_v */
+    const double t251 = -t169;
+    yx[34] = t251; /* Cl_mrc_v */
+    yx[35] = -t171; /* Cm_mrc_v */
+    yx[36] = t166; /* Cn_mrc_v */
+    yx[37] = t251; /* Cl_v */
+    yx[38] = -t172; /* Cm_v */
+    yx[39] = t167; /* Cn_v */
+    yx[40] = t161*t235 - t154*t234; /* CL_v */
+    yx[41] = t245*t157 + t160*t237 + t244*t161 + t247*t154; /* CD_v */
+    yx[42] = t151; /* engine_thrust_v */
+    const double t252 = t41*t53;
+    yx[43] = (t248*t42 - t252*t52)*t250; /* gamma_v */
+    yx[48] = t173; /* V_w */
+    yx[49] = t178; /* alpha_w */
+    yx[50] = -t185; /* beta_w */
+    yx[51] = t174; /* Mach_w */
+    yx[52] = t182; /* qbar_w */
+    yx[53] = t181; /* CX_w */
+    yx[54] = -t188; /* CY_w */
+    yx[55] = -t189; /* CZ_w */
+    yx[56] = t194; /* Cl_mrc_w */
+    yx[57] = t196; /* Cm_mrc_w */
+    yx[58] = t191; /* Cn_mrc_w */
+    yx[59] = t194; /* Cl_w */
+    yx[60] = -t197; /* Cm_w */
+    yx[61] = t192; /* Cn_w */
+    yx[62] = t189*t235 + t181*t234 + t238*t178; /* CL_w */
+    yx[63] = t188*t237 + t244*t189 + t245*t185 - t246*t178 - t247*t181; /* CD_w */
+    yx[64] = t175; /* engine_thrust_w */
+    yx[65] = (t248*t173 - t252*t60)*t250; /* gamma_w */
+    yx[76] = t198; /* CY_p */
+    yx[78] = t202; /* Cl_mrc_p */
+    yx[80] = t199; /* Cn_mrc_p */
+    yx[81] = t202; /* Cl_p */
+    yx[83] = -t200; /* Cn_p */
+    yx[85] = -t198*t237; /* CD_p */
+    yx[97] = t205; /* CX_q */
+    yx[99] = t206; /* CZ_q */
+    yx[101] = t209; /* Cm_mrc_q */
+    yx[104] = t210; /* Cm_q */
+    yx[106] = t205*t234 - t206*t235; /* CL_q */
+    yx[107] = (-t205*t235 - t206*t234)*t239; /* CD_q */
+    yx[120] = t212; /* CY_r */
+    yx[122] = t216; /* Cl_mrc_r */
+    yx[124] = t213; /* Cn_mrc_r */
+    yx[125] = t216; /* Cl_r */
+    yx[127] = -t214; /* Cn_r */
+    yx[129] = -t212*t237; /* CD_r */
+    yx[153] = -t252*(x[1]*t60 - x[2]*t52)*t250; /* gamma_phi */
+    yx[175] = (x[0]*t53 + t240*t37 + t241*t37)*t250*t41; /* gamma_theta */
+    yu[20] = -t219; /* engine_thrust_throttle */
+    yu[31] = t220; /* CX_de */
     yu[33] = -0.43544792429942564; /* CZ_de */
-    yu[35] = t204; /* Cm_mrc_de */
-    yu[38] = -t205; /* Cm_de */
-    yu[40] = 0.43544792429942564*t217 + t203*t216; /* CL_de */
-    yu[41] = (0.43544792429942564*t216 - t203*t217)*t221; /* CD_de */
+    yu[35] = t222; /* Cm_mrc_de */
+    yu[38] = -t223; /* Cm_de */
+    yu[40] = 0.43544792429942564*t235 + t220*t234; /* CL_de */
+    yu[41] = (0.43544792429942564*t234 - t220*t235)*t239; /* CD_de */
     yu[54] = 0.06016056848873645; /* CY_da */
-    yu[56] = t209; /* Cl_mrc_da */
-    yu[58] = t206; /* Cn_mrc_da */
-    yu[59] = t209; /* Cl_da */
-    yu[61] = t207; /* Cn_da */
-    yu[63] = -0.06016056848873645*t219; /* CD_da */
+    yu[56] = t227; /* Cl_mrc_da */
+    yu[58] = t224; /* Cn_mrc_da */
+    yu[59] = t227; /* Cl_da */
+    yu[61] = t225; /* Cn_da */
+    yu[63] = -0.06016056848873645*t237; /* CD_da */
     yu[76] = 0.16424790127083597; /* CY_dr */
-    yu[78] = t214; /* Cl_mrc_dr */
-    yu[80] = t211; /* Cn_mrc_dr */
-    yu[81] = t214; /* Cl_dr */
-    yu[83] = t212; /* Cn_dr */
-    yu[85] = -0.16424790127083597*t219; /* CD_dr */
+    yu[78] = t232; /* Cl_mrc_dr */
+    yu[80] = t229; /* Cn_mrc_dr */
+    yu[81] = t232; /* Cl_dr */
+    yu[83] = t230; /* Cn_dr */
+    yu[85] = -0.16424790127083597*t237; /* CD_dr */
     fx[6] = 0.0;
     fx[7] = 0.0;
     fx[14] = 0.0;

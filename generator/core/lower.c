@@ -329,11 +329,84 @@ static int build_occ(pairwork *w, const int *prod, int nprod, size_t total)
     return 0;
 }
 
+/* The item code of coefficient c (one code per value). */
+static int coef_item(aero_lowered *L, int *ncoef, double c)
+{
+    int j = 0;
+    while (j < *ncoef && L->coef[j] != c) j++;
+    if (j == *ncoef) L->coef[(*ncoef)++] = c;
+    return AERO_ITEM_COEF + j;
+}
+
+/* The numerator factors of product v as items (its |coefficient| as a
+ * coefficient item); returns how many. */
+static int factor_items(const aero_dag *g, aero_lowered *L, int v, int *out, int *ncoef)
+{
+    int k = aero_mul_factors(g, v, L->temp_of, out);
+    for (int i = 0; i < k; i++)
+        if (out[i] == -1) out[i] = coef_item(L, ncoef, fabs(g->nodes[aero_kids(g, v)[0]].v));
+    return k;
+}
+
+/* A product printed inline as a plain run of factors - not a temporary, no
+ * denominator, no sign of its own - so that the product using it may print
+ * its factors among its own: (S*X)*(1/m) as S*X*(1/m), where S*(1/m) can
+ * then be shared with the other entries that divide by m. */
+static int absorbable(const aero_dag *g, const aero_lowered *L, int k)
+{
+    const aero_node *nd = &g->nodes[k];
+    if (nd->kind != AN_MUL || L->temp_of[k] >= 0) return 0;
+    const int *kk = aero_kids(g, k);
+    if (g->nodes[kk[0]].kind == AN_NUM && g->nodes[kk[0]].v < 0) return 0;
+    for (int i = 0; i < nd->nkids; i++)
+        if (aero_is_denominator(g, kk[i], L->temp_of)) return 0;
+    return 1;
+}
+
+/* Items of product v in item order: its factors, each inline product factor
+ * replaced by that product's own factors (transitively) unless that would
+ * repeat an item; those products are marked absorbed (their one use is
+ * here, so they are never printed alone). scratch: room for any node's
+ * kids. Returns how many items (at most the kids of v and of the absorbed). */
+static int product_items(const aero_dag *g, aero_lowered *L, int v, int *it, int *ncoef,
+                         char *absorbed, int *scratch)
+{
+    int k = factor_items(g, L, v, it, ncoef);
+    for (int i = 0; i < k;) {
+        int x = it[i], ok = x >= 0 && x < AERO_ITEM_COEF && !absorbed[x] &&
+                            L->items_of[x] < 0 && absorbable(g, L, x);
+        int m = ok ? factor_items(g, L, x, scratch, ncoef) : 0;
+        for (int a = 0; a < m && ok; a++)
+            for (int b = 0; b < k && ok; b++)
+                if (b != i && it[b] == scratch[a]) ok = 0;
+        for (int a = 0; a < m && ok; a++)
+            for (int b = a + 1; b < m && ok; b++)
+                if (scratch[a] == scratch[b]) ok = 0;
+        if (!ok) {
+            i++;
+            continue;
+        }
+        absorbed[x] = 1;
+        it[i] = scratch[0];
+        for (int a = 1; a < m; a++) it[k++] = scratch[a];
+    }
+    for (int i = 1; i < k; i++) { /* insertion sort: short lists */
+        int x = it[i], j = i;
+        while (j > 0 && item_cmp(g, L, it[j - 1], x) > 0) {
+            it[j] = it[j - 1];
+            j--;
+        }
+        it[j] = x;
+    }
+    return k;
+}
+
 /* Greedy product CSE: while two items occur together in two or more of the
  * function's products, the most frequent such pair (ties broken by content)
  * becomes a temporary and replaces the two in every product that has both.
  * Leading runs like 0.5*b*... and scattered ones like (u/V)*(1/V^2) alike. */
-static int find_pairs(const aero_dag *g, const char *seen, char *hoist, aero_lowered *L)
+static int find_pairs(const aero_dag *g, const char *seen, char *hoist, aero_lowered *L,
+                      int *nflat)
 {
     int n = g->n, rc = -1, nprod = 0, ncoef = 0;
     size_t nitem = 0;
@@ -343,6 +416,8 @@ static int find_pairs(const aero_dag *g, const char *seen, char *hoist, aero_low
     w.L = L;
     size_t nn = n > 0 ? (size_t)n : 1, total = 1;
     int *prod = malloc(nn * sizeof *prod);
+    char *absorbed = calloc(nn, 1);
+    int *scratch = malloc((nn + 1) * sizeof *scratch);
     L->items_of = malloc(nn * sizeof *L->items_of);
     L->nitems = calloc(nn, sizeof *L->nitems);
     for (int v = 0; v < n; v++)
@@ -350,24 +425,25 @@ static int find_pairs(const aero_dag *g, const char *seen, char *hoist, aero_low
     L->items = malloc(total * sizeof *L->items);
     L->coef = malloc(nn * sizeof *L->coef);
     L->pair = malloc(total * sizeof *L->pair);
-    if (!prod || !L->items_of || !L->nitems || !L->items || !L->coef || !L->pair) goto out;
+    if (!prod || !absorbed || !scratch || !L->items_of || !L->nitems || !L->items || !L->coef ||
+        !L->pair)
+        goto out;
 
-    for (int v = 0; v < n; v++) {
-        L->items_of[v] = -1;
-        if (!seen[v] || g->nodes[v].kind != AN_MUL) continue;
+    for (int v = 0; v < n; v++) L->items_of[v] = -1;
+    /* Parents before kids (a kid's id is smaller), so that a product takes
+     * in its inline product factors before they would be listed alone. */
+    for (int v = n - 1; v >= 0; v--) {
+        if (!seen[v] || g->nodes[v].kind != AN_MUL || absorbed[v]) continue;
         int *it = L->items + nitem;
-        int k = aero_mul_factors(g, v, L->temp_of, it);
-        for (int i = 0; i < k; i++) {
-            if (it[i] != -1) continue;
-            double c = fabs(g->nodes[aero_kids(g, v)[0]].v);
-            int j = 0;
-            while (j < ncoef && L->coef[j] != c) j++;
-            if (j == ncoef) L->coef[ncoef++] = c;
-            it[i] = AERO_ITEM_COEF + j;
-        }
+        int k = product_items(g, L, v, it, &ncoef, absorbed, scratch);
         L->items_of[v] = (int)nitem;
-        L->nitems[v] = k;
+        L->nitems[v] = nflat[v] = k;
         nitem += (size_t)k;
+    }
+    for (int v = 0; v < n; v++) {
+        if (L->items_of[v] < 0) continue;
+        const int *it = L->items + L->items_of[v];
+        int k = L->nitems[v];
         prod[nprod++] = v;
         for (int i = 0; i < k; i++)
             for (int j = i + 1; j < k; j++)
@@ -411,6 +487,8 @@ static int find_pairs(const aero_dag *g, const char *seen, char *hoist, aero_low
     rc = 0;
 out:
     free(prod);
+    free(absorbed);
+    free(scratch);
     free(w.pm.key);
     free(w.pm.count);
     free(w.heap);
@@ -604,7 +682,7 @@ static void count_uses(const aero_dag *g, const aero_output *outs, int nout, int
  * nothing where they are used, a shared leading product of depth d
  * saves d-1 products and costs its own once). */
 static void count_ops(const aero_dag *g, const aero_output *outs, int nout, const int *order,
-                      int norder, double *tree, double *inl, aero_lowered *L)
+                      int norder, const int *nflat, double *tree, double *inl, aero_lowered *L)
 {
     for (int i = 0; i < norder; i++) {
         int w = order[i];
@@ -612,8 +690,7 @@ static void count_ops(const aero_dag *g, const aero_output *outs, int nout, cons
         if (AN_IS_LEAF(g->nodes[w].kind)) continue;
         tree[w] = aero_node_ops(g, w, NULL) + kid_ops(g, w, NULL, tree);
         inl[w] = aero_node_ops(g, w, L->temp_of) + kid_ops(g, w, L->temp_of, inl);
-        if (L->items_of[w] >= 0)
-            inl[w] -= aero_mul_factors(g, w, L->temp_of, NULL) - L->nitems[w];
+        if (L->items_of[w] >= 0) inl[w] -= nflat[w] - L->nitems[w];
     }
     for (int o = 0; o < nout; o++) L->ops_before += tree[outs[o].node];
     for (int i = 0; i < L->nstmt; i++) {
@@ -635,6 +712,7 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
     char *seen = calloc((size_t)n + 1, 1);
     int *order = malloc(((size_t)n + 1) * sizeof *order); /* post-order */
     int *pnode = malloc(((size_t)n + 1) * sizeof *pnode);
+    int *nflat = malloc(((size_t)n + 1) * sizeof *nflat); /* products: items before pairing */
     frame *stack = malloc(((size_t)n + 1) * sizeof *stack);
     double *tree = malloc(((size_t)n + 1) * sizeof *tree);
     double *inl = malloc(((size_t)n + 1) * sizeof *inl);
@@ -645,7 +723,7 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
     L->lookup_grad = calloc((size_t)n + 1, 1);
     L->lookup_value = malloc(((size_t)n + 1) * sizeof *L->lookup_value);
     int norder = 0, *pst = NULL;
-    if (!uses || !hoist || !seen || !order || !pnode || !stack || !tree || !inl ||
+    if (!uses || !hoist || !seen || !order || !pnode || !nflat || !stack || !tree || !inl ||
         !L->temp_of || !L->stmt || !L->lookup_grad || !L->lookup_value)
         goto out;
     for (int i = 0; i < n; i++) L->temp_of[i] = pnode[i] = L->lookup_value[i] = -1;
@@ -673,7 +751,7 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
     /* 2. Shared pairs of factors (needs to know which nodes are
      * temporaries: a hoisted power is a factor, not a denominator). pnode:
      * a hoisted product -> the pair it is the value of. */
-    if (find_pairs(g, seen, hoist, L) < 0) goto out;
+    if (find_pairs(g, seen, hoist, L, nflat) < 0) goto out;
     for (int v = 0; v < n; v++) pnode[v] = -1;
     for (int i = 0; i < L->npair; i++)
         if (L->pair[i].exact >= 0) pnode[L->pair[i].exact] = i;
@@ -722,7 +800,7 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
     }
 
     /* 4. Operation counts. */
-    count_ops(g, outs, nout, order, norder, tree, inl, L);
+    count_ops(g, outs, nout, order, norder, nflat, tree, inl, L);
     rc = 0;
 out:
     free(uses);
@@ -730,6 +808,7 @@ out:
     free(seen);
     free(order);
     free(pnode);
+    free(nflat);
     free(stack);
     free(tree);
     free(inl);

@@ -398,6 +398,41 @@ static void test_cse(void)
     free(body);
 }
 
+/* Products nest (a product factor stays whole in the DAG: it may be a shared
+ * def), so S*(x0 + x1) times 1/m is (S*X)*(1/m). The parameter-only part
+ * S*(1/m) of two such entries is one temporary, as in X/m of a force. */
+static void test_nested_pairs(void)
+{
+    int minv = pw(P(1), N(-1));
+    int o[2] = {mul2(mul2(P(0), add2(X(0), X(1))), minv),
+                mul2(mul2(P(0), add2(X(0), U(0))), minv)};
+    aero_lowered L;
+    char *body = body_of(o, 2, &L);
+    CHECK(body != NULL);
+    if (body) {
+        CHECK(count_of(body, "p[0]") == 1); /* S is multiplied once */
+        CHECK(count_of(body, "1.0/p[1]") == 1);
+        /* S*t0, then one product per entry */
+        CHECK(count_of(body, "*") == 3);
+        CHECK(temps_declared_before_use(body));
+    }
+    /* 1/m 1, S*(1/m) 1, per entry one + and one * -> 6 (each entry alone:
+     * one +, S*X and the division -> 3, 6 in all; with S multiplied per
+     * entry it would be 7) */
+    CHECK(L.ops_before == 6);
+    CHECK(L.ops_after == 6);
+    aero_lowered_free(&L);
+    free(body);
+
+    /* A nested product with a denominator of its own is left whole
+     * (p[0]/x[0]*t0): its division stays where it is. */
+    int d[2] = {mul2(mul2(P(0), pw(X(0), N(-1))), minv), mul2(mul2(P(0), X(1)), minv)};
+    body = body_of(d, 2, NULL);
+    CHECK(body && count_of(body, "1.0/p[1]") == 1);
+    CHECK(body && temps_declared_before_use(body));
+    free(body);
+}
+
 /* The same expressions built in different orders, with different node ids,
  * print the same text. */
 static char *build_in_order(int variant)
@@ -569,6 +604,7 @@ int main(void)
     test_folding();
     test_printer();
     test_cse();
+    test_nested_pairs();
     test_order_independence();
     test_templates();
     test_units();
