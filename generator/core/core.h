@@ -33,6 +33,9 @@ gx_ex aero_total_derivative(aero_model *m, gx_ex e, gx_ex var);
  * GiNaC call) when that nests more than AERO_EXPAND_DEPTH_MAX definitions,
  * since GiNaC recurses on the depth of what it would build. */
 gx_ex aero_expand_defs(aero_model *m, gx_ex e);
+/* The same with the temporaries of dv, every number made exact (gx_exact) before and after each
+ * substitution, so that the result does not depend on GiNaC's term order (for explain). */
+gx_ex aero_expand_defs_exact(aero_model *m, const aero_derived *dv, gx_ex e);
 #define AERO_EXPAND_DEPTH_MAX 256
 /* How many definitions (defs and derivative temporaries) nest in e: 0 if it
  * uses none, 1 + the deepest of theirs otherwise; -1 on failure. */

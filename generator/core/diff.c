@@ -416,9 +416,10 @@ static const aero_derived *derived_of(const aero_model *m)
 
 /* The expansion of symbol id (a def or temp), memoised per call so shared definitions are
  * expanded once. */
-static gx_ex expand_symbol(aero_model *m, const aero_derived *dv, gx_ex *memo, int id);
+static gx_ex expand_symbol(aero_model *m, const aero_derived *dv, gx_ex *memo, int id, int exact);
 
-static gx_ex expand_in(aero_model *m, const aero_derived *dv, gx_ex *memo, gx_ex e)
+/* exact: every number made exact (gx_exact) before and after the substitution, for explain. */
+static gx_ex expand_in(aero_model *m, const aero_derived *dv, gx_ex *memo, gx_ex e, int exact)
 {
     int n = gx_symbols_in(m->gx, e, NULL, 0);
     if (n < 0)
@@ -437,20 +438,24 @@ static gx_ex expand_in(aero_model *m, const aero_derived *dv, gx_ex *memo, gx_ex
         if (role != AERO_ROLE_DEF && role != AERO_ROLE_DTEMP)
             continue;
         syms[nsub] = gx_symbol_by_id(m->gx, ids[k]);
-        vals[nsub] = expand_symbol(m, dv, memo, ids[k]);
+        vals[nsub] = expand_symbol(m, dv, memo, ids[k], exact);
         if (vals[nsub] < 0)
             out = -1;
         nsub++;
     }
-    if (out == 0)
-        out = nsub ? gx_subs(m->gx, e, nsub, syms, vals) : e;
+    if (out == 0) {
+        gx_ex own = exact ? gx_exact(m->gx, e) : e;
+        out = own < 0 ? -1 : nsub ? gx_subs(m->gx, own, nsub, syms, vals) : own;
+        if (exact && out >= 0 && nsub)
+            out = gx_exact(m->gx, out); /* numbers only after the substitution, e.g. sqrt(2) */
+    }
     free(ids);
     free(syms);
     free(vals);
     return out;
 }
 
-static gx_ex expand_symbol(aero_model *m, const aero_derived *dv, gx_ex *memo, int id)
+static gx_ex expand_symbol(aero_model *m, const aero_derived *dv, gx_ex *memo, int id, int exact)
 {
     if (memo[id] >= 0)
         return memo[id];
@@ -465,7 +470,7 @@ static gx_ex expand_symbol(aero_model *m, const aero_derived *dv, gx_ex *memo, i
     else
         return -1; /* a temp whose derived set is gone: it cannot be expanded */
     memo[id] = MEMO_BUSY;
-    memo[id] = expand_in(m, dv, memo, src);
+    memo[id] = expand_in(m, dv, memo, src, exact);
     return memo[id] >= 0 ? memo[id] : -1;
 }
 
@@ -560,7 +565,7 @@ out:
     return result;
 }
 
-gx_ex aero_expand_defs(aero_model *m, gx_ex e)
+static gx_ex expand_defs(aero_model *m, const aero_derived *dv, gx_ex e, int exact)
 {
     if (!m || !m->gx)
         return -1;
@@ -572,9 +577,19 @@ gx_ex aero_expand_defs(aero_model *m, gx_ex e)
         return -1;
     for (int k = 0; k < m->nsyms; k++)
         memo[k] = MEMO_NONE;
-    gx_ex out = expand_in(m, derived_of(m), memo, e);
+    gx_ex out = expand_in(m, dv, memo, e, exact);
     free(memo);
     return out;
+}
+
+gx_ex aero_expand_defs(aero_model *m, gx_ex e)
+{
+    return m ? expand_defs(m, derived_of(m), e, 0) : -1;
+}
+
+gx_ex aero_expand_defs_exact(aero_model *m, const aero_derived *dv, gx_ex e)
+{
+    return expand_defs(m, dv, e, 1);
 }
 
 gx_ex aero_total_derivative(aero_model *m, gx_ex e, gx_ex var)

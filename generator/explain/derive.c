@@ -106,84 +106,6 @@ int xp_list_entries(const aero_model *m, const aero_derived *dv, int with_output
     return 0;
 }
 
-/* ---- exact expansion: every definition substituted, every number exact (see gx_exact), so that
- * the general forms and their derivatives do not depend on GiNaC's term order. ---------------- */
-
-enum { EXACT_NONE = -1, EXACT_BUSY = -2 };
-
-static gx_ex exact_symbol(aero_model *m, const aero_derived *dv, gx_ex *memo, int id);
-
-static gx_ex exact_in(aero_model *m, const aero_derived *dv, gx_ex *memo, gx_ex e)
-{
-    int n = e >= 0 ? gx_symbols_in(m->gx, e, NULL, 0) : -1;
-    if (n < 0)
-        return -1;
-    int *ids = malloc((size_t)(n ? n : 1) * sizeof *ids);
-    gx_ex *syms = malloc((size_t)(n ? n : 1) * sizeof *syms);
-    gx_ex *vals = malloc((size_t)(n ? n : 1) * sizeof *vals);
-    gx_ex out = ids && syms && vals ? 0 : -1;
-    int nsub = 0;
-    if (out == 0)
-        gx_symbols_in(m->gx, e, ids, n);
-    for (int k = 0; k < n && out == 0; k++) {
-        if (ids[k] >= m->nsyms)
-            continue;
-        aero_role role = m->roles[ids[k]].role;
-        if (role != AERO_ROLE_DEF && role != AERO_ROLE_DTEMP)
-            continue;
-        syms[nsub] = gx_symbol_by_id(m->gx, ids[k]);
-        vals[nsub] = exact_symbol(m, dv, memo, ids[k]);
-        if (vals[nsub] < 0)
-            out = -1;
-        nsub++;
-    }
-    if (out == 0) {
-        gx_ex own = gx_exact(m->gx, e);
-        out = own < 0 ? -1 : nsub ? gx_subs(m->gx, own, nsub, syms, vals) : own;
-        if (out >= 0 && nsub)
-            out = gx_exact(m->gx, out); /* numbers only after the substitution, e.g. sqrt(2) */
-    }
-    free(ids);
-    free(syms);
-    free(vals);
-    return out;
-}
-
-static gx_ex exact_symbol(aero_model *m, const aero_derived *dv, gx_ex *memo, int id)
-{
-    if (memo[id] >= 0)
-        return memo[id];
-    if (memo[id] == EXACT_BUSY)
-        return -1; /* a cycle: symbols.c refuses such models */
-    aero_symref r = m->roles[id];
-    gx_ex src;
-    if (r.role == AERO_ROLE_DEF && r.index >= 0 && r.index < m->ndef)
-        src = m->defs[r.index].ex;
-    else if (r.role == AERO_ROLE_DTEMP && dv && r.index >= 0 && r.index < dv->ntemp)
-        src = dv->dtemp_ex[r.index];
-    else
-        return -1;
-    memo[id] = EXACT_BUSY;
-    memo[id] = exact_in(m, dv, memo, src);
-    return memo[id] >= 0 ? memo[id] : -1;
-}
-
-/* e with every definition (and derivative temporary of dv) substituted, numbers exact. */
-static gx_ex expand_exact(aero_model *m, const aero_derived *dv, gx_ex e)
-{
-    int depth = aero_def_depth(m, e);
-    if (depth < 0 || depth > AERO_EXPAND_DEPTH_MAX)
-        return -1; /* bounds exact_in/exact_symbol's recursion */
-    gx_ex *memo = malloc((size_t)(m->nsyms ? m->nsyms : 1) * sizeof *memo);
-    if (!memo)
-        return -1;
-    for (int k = 0; k < m->nsyms; k++)
-        memo[k] = EXACT_NONE;
-    gx_ex out = exact_in(m, dv, memo, e);
-    free(memo);
-    return out;
-}
-
 /* The equation's right-hand side (or the output) with every definition expanded: cached per
  * row, since each row is differentiated by every column. */
 static gx_ex expanded_row(aero_model *m, const aero_derived *dv, row_cache *rc, const dentry *en)
@@ -191,7 +113,7 @@ static gx_ex expanded_row(aero_model *m, const aero_derived *dv, row_cache *rc, 
     int is_f = en->block <= B_FU;
     gx_ex *slot = is_f ? &rc->f[en->row] : &rc->y[en->row];
     if (*slot < 0)
-        *slot = expand_exact(m, dv, is_f ? dv->f[en->row] : dv->y[en->row]);
+        *slot = aero_expand_defs_exact(m, dv, is_f ? dv->f[en->row] : dv->y[en->row]);
     return *slot;
 }
 
