@@ -5,6 +5,7 @@
  *   dag_normal.c  sums, products and powers in normal form (like terms, signs, common factors)
  *   dag_build.c   a differentiated model's GiNaC expressions -> DAG nodes (aero_dag_build)
  *   lower.c       one generated function's outputs -> an assignment list with temporaries
+ *   lower_pairs.c the greedy product CSE lower.c calls (lower_internal.h)
  *   shape.c       how a node prints (op counts, factor order), shared by lower.c and back/
  *   dag.h         the DAG, lowering and node shapes; dag_internal.h what dag.c gives dag_normal.c
  *
