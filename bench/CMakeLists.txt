@@ -1,7 +1,14 @@
 # bench - aerolin_bench: generated f / jac / eval of the Navion against central differences (see README.md).
 # gen_scale.py (how generation time grows with the model) is run by hand, not built or run by ctest: see README.md.
 add_executable(aerolin_bench bench.c)
-target_link_libraries(aerolin_bench PRIVATE navion_model m)
+# The Navion with NAME_eval (gen --eval; the bundled navion_model has none). Without a generator
+# only the committed generated/navion.c exists, and the bench skips eval.
+if(AEROLIN_HAVE_GENERATOR)
+  aerolin_add_model(navion_eval MODEL ../models/navion.aero GEN_ARGS --eval NO_BUILD_CHECK)
+  target_link_libraries(aerolin_bench PRIVATE navion_eval_model m)
+else()
+  target_link_libraries(aerolin_bench PRIVATE navion_model m)
+endif()
 target_compile_options(aerolin_bench PRIVATE -O2)
 # The figures are only meaningful with an optimised navion_model: it takes the build type's flags.
 if(NOT CMAKE_BUILD_TYPE MATCHES "^(RelWithDebInfo|Release)$")

@@ -57,6 +57,8 @@ static int run_kernel(const workspace *w, int k, long i) {
         sink += w->fx[i % (w->nx * w->nx)] + w->fu[i % (w->nx * w->nu)];
         break;
     case K_EVAL:
+        if (!w->m->eval) /* generated without --eval: time nothing, report it so */
+            return 0;
         rc = w->m->eval(x, xd, u, w->p, w->f, w->fx, w->fxd, w->fu, w->y, w->yx, w->yxd, w->yu);
         sink += w->fx[i % (w->nx * w->nx)] + w->y[i % w->ny];
         break;
@@ -267,6 +269,8 @@ int main(int argc, char **argv) {
     for (int k = 0; k < NKERNELS; k++)
         printf("%-18s %12.1f %12.1f %12.1f %10ld\n", kernel_names[k], med[k], lo[k], hi[k],
                batch[k]);
+    if (!m->eval)
+        printf("(eval: the model was generated without --eval; its row and ratios are empty)\n");
     printf("central differences use %d evaluations of f\n", 2 * (nx + nu));
     printf("ratios (median of per-repetition ratios): jac/f %.2f   eval/jac %.2f   fd/jac %.2f   "
            "fd/f %.2f\n",

@@ -258,7 +258,7 @@ def run_gen(aerolin, model, outdir, timeout):
     """Runs aerolin gen --stats; returns dict(status, cpu_s, wall_s, maxrss_mb, phases, err)."""
     errf = tempfile.TemporaryFile()
     t0 = time.monotonic()
-    proc = subprocess.Popen([aerolin, "gen", model, "-o", outdir, "--stats"],
+    proc = subprocess.Popen([aerolin, "gen", model, "-o", outdir, "--stats", "--eval"],
                             stdout=subprocess.DEVNULL, stderr=errf)
     timed_out = False
     while True:
@@ -304,7 +304,7 @@ def count_instructions(aerolin, model, outdir, timeout):
         proc = subprocess.run(["valgrind", "--tool=callgrind", "--trace-children=yes",
                                "--callgrind-out-file=" + os.path.join(logs, "out.%p"),
                                "--log-file=" + os.path.join(logs, "log.%p"),
-                               aerolin, "gen", model, "-o", outdir],
+                               aerolin, "gen", model, "-o", outdir, "--eval"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                               timeout=timeout * 60)
         total = 0

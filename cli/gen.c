@@ -11,8 +11,8 @@
 #include "cli.h"
 
 const char cli_usage_gen[] =
-    "usage: aerolin gen MODEL -o DIR [--depfile FILE] [--stats] [--templates DIR]\n"
-    "                  [--perturb NAME[=REL]]\n"
+    "usage: aerolin gen MODEL -o DIR [--eval] [--depfile FILE] [--stats]\n"
+    "                  [--templates DIR] [--perturb NAME[=REL]]\n"
     "\n"
     "Writes DIR/NAME.c, DIR/NAME.h and DIR/aerolin_model.h for the model NAME in\n"
     "MODEL, all together or none: they are written into a temporary directory in\n"
@@ -20,6 +20,10 @@ const char cli_usage_gen[] =
     "on any error no file is changed and the exit status is 1. A run that was\n"
     "killed while moving is completed by the next one into DIR.\n"
     "  -o DIR            output directory (created, with its parents, if missing)\n"
+    "  --eval            also generate NAME_eval: f, jac, out and out_jac in one\n"
+    "                    function sharing their subexpressions (off by default: it\n"
+    "                    is as large as the four together; the runtime uses it when\n"
+    "                    present, for one call per linearisation instead of four)\n"
     "  --depfile FILE    after a successful run, write FILE in Makefile syntax:\n"
     "                    DIR/NAME.c depends on MODEL, every CSV and DAVE-ML file\n"
     "                    it read and the templates used (absolute paths), for\n"
@@ -215,6 +219,8 @@ int cli_gen(int argc, char **argv)
             depfile = argv[++i];
         } else if (!strcmp(a, "--stats")) {
             opt.print_stats = 1;
+        } else if (!strcmp(a, "--eval")) {
+            opt.eval = 1;
         } else if (!strcmp(a, "--templates") && i + 1 < argc) {
             opt.template_dir = argv[++i];
         } else if (!strcmp(a, "--perturb") && i + 1 < argc) {

@@ -20,9 +20,16 @@ extern "C" {
  * Every evaluator below has the signature of its typedef in aerolin_model.h:
  * it reads x (NX states), xd (NX state derivatives, the model's implicit der()
  * terms), u (NU inputs) and p (NP parameters: start from
- * b747_fc2_model.param_defaults), writes every element of its outputs (dense,
- * column-major), uses only stack temporaries, touches no global state and
- * returns 0. It is reentrant: call it from any number of threads.
+ * b747_fc2_model.param_defaults), writes its outputs (dense, column-major),
+ * uses only stack temporaries, touches no global state and returns 0. It is
+ * reentrant: call it from any number of threads.
+ *
+ * Vectors (f, y) are written whole. Of a Jacobian (fx, fxd, fu, yx, yxd, yu)
+ * only the entries listed in b747_fc2_model.pattern[AEROLIN_BLOCK_*] are
+ * written: every other entry is zero at every point and is never stored, so
+ * zero each matrix once (calloc, memset) and reuse it; the aerolin runtime's
+ * workspace does. A block with no entries (nnz 0, e.g. fxd when no right-hand
+ * side uses der()) is not touched at all.
  */
 
 /* ---- sizes ---- */
@@ -132,7 +139,8 @@ int b747_fc2_f(const double *x, const double *xd, const double *u,
     const double *p, double *f);
 
 /* The state Jacobians: fx[NX*NX] = df/dx, fxd[NX*NX] = df/dxd, fu[NX*NU] =
- * df/du. The linearisation is A = (I - fxd)^-1 fx, B = (I - fxd)^-1 fu. */
+ * df/du (their patterns' entries). The linearisation is A = (I - fxd)^-1 fx,
+ * B = (I - fxd)^-1 fu. */
 int b747_fc2_jac(const double *x, const double *xd, const double *u,
     const double *p, double *fx, double *fxd, double *fu);
 
@@ -141,15 +149,10 @@ int b747_fc2_out(const double *x, const double *xd, const double *u,
     const double *p, double *y);
 
 /* The output Jacobians: yx[NY*NX] = dy/dx, yxd[NY*NX] = dy/dxd, yu[NY*NU] =
- * dy/du. */
+ * dy/du (their patterns' entries). */
 int b747_fc2_out_jac(const double *x, const double *xd, const double *u,
     const double *p, double *yx, double *yxd, double *yu);
 
-/* Everything at once, sharing every common subexpression: the outputs of
- * b747_fc2_f, b747_fc2_jac, b747_fc2_out and b747_fc2_out_jac. */
-int b747_fc2_eval(const double *x, const double *xd, const double *u,
-    const double *p, double *f, double *fx, double *fxd, double *fu,
-    double *y, double *yx, double *yxd, double *yu);
 
 /* The descriptor: sizes, names, units, parameter defaults, named
  * derivatives, operating points and the evaluators above. */

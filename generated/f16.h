@@ -23,9 +23,16 @@ extern "C" {
  * Every evaluator below has the signature of its typedef in aerolin_model.h:
  * it reads x (NX states), xd (NX state derivatives, the model's implicit der()
  * terms), u (NU inputs) and p (NP parameters: start from
- * f16_model.param_defaults), writes every element of its outputs (dense,
- * column-major), uses only stack temporaries, touches no global state and
- * returns 0. It is reentrant: call it from any number of threads.
+ * f16_model.param_defaults), writes its outputs (dense, column-major),
+ * uses only stack temporaries, touches no global state and returns 0. It is
+ * reentrant: call it from any number of threads.
+ *
+ * Vectors (f, y) are written whole. Of a Jacobian (fx, fxd, fu, yx, yxd, yu)
+ * only the entries listed in f16_model.pattern[AEROLIN_BLOCK_*] are
+ * written: every other entry is zero at every point and is never stored, so
+ * zero each matrix once (calloc, memset) and reuse it; the aerolin runtime's
+ * workspace does. A block with no entries (nnz 0, e.g. fxd when no right-hand
+ * side uses der()) is not touched at all.
  */
 
 /* ---- sizes ---- */
@@ -108,7 +115,8 @@ int f16_f(const double *x, const double *xd, const double *u,
     const double *p, double *f);
 
 /* The state Jacobians: fx[NX*NX] = df/dx, fxd[NX*NX] = df/dxd, fu[NX*NU] =
- * df/du. The linearisation is A = (I - fxd)^-1 fx, B = (I - fxd)^-1 fu. */
+ * df/du (their patterns' entries). The linearisation is A = (I - fxd)^-1 fx,
+ * B = (I - fxd)^-1 fu. */
 int f16_jac(const double *x, const double *xd, const double *u,
     const double *p, double *fx, double *fxd, double *fu);
 
@@ -117,15 +125,10 @@ int f16_out(const double *x, const double *xd, const double *u,
     const double *p, double *y);
 
 /* The output Jacobians: yx[NY*NX] = dy/dx, yxd[NY*NX] = dy/dxd, yu[NY*NU] =
- * dy/du. */
+ * dy/du (their patterns' entries). */
 int f16_out_jac(const double *x, const double *xd, const double *u,
     const double *p, double *yx, double *yxd, double *yu);
 
-/* Everything at once, sharing every common subexpression: the outputs of
- * f16_f, f16_jac, f16_out and f16_out_jac. */
-int f16_eval(const double *x, const double *xd, const double *u,
-    const double *p, double *f, double *fx, double *fxd, double *fu,
-    double *y, double *yx, double *yxd, double *yu);
 
 /* The descriptor: sizes, names, units, parameter defaults, named
  * derivatives, operating points and the evaluators above. */

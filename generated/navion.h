@@ -20,9 +20,16 @@ extern "C" {
  * Every evaluator below has the signature of its typedef in aerolin_model.h:
  * it reads x (NX states), xd (NX state derivatives, the model's implicit der()
  * terms), u (NU inputs) and p (NP parameters: start from
- * navion_model.param_defaults), writes every element of its outputs (dense,
- * column-major), uses only stack temporaries, touches no global state and
- * returns 0. It is reentrant: call it from any number of threads.
+ * navion_model.param_defaults), writes its outputs (dense, column-major),
+ * uses only stack temporaries, touches no global state and returns 0. It is
+ * reentrant: call it from any number of threads.
+ *
+ * Vectors (f, y) are written whole. Of a Jacobian (fx, fxd, fu, yx, yxd, yu)
+ * only the entries listed in navion_model.pattern[AEROLIN_BLOCK_*] are
+ * written: every other entry is zero at every point and is never stored, so
+ * zero each matrix once (calloc, memset) and reuse it; the aerolin runtime's
+ * workspace does. A block with no entries (nnz 0, e.g. fxd when no right-hand
+ * side uses der()) is not touched at all.
  */
 
 /* ---- sizes ---- */
@@ -130,7 +137,8 @@ int navion_f(const double *x, const double *xd, const double *u,
     const double *p, double *f);
 
 /* The state Jacobians: fx[NX*NX] = df/dx, fxd[NX*NX] = df/dxd, fu[NX*NU] =
- * df/du. The linearisation is A = (I - fxd)^-1 fx, B = (I - fxd)^-1 fu. */
+ * df/du (their patterns' entries). The linearisation is A = (I - fxd)^-1 fx,
+ * B = (I - fxd)^-1 fu. */
 int navion_jac(const double *x, const double *xd, const double *u,
     const double *p, double *fx, double *fxd, double *fu);
 
@@ -139,15 +147,10 @@ int navion_out(const double *x, const double *xd, const double *u,
     const double *p, double *y);
 
 /* The output Jacobians: yx[NY*NX] = dy/dx, yxd[NY*NX] = dy/dxd, yu[NY*NU] =
- * dy/du. */
+ * dy/du (their patterns' entries). */
 int navion_out_jac(const double *x, const double *xd, const double *u,
     const double *p, double *yx, double *yxd, double *yu);
 
-/* Everything at once, sharing every common subexpression: the outputs of
- * navion_f, navion_jac, navion_out and navion_out_jac. */
-int navion_eval(const double *x, const double *xd, const double *u,
-    const double *p, double *f, double *fx, double *fxd, double *fu,
-    double *y, double *yx, double *yxd, double *yu);
 
 /* The descriptor: sizes, names, units, parameter defaults, named
  * derivatives, operating points and the evaluators above. */

@@ -157,12 +157,15 @@ static int perturb(aero_dag *g, const aero_model *m, aero_dag_model *dm,
 }
 
 /* Lowering (core/): every evaluator of the plan, then the breakpoint check, which the plan
- * takes from the lookups eval computes. Returns 0 or -1 out of memory. */
-static int lower_plan(gen_run *r)
+ * takes from the lookups eval computes. eval is lowered only when it is printed (--eval) or
+ * the model has tables (for the check). Returns 0 or -1 out of memory. */
+static int lower_plan(gen_run *r, const aero_gen_options *opt)
 {
-    for (int i = 0; i < AERO_NGEN; i++)
+    for (int i = 0; i < AERO_NGEN; i++) {
+        if (i == AERO_GEN_EVAL && !opt->eval && r->m->ntable == 0) continue;
         if (aero_lower(r->g, r->plan.fn[i].outs, r->plan.fn[i].nout, &r->lowered[i]) < 0)
             return -1;
+    }
     if (aero_plan_breakpoints(&r->plan, r->m, r->g, &r->lowered[AERO_GEN_EVAL]) < 0) return -1;
     if (r->plan.hits.nout &&
         aero_lower(r->g, r->plan.hits.outs, r->plan.hits.nout, &r->hits) < 0)
@@ -191,7 +194,7 @@ static int back_half(gen_run *r, const aero_gen_options *opt, aero_diag *d, phas
     if (pr < 0) return -1;
     t->dag = now_ms();
 
-    if (aero_plan_make(m, r->g, &r->dm, &r->fault, &r->plan) < 0 || lower_plan(r) < 0)
+    if (aero_plan_make(m, r->g, &r->dm, &r->fault, &r->plan) < 0 || lower_plan(r, opt) < 0)
         goto nomem;
     t->lower = now_ms();
 
@@ -225,7 +228,8 @@ static void print_stats(const gen_run *r, const phase_times *t)
     fprintf(stderr, "aerolin: %s: %d DAG nodes; operations (+ - * / calls) before -> after CSE:\n",
             name, r->g->n);
     for (int i = 0; i < AERO_NGEN; i++)
-        fprintf(stderr, "aerolin: %s:   %-8s %8.0f -> %6.0f ops, %5d temporaries\n", name,
+        if (i != AERO_GEN_EVAL || r->lowered[i].stmt)
+            fprintf(stderr, "aerolin: %s:   %-8s %8.0f -> %6.0f ops, %5d temporaries\n", name,
                 r->plan.fn[i].name, r->lowered[i].ops_before, r->lowered[i].ops_after,
                 r->lowered[i].ntemp);
     fprintf(stderr, "aerolin: %s: %d files written, %d unchanged\n", name,

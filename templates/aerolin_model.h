@@ -15,26 +15,45 @@
  *   fu  = df/du    (nx x nu)
  *   yx  = dy/dx    (ny x nx), yxd = dy/dxd (ny x nx), yu = dy/du (ny x nu)
  * The explicit model is xdot = f(x, xd, u, p); at a consistent point xd == f.
- * Every evaluator writes every element of its outputs (zeros included), uses
- * only stack temporaries, touches no global state and returns 0.
+ * Every evaluator writes every element of its vector outputs (f, y) and, of
+ * each matrix, the entries its block's pattern lists (ABI 4): the others are
+ * structural zeros, never written, so a caller zeroes each matrix once and
+ * reuses it. Evaluators use only stack temporaries, touch no global state and
+ * return 0.
  */
 #ifndef AEROLIN_MODEL_H
 #define AEROLIN_MODEL_H
 
 /* 2: the table list and breakpoint_hits at the end of aerolin_model.
- * 3: the named trim problems (ntrims, trims) after them. */
-#define AEROLIN_ABI_VERSION 3
+ * 3: the named trim problems (ntrims, trims) after them.
+ * 4: the Jacobian blocks' patterns after them; the evaluators write only the
+ *    entries they list, and eval is NULL unless generated (gen --eval). Models
+ *    of ABI 1-3, and a NULL pattern, write every entry: treat them as dense. */
+#define AEROLIN_ABI_VERSION 4
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/* Which Jacobian block a named derivative lives in. */
+/* The Jacobian blocks (a named derivative lives in one of the first three). */
 typedef enum aerolin_block {
     AEROLIN_BLOCK_FX = 0,  /* df/dx  */
     AEROLIN_BLOCK_FXD = 1, /* df/dxd */
-    AEROLIN_BLOCK_FU = 2   /* df/du  */
+    AEROLIN_BLOCK_FU = 2,  /* df/du  */
+    AEROLIN_BLOCK_YX = 3,  /* dy/dx  */
+    AEROLIN_BLOCK_YXD = 4, /* dy/dxd */
+    AEROLIN_BLOCK_YU = 5   /* dy/du  */
 } aerolin_block;
+#define AEROLIN_NBLOCKS 6
+
+/* The entries of one Jacobian block that can be non-zero and that the
+ * evaluators write: column-major indices i + j*rows, ascending. Every other
+ * entry is 0 at every point. nnz 0: the block is structurally zero (e.g. fxd
+ * when no right-hand side uses der(), so A = fx and B = fu). */
+typedef struct aerolin_pattern {
+    int nnz;
+    const int *index;  /* nnz indices; NULL when nnz is 0 */
+} aerolin_pattern;
 
 /* A named dimensional derivative such as X_u, M_wdot or L_da. */
 typedef struct aerolin_derivative {
@@ -178,7 +197,7 @@ typedef struct aerolin_model {
     aerolin_jac_fn jac;
     aerolin_out_fn out;
     aerolin_out_jac_fn out_jac;
-    aerolin_eval_fn eval;
+    aerolin_eval_fn eval;         /* ABI 4: NULL unless generated (gen --eval) */
     /* ABI 2: the tables the generated code looks up, and the breakpoint check
      * (NULL when no lookup has a breakpoint where its derivative jumps). */
     int ntables;
@@ -187,6 +206,10 @@ typedef struct aerolin_model {
     /* ABI 3: the model file's named trim problems, in file order. */
     int ntrims;
     const aerolin_trim_problem *trims;
+    /* ABI 4: AEROLIN_NBLOCKS patterns, one per aerolin_block: the entries jac,
+     * out_jac and eval write. NULL: none known, every entry may be non-zero
+     * and is written (a hand-written descriptor). */
+    const aerolin_pattern *pattern;
 } aerolin_model;
 
 #ifdef __cplusplus

@@ -82,6 +82,7 @@ typedef struct aero_gen_options {
      * "M_w") in the generated Jacobian. NULL: off. */
     const char *perturb;
     double perturb_amount;
+    int eval;                  /* also NAME_eval (gen --eval) */
 } aero_gen_options;
 
 /* ---- before any work: the output directory and the templates (write.c) -- */
@@ -122,7 +123,7 @@ typedef struct aero_plan_fn {
     const char *name;    /* NAME_<name>: "f", "jac", ... "breakpoint_hits" */
     const int *blocks;   /* the arrays it fills (AERO_BLK_*), in order */
     int nblocks;
-    aero_output *outs;   /* every element of them, in order */
+    aero_output *outs;   /* every element of its vectors, its matrices' patterns, in order */
     int nout;
 } aero_plan_fn;
 
@@ -137,6 +138,10 @@ typedef struct aero_plan {
     const int *blk_node[AERO_NBLK]; /* per element its node (the aero_dag_model's, unperturbed) */
     char **comment[AERO_NBLK];      /* per element its name: der(u), X_u, V, V_u, V_wdot;
                                        NULL for a constant 0 (unless the fault's element) */
+    /* Per Jacobian block (not f, y: NULL) the elements jac, out_jac and eval write, ascending:
+     * all but the structural zeros. */
+    int *pattern[AERO_NBLK];
+    int npattern[AERO_NBLK];
     aero_plan_fn fn[AERO_NGEN];
     /* Per table the C function of its lookup (NAME_lookup__T): the printer finds them in the
      * DAG (aero_dag.tab_fn), which the driver points here. */

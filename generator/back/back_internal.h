@@ -40,8 +40,9 @@ int be_function_body(emitter *E, const aero_plan_fn *fn, const aero_lowered *L, 
 int be_breakpoint_body(emitter *E, aero_buf *body, int *nchecks);
 
 /* descriptor.c */
-/* Names, units, parameter defaults, named derivatives (*nderiv of them), points and trims:
- * the static arrays the descriptor points to. Returns 0, -1 out of memory, -2 after errors. */
+/* Names, units, parameter defaults, named derivatives (*nderiv of them), points, trims and the
+ * Jacobians' patterns (NAME_patterns): the static arrays the descriptor points to. Returns 0,
+ * -1 out of memory, -2 after errors. */
 int be_descriptor_tables(emitter *E, aero_buf *b, int *nderiv);
 /* The header's index macros NAME_X_u, NAME_U_de, ... */
 void be_index_macros(emitter *E, aero_buf *b);

@@ -53,9 +53,11 @@ int be_function_body(emitter *E, const aero_plan_fn *fn, const aero_lowered *L, 
 {
     for (int i = 0; i < 4; i++)
         if (!L->uses_leaf[in_kind[i]]) aero_buf_printf(body, "    (void)%s;\n", in_params[i]);
-    for (int i = 0; i < fn->nblocks; i++)
-        if (!E->plan->blk_len[fn->blocks[i]])
-            aero_buf_printf(body, "    (void)%s;\n", be_block_array[fn->blocks[i]]);
+    for (int i = 0; i < fn->nblocks; i++) {
+        int b = fn->blocks[i];
+        int written = E->plan->pattern[b] ? E->plan->npattern[b] : E->plan->blk_len[b];
+        if (!written) aero_buf_printf(body, "    (void)%s;\n", be_block_array[b]);
+    }
     char err[256];
     int rc = aero_print_body(body, E->g, L, fn->outs, E->labels, err, sizeof err);
     if (rc < 0) aero_error(E->d, E->loc, "cannot print %s_%s: %s", E->m->name, fn->name, err);

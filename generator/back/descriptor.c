@@ -164,6 +164,35 @@ static int make_trims(emitter *E, aero_buf *b)
     return errors ? -1 : 0;
 }
 
+/* The sparsity of the six Jacobian blocks (the plan's patterns): an index array per non-empty
+ * block and the NAME_patterns list into b (init is scratch). */
+static void pattern_tables(emitter *E, aero_buf *b)
+{
+    aero_buf list = {0}, *init = &list;
+    static const int blocks[6] = {AERO_BLK_FX, AERO_BLK_FXD, AERO_BLK_FU,
+                                  AERO_BLK_YX, AERO_BLK_YXD, AERO_BLK_YU};
+    const char *nm = E->m->name;
+    aero_buf_printf(init, "static const aerolin_pattern %s_patterns[AEROLIN_NBLOCKS] = {\n", nm);
+    for (int i = 0; i < 6; i++) {
+        int blk = blocks[i], n = E->plan->npattern[blk];
+        const char *arr = be_block_array[blk];
+        if (!n) {
+            aero_buf_printf(init, "    {0, NULL}, /* %s: structurally zero */\n", arr);
+            continue;
+        }
+        aero_buf_printf(init, "    {%d, %s_pattern_%s},\n", n, nm, arr);
+        aero_buf_printf(b, "/* The entries of %s that the evaluators write (i + j*rows). */\n", arr);
+        aero_buf_printf(b, "static const int %s_pattern_%s[%d] = {", nm, arr, n);
+        for (int k = 0; k < n; k++)
+            aero_buf_printf(b, "%s%d,", k % 16 ? " " : "\n    ", E->plan->pattern[blk][k]);
+        aero_buf_puts(b, "\n};\n\n");
+    }
+    aero_buf_puts(init, "};\n\n");
+    aero_buf_puts(b, init->s ? init->s : "");
+    if (init->failed) b->failed = 1;
+    aero_buf_free(&list);
+}
+
 int be_descriptor_tables(emitter *E, aero_buf *b, int *nderiv)
 {
     const aero_model *m = E->m;
@@ -277,6 +306,7 @@ int be_descriptor_tables(emitter *E, aero_buf *b, int *nderiv)
         aero_buf_puts(b, "};\n\n");
     }
     if (make_trims(E, b) < 0) errors++;
+    pattern_tables(E, b);
     /* The block ends without the blank line the template supplies. */
     while (b->len && b->s[b->len - 1] == '\n' && b->len >= 2 && b->s[b->len - 2] == '\n')
         b->s[--b->len] = '\0';

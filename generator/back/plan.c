@@ -58,25 +58,53 @@ static int make_comments(const aero_model *m, const aero_dag *g, const aero_faul
     return 0;
 }
 
-/* The outputs of one function: every element of its blocks; jac and eval read
- * the faulty element from the fault's node. */
-static int plan_function(aero_plan *p, const aero_dag *g, const aero_fault *fault,
-                         aero_plan_fn *fn)
+static int is_matrix_block(int b)
+{
+    return b != AERO_BLK_F && b != AERO_BLK_Y;
+}
+
+/* The sparsity of each Jacobian block: the elements that are not the constant 0, plus the
+ * fault's (jac and eval write it). Vectors f and y are written whole and have none. */
+static int make_patterns(const aero_dag *g, const aero_fault *fault, aero_plan *p)
+{
+    for (int b = 0; b < AERO_NBLK; b++) {
+        if (!is_matrix_block(b)) continue;
+        p->pattern[b] = malloc((size_t)(p->blk_len[b] ? p->blk_len[b] : 1) * sizeof(int));
+        if (!p->pattern[b]) return -1;
+        int n = 0;
+        for (int k = 0; k < p->blk_len[b]; k++)
+            if (!is_zero_node(g, p->blk_node[b][k]) ||
+                (fault && fault->block == b && fault->index == k))
+                p->pattern[b][n++] = k;
+        p->npattern[b] = n;
+    }
+    return 0;
+}
+
+/* The outputs of one function: every element of its vectors and the pattern of its
+ * matrices (the structural zeros are never written: the caller zeroes a matrix once); jac
+ * and eval read the faulty element from the fault's node. */
+static int plan_function(aero_plan *p, const aero_fault *fault, aero_plan_fn *fn)
 {
     int nout = 0;
-    for (int i = 0; i < fn->nblocks; i++) nout += p->blk_len[fn->blocks[i]];
+    for (int i = 0; i < fn->nblocks; i++) {
+        int b = fn->blocks[i];
+        nout += is_matrix_block(b) ? p->npattern[b] : p->blk_len[b];
+    }
     aero_output *outs = malloc((size_t)(nout ? nout : 1) * sizeof *outs);
     if (!outs) return -1;
     int o = 0, perturbable = strcmp(fn->name, "f") != 0;
     for (int i = 0; i < fn->nblocks; i++) {
-        int b = fn->blocks[i];
-        for (int k = 0; k < p->blk_len[b]; k++, o++) {
+        int b = fn->blocks[i], matrix = is_matrix_block(b);
+        int n = matrix ? p->npattern[b] : p->blk_len[b];
+        for (int j = 0; j < n; j++, o++) {
+            int k = matrix ? p->pattern[b][j] : j;
             outs[o].array = be_block_array[b];
             outs[o].index = k;
             outs[o].node = perturbable && fault && fault->block == b && fault->index == k
                                ? fault->node
                                : p->blk_node[b][k];
-            outs[o].comment = is_zero_node(g, outs[o].node) ? NULL : p->comment[b][k];
+            outs[o].comment = p->comment[b][k];
         }
     }
     fn->outs = outs;
@@ -110,7 +138,7 @@ int aero_plan_make(const aero_model *m, const aero_dag *g, const aero_dag_model 
         p->blk_len[b] = lens[b];
         p->blk_node[b] = nodes[b];
     }
-    if (make_comments(m, g, fault, p) < 0) return -1;
+    if (make_comments(m, g, fault, p) < 0 || make_patterns(g, fault, p) < 0) return -1;
     p->tab_fn = calloc((size_t)m->ntable + 1, sizeof *p->tab_fn);
     if (!p->tab_fn) return -1;
     p->ntab = m->ntable;
@@ -127,7 +155,7 @@ int aero_plan_make(const aero_model *m, const aero_dag *g, const aero_dag_model 
         p->fn[i].name = fns[i].name;
         p->fn[i].blocks = fns[i].blocks;
         p->fn[i].nblocks = fns[i].n;
-        if (plan_function(p, g, fault, &p->fn[i]) < 0) return -1;
+        if (plan_function(p, fault, &p->fn[i]) < 0) return -1;
     }
     return 0;
 }
@@ -189,6 +217,7 @@ void aero_plan_free(aero_plan *p)
         if (p->comment[b])
             for (int k = 0; k < p->blk_len[b]; k++) free(p->comment[b][k]);
         free(p->comment[b]);
+        free(p->pattern[b]);
     }
     for (int i = 0; i < AERO_NGEN; i++) free(p->fn[i].outs);
     for (int k = 0; p->tab_fn && k < p->ntab; k++) free(p->tab_fn[k]);

@@ -28,7 +28,9 @@ static int print_code(emitter *E, const aero_print_in *in, parts *P)
 {
     int failed = 0;
     for (int i = 0; i < AERO_NGEN; i++)
-        if (be_function_body(E, &in->plan->fn[i], &in->lowered[i], &P->body[i]) < 0) failed = 1;
+        if ((i != AERO_GEN_EVAL || E->opt->eval) &&
+            be_function_body(E, &in->plan->fn[i], &in->lowered[i], &P->body[i]) < 0)
+            failed = 1;
     int tr = be_descriptor_tables(E, &P->tables, &P->nderiv);
     if (tr == -1) return -1;
     if (tr < 0) failed = 1;
@@ -53,6 +55,7 @@ static int fill_header(emitter *E, const parts *P, const aero_templates *t, aero
         {"description", P->desc_c.s, 0}, {"nx", n_s[0], 0},         {"nu", n_s[1], 0},
         {"ny", n_s[2], 0},               {"np", n_s[3], 0},         {"nderiv", n_s[4], 0},
         {"npoints", n_s[5], 0},          {"index_macros", P->macros.s, 1},
+        {"eval", E->opt->eval ? "1" : "", 0},
         {"table_macros", P->tabmacros.s ? P->tabmacros.s : "", 1},
     };
     return aero_template_fill(t->path[AERO_TMPL_H], t->text[AERO_TMPL_H], t->len[AERO_TMPL_H], hs,
@@ -81,6 +84,10 @@ static int fill_source(emitter *E, const parts *P, const aero_templates *t, aero
         snprintf(trims_ref, sizeof trims_ref, "%s_trims", m->name);
     else
         snprintf(trims_ref, sizeof trims_ref, "NULL");
+    char eval_fn[320], patterns_ref[320];
+    snprintf(patterns_ref, sizeof patterns_ref, "%s_patterns", m->name);
+    snprintf(eval_fn, sizeof eval_fn, "%s%s", E->opt->eval ? m->name : "NULL",
+             E->opt->eval ? "_eval" : "");
     const aero_buf *body = P->body;
     aero_slot cs[] = {
         {"banner", P->cbanner.s, 1},
@@ -106,11 +113,14 @@ static int fill_source(emitter *E, const parts *P, const aero_templates *t, aero
         {"jac_body", body[1].s ? body[1].s : "", 1},
         {"out_body", body[2].s ? body[2].s : "", 1},
         {"out_jac_body", body[3].s ? body[3].s : "", 1},
+        {"eval", E->opt->eval ? "1" : "", 0},
+        {"eval_fn", eval_fn, 0},
         {"eval_body", body[4].s ? body[4].s : "", 1},
         {"lookups", P->lookups.s ? P->lookups.s : "", 1},
         {"table_descriptor", P->tabdesc.s ? P->tabdesc.s : "", 1},
         {"ntrims", ntrims_s, 0},
         {"trims", trims_ref, 0},
+        {"patterns", patterns_ref, 0},
     };
     return aero_template_fill(t->path[AERO_TMPL_C], t->text[AERO_TMPL_C], t->len[AERO_TMPL_C], cs,
                               (int)(sizeof cs / sizeof cs[0]), out, E->d);

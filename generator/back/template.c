@@ -5,6 +5,9 @@
  *   %%# slot NAME: ...  the contract entry of slot NAME
  *   %%slot NAME%%       alone on a line: replaced by the block NAME
  *   %%NAME%%            inside a line: replaced by the value NAME
+ *   %%if NAME%%         alone on a line: the lines up to the matching %%endif%%
+ *   %%endif%%           are copied only when the value NAME is not empty (the
+ *                       slots inside count as used either way; no nesting)
  * Every mistake is an error with the template's file:line:col, so a template
  * and the generator cannot silently drift apart.
  */
@@ -121,6 +124,38 @@ static int use_slot(tstate *t, const char *name, size_t n, int is_block, int lin
     return di < 0 ? -1 : si;
 }
 
+/* `%%if NAME%%` or `%%endif%%` alone on line s (blanks before at i): updates *open (the
+ * line of the open %%if, negated when its value is not empty; 0 none). Returns 1 when the
+ * line was one of them (handled or reported), else 0. */
+static int conditional_line(tstate *t, const char *s, size_t ll, size_t i, int line, int *open,
+                            aero_buf *discard)
+{
+    size_t e = ll;
+    while (e > i && (s[e - 1] == ' ' || s[e - 1] == '\t')) e--;
+    if (e - i == 9 && !strncmp(s + i, "%%endif%%", 9)) {
+        if (!*open) terr(t, line, (int)i + 1, "%s without %%%%if NAME%%%%", "%%endif%%");
+        *open = 0;
+        aero_buf_free(discard);
+        return 1;
+    }
+    if (e - i < 5 || strncmp(s + i, "%%if ", 5)) return 0;
+    size_t start = i + 5, n = start;
+    while (n < e && is_name_char(s[n])) n++;
+    if (n == start || e - n != 2 || strncmp(s + n, "%%", 2)) {
+        terr(t, line, (int)i + 1, "malformed condition: expected `%s` alone on its line",
+             "%%if NAME%%");
+        return 1;
+    }
+    if (*open) {
+        terr(t, line, (int)i + 1, "%s inside another %%%%if: conditions do not nest", "%%if");
+        return 1;
+    }
+    int si = use_slot(t, s + start, n - start, 0, line, (int)i + 1);
+    int on = si >= 0 && t->slots[si].text && t->slots[si].text[0];
+    *open = on ? -line : line;
+    return 1;
+}
+
 int aero_template_fill(const char *tmpl_name, const char *tmpl, size_t len,
                        const aero_slot *slots, int nslots, aero_buf *out,
                        aero_diag *d)
@@ -154,6 +189,9 @@ int aero_template_fill(const char *tmpl_name, const char *tmpl, size_t len,
         pos += ll + (nl ? 1 : 0);
     }
 
+    /* Lines inside a false %%if go to discard, so their slots are checked and counted alike. */
+    aero_buf *real_out = out, discard = {0};
+    int skip_from = 0; /* line of the open %%if (negated while it is true), 0: none */
     line = 0;
     for (size_t pos = 0; pos < len;) {
         const char *s = tmpl + pos;
@@ -163,9 +201,15 @@ int aero_template_fill(const char *tmpl_name, const char *tmpl, size_t len,
         pos += ll + (nl ? 1 : 0);
         if (ll >= 3 && !strncmp(s, "%%#", 3)) continue;
 
-        /* A block slot: optional blanks, %%slot NAME%%, optional blanks. */
         size_t i = 0;
         while (i < ll && (s[i] == ' ' || s[i] == '\t')) i++;
+        int cond = conditional_line(&t, s, ll, i, line, &skip_from, &discard);
+        if (cond) {
+            out = skip_from > 0 ? &discard : real_out;
+            continue;
+        }
+
+        /* A block slot: optional blanks, %%slot NAME%%, optional blanks. */
         if (ll - i >= 7 && !strncmp(s + i, "%%slot ", 7)) {
             size_t start = i + 7, e = start;
             while (e < ll && is_name_char(s[e])) e++;
@@ -206,6 +250,10 @@ int aero_template_fill(const char *tmpl_name, const char *tmpl, size_t len,
         if (nl) aero_buf_putn(out, "\n", 1);
     }
 
+    out = real_out;
+    if (skip_from)
+        terr(&t, skip_from < 0 ? -skip_from : skip_from, 1, "%s without %%%%endif%%%%", "%%if");
+    aero_buf_free(&discard);
     for (int i = 0; i < nslots; i++)
         if (!t.used[i])
             terr(&t, 0, 0, "slot '%s' is missing: the template does not use it", slots[i].name);

@@ -96,6 +96,16 @@ int aerolin_resolve_xd(aerolin_ws *ws, const double *x, const double *u, const d
         if (!isfinite(xd[i]))
             return rt_fail(ws, AEROLIN_ERR_VALUE, "initial guess der(%s) is not finite",
                            ws->m->state_names[i]);
+    if (ws->explicit_model) {
+        /* f does not read xd: one evaluation is the exact answer. */
+        if ((rc = rt_call_f(ws, x, xd, u, p, ws->nw_f)) != AEROLIN_OK ||
+            (rc = rt_scan(ws, "f", ws->nw_f, RT_ROW_STATE, n, RT_COL_NONE, 1, "evaluating f")) !=
+                AEROLIN_OK)
+            return rc;
+        memcpy(xd, ws->nw_f, sizeof(double) * (size_t)n);
+        ws->nw_iterations = 1;
+        return AEROLIN_OK;
+    }
     double previous = HUGE_VAL, step = HUGE_VAL;
     for (int it = 1; it <= RT_NEWTON_MAX_ITER; it++) {
         if ((rc = rt_call_f(ws, x, xd, u, p, ws->nw_f)) != AEROLIN_OK ||
@@ -195,13 +205,15 @@ int aerolin_linearize_at(aerolin_ws *ws, const double *x, const double *u, const
         memmove(ws->lin_p, p, sizeof(double) * (size_t)ws->np);
     memset(ws->lin_xd, 0, sizeof(double) * (size_t)nx);
     if ((rc = aerolin_resolve_xd(ws, ws->lin_x, ws->lin_u, ws->lin_p, ws->lin_xd)) != AEROLIN_OK ||
-        (rc = eval_all(ws)) != AEROLIN_OK ||
-        (rc = rt_factor_implicit(ws, ws->lin_fxd, "at the resolved point")) != AEROLIN_OK)
+        (rc = eval_all(ws)) != AEROLIN_OK)
         return rc;
     memcpy(ws->lin_A, ws->lin_fx, sizeof(double) * (size_t)(nx * nx));
     memcpy(ws->lin_B, ws->lin_fu, sizeof(double) * (size_t)(nx * nu));
-    if ((rc = solve_factored(ws, ws->lin_A, nx)) != AEROLIN_OK ||
-        (rc = solve_factored(ws, ws->lin_B, nu)) != AEROLIN_OK)
+    /* E = I - fxd; with fxd structurally zero E = I, and A = fx, B = fu as they are. */
+    if (!ws->explicit_model &&
+        ((rc = rt_factor_implicit(ws, ws->lin_fxd, "at the resolved point")) != AEROLIN_OK ||
+         (rc = solve_factored(ws, ws->lin_A, nx)) != AEROLIN_OK ||
+         (rc = solve_factored(ws, ws->lin_B, nu)) != AEROLIN_OK))
         return rc;
     output_matrix(ny, nx, nx, ws->lin_yx, ws->lin_yxd, ws->lin_A, ws->lin_C);
     output_matrix(ny, nx, nu, ws->lin_yu, ws->lin_yxd, ws->lin_B, ws->lin_D);

@@ -50,6 +50,9 @@ struct aerolin_ws {
     void *alloc_ud;
     void *block;
     int nx, nu, ny, np, nd;
+    /* The descriptor says df/dxd is structurally zero (ABI 4, no der() on a right-hand
+     * side): f does not read xd, so xd = f in one call and A = fx, B = fu, no LU. */
+    int explicit_model;
     char message[RT_MESSAGE_SIZE];
     const char *point_name;
 

@@ -28,13 +28,35 @@ static int names_ok(const char *const *names, int n)
     return 1;
 }
 
+/* A pattern (ABI 4) that is not ascending indices within its block, or NULL. */
+static const char *pattern_invalid(const aerolin_model *m)
+{
+    static const char *const what[AEROLIN_NBLOCKS] = {
+        "pattern of fx is malformed",  "pattern of fxd is malformed", "pattern of fu is malformed",
+        "pattern of yx is malformed",  "pattern of yxd is malformed", "pattern of yu is malformed"};
+    int rows[AEROLIN_NBLOCKS] = {m->nx, m->nx, m->nx, m->ny, m->ny, m->ny};
+    int cols[AEROLIN_NBLOCKS] = {m->nx, m->nx, m->nu, m->nx, m->nx, m->nu};
+    for (int b = 0; m->pattern && b < AEROLIN_NBLOCKS; b++) {
+        const aerolin_pattern *pt = &m->pattern[b];
+        long size = (long)rows[b] * cols[b];
+        if (pt->nnz < 0 || pt->nnz > size || (pt->nnz > 0 && !pt->index))
+            return what[b];
+        for (int k = 0; k < pt->nnz; k++)
+            if (pt->index[k] < 0 || pt->index[k] >= size || (k && pt->index[k] <= pt->index[k - 1]))
+                return what[b];
+    }
+    return NULL;
+}
+
 static int validate(const aerolin_model *m, char *err, size_t errlen)
 {
 #define BAD(...) (snprintf(err, errlen, __VA_ARGS__), AEROLIN_ERR_ABI)
     if (!m)
         return snprintf(err, errlen, "no model"), AEROLIN_ERR_ARGUMENT;
-    /* ABI 2 and 3 only appended fields (the tables; the trim problems), which are
-     * read only for a descriptor of that version or later. */
+    /* ABI 2, 3 and 4 only appended fields (the tables; the trim problems; the patterns),
+     * which are read only for a descriptor of that version or later. (ABI 4 also lets the
+     * evaluators skip the structural zeros: the workspace's matrices start zeroed, and
+     * nothing but the evaluators writes them.) */
     if (m->abi_version < 1 || m->abi_version > AEROLIN_ABI_VERSION)
         return BAD("model ABI version %d, runtime expects 1 to %d", m->abi_version,
                    AEROLIN_ABI_VERSION);
@@ -76,6 +98,11 @@ static int validate(const aerolin_model *m, char *err, size_t errlen)
             if (pv->index < 0 || pv->index >= lim || !isfinite(pv->value))
                 return BAD("model %s: point %s has a bad value #%d", m->name, pt->name, v);
         }
+    }
+    if (m->abi_version >= 4) {
+        const char *why = pattern_invalid(m);
+        if (why)
+            return BAD("model %s: %s", m->name, why);
     }
     if (m->abi_version >= 3) {
         if (m->ntrims < 0 || (m->ntrims > 0 && !m->trims))
@@ -220,6 +247,8 @@ aerolin_ws *aerolin_ws_create_ex(const aerolin_model *m, aerolin_alloc_fn alloc,
         ws->ny = m->ny;
         ws->np = m->np;
         ws->nd = m->nderiv;
+        ws->explicit_model =
+            m->abi_version >= 4 && m->pattern && m->pattern[AEROLIN_BLOCK_FXD].nnz == 0;
         carver c = {NULL, 0};
         layout(ws, &c);
         ws->block = alloc(ud, NULL, c.used);

@@ -42,8 +42,8 @@ function(backend_generate out_name model)
     COMMENT "backend tests: generating ${out_name} from ${model}"
     VERBATIM)
 endfunction()
-backend_generate(toy tests/backend/toy.aero)
-backend_generate(toy_perturbed tests/backend/toy.aero --perturb b_c=0.01)
+backend_generate(toy tests/backend/toy.aero --eval)
+backend_generate(toy_perturbed tests/backend/toy.aero --eval --perturb b_c=0.01)
 backend_generate(navion models/navion.aero)
 backend_generate(bare tests/backend/bare.aero)
 

@@ -1,6 +1,6 @@
 /* be_gen.c - test driver: aero_generate() on one model, optionally after scrambling the heap layout.
  *
- * usage: be_gen MODEL OUTDIR TEMPLATE_DIR [--jitter N] [--perturb NAME=AMOUNT] [--stats]
+ * usage: be_gen MODEL OUTDIR TEMPLATE_DIR [--jitter N] [--perturb NAME=AMOUNT] [--stats] [--eval]
  * --jitter N allocates and keeps N-dependent blocks first, so GiNaC's objects
  * land at other addresses than in a run with another N (on top of ASLR): the
  * output must not change.
@@ -19,7 +19,7 @@ int main(int argc, char **argv)
 {
     if (argc < 4) {
         fprintf(stderr, "usage: be_gen MODEL OUTDIR TEMPLATE_DIR [--jitter N] "
-                        "[--perturb NAME=AMOUNT] [--stats]\n");
+                        "[--perturb NAME=AMOUNT] [--stats] [--eval]\n");
         return 2;
     }
     aero_gen_options opt;
@@ -49,6 +49,8 @@ int main(int argc, char **argv)
             opt.perturb = perturb;
         } else if (!strcmp(argv[i], "--stats")) {
             opt.print_stats = 1;
+        } else if (!strcmp(argv[i], "--eval")) {
+            opt.eval = 1;
         } else {
             fprintf(stderr, "be_gen: unknown argument '%s'\n", argv[i]);
             return 2;

@@ -537,6 +537,28 @@ static void test_templates(void)
     const char *malformed = "%%# slot name: v\n%%name%% %%slot name%%\n";
     CHECK(fill(malformed, slots + 1, 1, &out, msgs) >= 1);
     free(out);
+    /* Conditions: the lines of a false %%if go nowhere, but their slots count as used. */
+    const char *cond = "%%# slot on: value\n%%# slot name: value\n%%# slot head: block\n"
+                       "a\n%%if on%%\nint %%name%%;\n%%slot head%%\n%%endif%%\nb\n";
+    aero_slot yes[3] = {{"on", "1", 0}, {"name", "m", 0}, {"head", "h;\n", 1}};
+    CHECK(fill(cond, yes, 3, &out, msgs) == 0);
+    CHECK_STR(out, "a\nint m;\nh;\nb\n");
+    free(out);
+    aero_slot no[3] = {{"on", "", 0}, {"name", "m", 0}, {"head", "h;\n", 1}};
+    CHECK(fill(cond, no, 3, &out, msgs) == 0);
+    CHECK_STR(out, "a\nb\n");
+    free(out);
+    /* ... unmatched, nested, malformed, or on a slot the generator does not fill. */
+    CHECK(fill("%%# slot on: v\n%%if on%%\nx\n", yes, 1, &out, msgs) == 1);
+    free(out);
+    CHECK(fill("x\n%%endif%%\n", yes, 0, &out, msgs) == 1);
+    free(out);
+    CHECK(fill("%%# slot on: v\n%%if on%%\n%%if on%%\n%%endif%%\n", yes, 1, &out, msgs) == 1);
+    free(out);
+    CHECK(fill("%%# slot on: v\n%%if on\nx\n", yes, 1, &out, msgs) >= 1);
+    free(out);
+    CHECK(fill("%%# slot off: v\n%%if off%%\nx\n%%endif%%\n", yes, 1, &out, msgs) >= 1);
+    free(out);
     /* The messages name the template file and line. */
     fflush(msgs);
     rewind(msgs);
@@ -549,6 +571,10 @@ static void test_templates(void)
     CHECK(strstr(text, "unknown slot 'body'") != NULL);
     CHECK(strstr(text, "is missing") != NULL);
     CHECK(strstr(text, "filled twice") != NULL);
+    CHECK(strstr(text, "t.in:2:1: error: %%if without %%endif%%") != NULL);
+    CHECK(strstr(text, "%%endif%% without %%if NAME%%") != NULL);
+    CHECK(strstr(text, "conditions do not nest") != NULL);
+    CHECK(strstr(text, "malformed condition") != NULL);
     fclose(msgs);
 }
 

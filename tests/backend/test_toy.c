@@ -78,16 +78,43 @@ static void check_block(const char *what, const double *got, const double *want,
     }
 }
 
+/* A Jacobian block: the entries of the descriptor's pattern hold the hand values; every other
+ * entry must still hold the NaN it was filled with (structural zeros are never written) and
+ * must be 0 by hand. */
+static void check_matrix(const char *what, int block, const double *got, const double *want,
+                         int n, double extra_at, int at)
+{
+    const aerolin_pattern *pt = &toy_model.pattern[block];
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+        int in_pattern = k < pt->nnz && pt->index[k] == i;
+        k += in_pattern;
+        if (in_pattern) {
+            check_block(what, got + i, want + i, 1, extra_at, at == i ? 0 : -1);
+        } else if (isnan(got[i]) && want[i] == 0.0) {
+            be_passed++;
+        } else {
+            be_failed++;
+            fprintf(stderr, "%s[%d] is outside the pattern but %s (by hand %.17g)\n", what, i,
+                    isnan(got[i]) ? "zero" : "was written", want[i]);
+        }
+    }
+}
+
+static void nans(double *a, int n)
+{
+    for (int i = 0; i < n; i++) a[i] = NAN;
+}
+#define NANS(a) nans((a), (int)(sizeof(a) / sizeof(a[0])))
+
 static void check_point(const double *x, const double *xd, const double *u, const double *p)
 {
     hand h;
     by_hand(x, xd, u, p, &h);
     double f[3], fx[9], fxd[9], fu[6], y[2], yx[6], yxd[6], yu[4];
-    /* Garbage first: every element must be written. */
-    for (int i = 0; i < 9; i++) fx[i] = fxd[i] = NAN;
-    for (int i = 0; i < 6; i++) fu[i] = yx[i] = yxd[i] = NAN;
-    for (int i = 0; i < 4; i++) yu[i] = NAN;
-    f[0] = f[1] = f[2] = y[0] = y[1] = NAN;
+    /* Garbage first: every element of a vector and of a pattern must be written, and nothing
+     * else. */
+    NANS(f), NANS(fx), NANS(fxd), NANS(fu), NANS(y), NANS(yx), NANS(yxd), NANS(yu);
 
     /* The perturbed entry b_c = fx(1, 2) is off by 0.01*(|v| + 1) in jac
      * and eval, never in f. */
@@ -95,25 +122,51 @@ static void check_point(const double *x, const double *xd, const double *u, cons
     CHECK(toy_f(x, xd, u, p, f) == 0);
     check_block("f", f, h.f, 3, 0, -1);
     CHECK(toy_jac(x, xd, u, p, fx, fxd, fu) == 0);
-    check_block("fx", fx, h.fx, 9, bump, 1 + 3 * 2);
-    check_block("fxd", fxd, h.fxd, 9, 0, -1);
-    check_block("fu", fu, h.fu, 6, 0, -1);
+    check_matrix("fx", AEROLIN_BLOCK_FX, fx, h.fx, 9, bump, 1 + 3 * 2);
+    check_matrix("fxd", AEROLIN_BLOCK_FXD, fxd, h.fxd, 9, 0, -1);
+    check_matrix("fu", AEROLIN_BLOCK_FU, fu, h.fu, 6, 0, -1);
     CHECK(toy_out(x, xd, u, p, y) == 0);
     check_block("y", y, h.y, 2, 0, -1);
     CHECK(toy_out_jac(x, xd, u, p, yx, yxd, yu) == 0);
-    check_block("yx", yx, h.yx, 6, 0, -1);
-    check_block("yxd", yxd, h.yxd, 6, 0, -1);
-    check_block("yu", yu, h.yu, 4, 0, -1);
+    check_matrix("yx", AEROLIN_BLOCK_YX, yx, h.yx, 6, 0, -1);
+    check_matrix("yxd", AEROLIN_BLOCK_YXD, yxd, h.yxd, 6, 0, -1);
+    check_matrix("yu", AEROLIN_BLOCK_YU, yu, h.yu, 4, 0, -1);
 
     double ef[3], efx[9], efxd[9], efu[6], ey[2], eyx[6], eyxd[6], eyu[4];
+    NANS(ef), NANS(efx), NANS(efxd), NANS(efu), NANS(ey), NANS(eyx), NANS(eyxd), NANS(eyu);
     CHECK(toy_eval(x, xd, u, p, ef, efx, efxd, efu, ey, eyx, eyxd, eyu) == 0);
     check_block("eval f", ef, h.f, 3, 0, -1);
-    check_block("eval fx", efx, h.fx, 9, bump, 1 + 3 * 2);
-    check_block("eval fxd", efxd, h.fxd, 9, 0, -1);
-    check_block("eval fu", efu, h.fu, 6, 0, -1);
+    check_matrix("eval fx", AEROLIN_BLOCK_FX, efx, h.fx, 9, bump, 1 + 3 * 2);
+    check_matrix("eval fxd", AEROLIN_BLOCK_FXD, efxd, h.fxd, 9, 0, -1);
+    check_matrix("eval fu", AEROLIN_BLOCK_FU, efu, h.fu, 6, 0, -1);
     check_block("eval y", ey, h.y, 2, 0, -1);
-    check_block("eval yx", eyx, h.yx, 6, 0, -1);
-    check_block("eval yu", eyu, h.yu, 4, 0, -1);
+    check_matrix("eval yx", AEROLIN_BLOCK_YX, eyx, h.yx, 6, 0, -1);
+    check_matrix("eval yxd", AEROLIN_BLOCK_YXD, eyxd, h.yxd, 6, 0, -1);
+    check_matrix("eval yu", AEROLIN_BLOCK_YU, eyu, h.yu, 4, 0, -1);
+}
+
+/* The patterns are the structure of the hand Jacobians: an entry is in its block's pattern
+ * exactly when it is non-zero by hand at some of the test points. */
+static void check_patterns(const double (*xs)[3], int npts, const double *xd, const double *u,
+                           const double *p)
+{
+    char nonzero[AEROLIN_NBLOCKS][9] = {{0}};
+    static const int size[AEROLIN_NBLOCKS] = {9, 9, 6, 6, 6, 4};
+    for (int k = 0; k < npts; k++) {
+        hand h;
+        by_hand(xs[k], xd, u, p, &h);
+        const double *blk[AEROLIN_NBLOCKS] = {h.fx, h.fxd, h.fu, h.yx, h.yxd, h.yu};
+        for (int b = 0; b < AEROLIN_NBLOCKS; b++)
+            for (int i = 0; i < size[b]; i++) nonzero[b][i] |= blk[b][i] != 0.0;
+    }
+    for (int b = 0; b < AEROLIN_NBLOCKS; b++) {
+        const aerolin_pattern *pt = &toy_model.pattern[b];
+        int n = 0, same = 1;
+        for (int i = 0; i < size[b]; i++)
+            if (nonzero[b][i]) same &= n < pt->nnz && pt->index[n++] == i;
+        CHECK(same && n == pt->nnz);
+        if (!same || n != pt->nnz) fprintf(stderr, "pattern of block %d differs\n", b);
+    }
 }
 
 static void check_tables(void)
@@ -191,6 +244,7 @@ int main(void)
         check_point(xs[i], xd, u, p);
         check_point(xs[i], xd, u, p2);
     }
+    check_patterns(xs, 4, xd, u, p);
     check_tables();
     return be_summary();
 }

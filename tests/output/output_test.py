@@ -287,10 +287,32 @@ def t_concurrent():
         check(not temporaries(out), "round %d: no temporaries left: %s" % (rnd, temporaries(out)))
 
 
+def t_eval():
+    """NAME_eval is generated only with --eval: without it neither file declares it and the
+    descriptor's .eval is NULL; with it both do and the descriptor points at it. Both compile as
+    strict C99."""
+    plain, full = os.path.join(WORK, "plain"), os.path.join(WORK, "full")
+    gen("models/navion.aero", plain)
+    rc, _, err = run("gen", "models/navion.aero", "-o", full, "--eval")
+    check(rc == 0, "gen --eval exits 0: " + err)
+    pc, ph = read(os.path.join(plain, "navion.c")), read(os.path.join(plain, "navion.h"))
+    fc, fh = read(os.path.join(full, "navion.c")), read(os.path.join(full, "navion.h"))
+    check(b"navion_eval" not in pc and b"navion_eval" not in ph, "no navion_eval without --eval")
+    check(b".eval = NULL," in pc, "the descriptor's .eval is NULL without --eval")
+    check(b"\nint navion_eval(" in fc and b"\nint navion_eval(" in fh, "--eval defines and declares it")
+    check(b".eval = navion_eval," in fc, "the descriptor points at it with --eval")
+    check(len(pc) < len(fc), "the file without eval is the smaller")
+    for d in (plain, full):
+        cc = subprocess.run(["cc", "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-c",
+                             os.path.join(d, "navion.c"), "-o", os.path.join(d, "navion.o")],
+                            capture_output=True, text=True)
+        check(cc.returncode == 0, "%s compiles as strict C99: %s" % (d, cc.stderr[-500:]))
+
+
 TESTS = {"conflict": t_conflict, "interrupted": t_interrupted,
          "interrupted_other_model": t_interrupted_other_model, "stale": t_stale,
          "unchanged": t_unchanged, "concurrent": t_concurrent, "rollback": t_rollback, "messages": t_messages,
-         "verify_location": t_verify_location}
+         "verify_location": t_verify_location, "eval": t_eval}
 
 if __name__ == "__main__":
     if len(sys.argv) != 5 or sys.argv[4] not in TESTS:

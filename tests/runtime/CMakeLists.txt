@@ -27,3 +27,9 @@ set_tests_properties(runtime_toy_wrong_check_fails PROPERTIES WILL_FAIL TRUE)
 add_test(NAME runtime_toy_wrong_check_names_entry COMMAND runtime_toy_wrong_check --samples 5)
 set_tests_properties(runtime_toy_wrong_check_names_entry PROPERTIES
   PASS_REGULAR_EXPRESSION "worst entries[^\n]*\n[^\n]*\n  fx\\[q\\]\\[w\\] \\(M_w\\) [^\n]*FAIL")
+
+# The Jacobian patterns of two generated models (navion: implicit, f16: explicit), through the
+# runtime: what jac writes, the explicit fast path against the general one, bad patterns.
+add_executable(runtime_test_pattern test_pattern.c)
+target_link_libraries(runtime_test_pattern PRIVATE aerolin_rt navion_model f16_model)
+add_test(NAME runtime_pattern COMMAND runtime_test_pattern)

@@ -130,6 +130,7 @@ static built build(const char *name, const char *model_text)
     memset(&opt, 0, sizeof opt);
     opt.outdir = tmpdir;
     opt.template_dir = AEROLIN_TEMPLATE_DIR;
+    opt.eval = 1; /* the lookup-sharing checks read NAME_eval */
     int rc = aero_generate(aero, &opt, &d);
     check(rc == 0 && d.errors == 0, name, __FILE__, __LINE__);
     free(aero);
@@ -167,7 +168,9 @@ static void unload(built *b)
 /* y and dy/du of a model whose outputs depend on its inputs only (x = 0, xd = 0, defaults). */
 static void outputs_at(const aerolin_model *m, const double *u, double *y, double *yu)
 {
-    double x[8] = {0}, xd[8] = {0}, yx[256], yxd[256];
+    double x[8] = {0}, xd[8] = {0}, yx[256] = {0}, yxd[256] = {0};
+    /* Structural zeros are never written (ABI 4): the caller zeroes the matrices. */
+    memset(yu, 0, sizeof(double) * (size_t)(m->ny * m->nu));
     m->out(x, xd, u, m->param_defaults, y);
     m->out_jac(x, xd, u, m->param_defaults, yx, yxd, yu);
 }
@@ -551,7 +554,7 @@ static void test_chain(void)
     static const double pts[3][3] = {{0.3, 0.4, 1.1}, {1.2, -0.7, 1.9}, {-0.4, 1.3, 0.6}};
     for (int k = 0; k < 3; k++) {
         double x[1] = {pts[k][0]}, xd[1] = {0}, u[2] = {pts[k][1], pts[k][2]};
-        double fx[1], fxd[1], fu[2], yx[2], yxd[2], yu[4];
+        double fx[1] = {0}, fxd[1] = {0}, fu[2] = {0}, yx[2] = {0}, yxd[2] = {0}, yu[4] = {0};
         m->jac(x, xd, u, m->param_defaults, fx, fxd, fu);
         m->out_jac(x, xd, u, m->param_defaults, yx, yxd, yu);
         const double h = 1e-6;
