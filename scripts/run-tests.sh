@@ -14,6 +14,6 @@ if [ "${1:-}" = "--sanitize" ]; then
   export LSAN_OPTIONS="suppressions=$here/tests/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 fi
-"$here/scripts/setup.sh" "$build" "${args[@]}"
+AEROLIN_TEST_CLIENTS=1 "$here/scripts/setup.sh" "$build" "${args[@]}"
 echo "aerolin: running the tests (ctest in ${build#"$PWD/"}/, $(nproc) jobs)" >&2
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)"

@@ -5,7 +5,8 @@
 # One line per step on stderr ("aerolin: installing packages ...", "aerolin: configuring ...",
 # "aerolin: building ..."), naming the log that holds the steps' full output (BUILD/setup.log);
 # on a failure, the log's last lines. AEROLIN_VERBOSE=1 shows the full output instead;
-# AEROLIN_SKIP_PACKAGES=1 skips the package step (tests/scripts, which must not run apt).
+# AEROLIN_SKIP_PACKAGES=1 skips the package step (tests/scripts, which must not run apt);
+# AEROLIN_TEST_CLIENTS=1 also installs the programs the tests check exports with.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-"$here/build"}
@@ -40,7 +41,13 @@ step() {
 
 packages=(build-essential cmake pkg-config libginac-dev liblapacke-dev libopenblas-dev
           nettle-dev libxml2-dev clang python3 git
+          libsundials-dev libmatio-dev  # simulation (CVODE) and .mat exports
           libclang-rt-14-dev)  # libFuzzer for clang 14, tests/fuzz (scripts/run-fuzz.sh)
+# The real clients the tests hand exports to (scripts/run-tests.sh sets AEROLIN_TEST_CLIENTS=1):
+# Octave with its control package, and Debian's python3 with numpy and scipy.
+if [ -n "${AEROLIN_TEST_CLIENTS:-}" ]; then
+  packages+=(octave octave-control python3-numpy python3-scipy)
+fi
 missing=()
 [ -n "${AEROLIN_SKIP_PACKAGES:-}" ] && packages=()
 for p in "${packages[@]}"; do
