@@ -52,9 +52,16 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+# The runtime writes MATLAB .mat files through libmatio (libmatio-dev; docs/exports.md).
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(GINAC IMPORTED_TARGET ginac)
 pkg_check_modules(NETTLE IMPORTED_TARGET nettle)
 pkg_check_modules(LIBXML2 IMPORTED_TARGET libxml-2.0)
+# SUNDIALS (CVODE, serial vectors, dense matrix and solver): the runtime's simulation, as the target
+# aerolin::sundials (SUNDIALS' CMake package, which Debian's libsundials-dev ships, else the libraries
+# by name); the installed aerolinConfig.cmake makes the same target for a static link of the runtime.
+include(${PROJECT_SOURCE_DIR}/cmake/AerolinSundials.cmake)
+aerolin_find_sundials(REQUIRED)
 
 set(AEROLIN_TEMPLATE_DIR ${PROJECT_SOURCE_DIR}/templates)
 set(AEROLIN_GENERATED_DIR ${PROJECT_SOURCE_DIR}/generated)

@@ -15,3 +15,9 @@ if(NOT CMAKE_BUILD_TYPE MATCHES "^(RelWithDebInfo|Release)$")
   message(STATUS "aerolin_bench: build type '${CMAKE_BUILD_TYPE}' - navion_model is not optimised; "
                  "use RelWithDebInfo (-O2, the default) for figures")
 endif()
+
+# aerolin_sim_bench: what the nonlinear simulation (CVODE) costs per simulated second, Navion and
+# F-16 (run by hand; the figures are in docs/simulate.md).
+add_executable(aerolin_sim_bench sim_bench.c)
+target_link_libraries(aerolin_sim_bench PRIVATE navion_model f16_model aerolin_rt m)
+target_compile_options(aerolin_sim_bench PRIVATE -O2)

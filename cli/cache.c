@@ -271,6 +271,17 @@ static int entry_intact(int fd, off_t size, const char *key)
     return hash_fd(fd, (off_t)body, got) == 0 && !strcmp(got, sha) ? 0 : -1;
 }
 
+long long aero_cache_object_size(int fd)
+{
+    struct stat st;
+    char tag[sizeof TRAILER_TAG - 1];
+    if (fstat(fd, &st) != 0 || st.st_size < (off_t)TRAILER_LEN ||
+        pread(fd, tag, sizeof tag, st.st_size - (off_t)TRAILER_LEN) != (ssize_t)sizeof tag ||
+        memcmp(tag, TRAILER_TAG, sizeof tag))
+        return -1;
+    return (long long)(st.st_size - (off_t)TRAILER_LEN);
+}
+
 int aero_cache_find(aero_cache *c, const char *key)
 {
     char name[80];

@@ -56,4 +56,9 @@ int aero_cache_commit(aero_cache *c, const char *tmp_path, const char *key);
 /* Removes a temporary file that did not become an entry. */
 void aero_cache_discard(aero_cache *c, const char *tmp_path);
 
+/* The size of the shared object in the entry open on fd (a descriptor aero_cache_find or
+ * aero_cache_commit returned): the bytes before its trailer. -1 if fd holds no trailer. For
+ * copying the object out (aerolin compile -o). */
+long long aero_cache_object_size(int fd);
+
 #endif /* AEROLIN_CLI_CACHE_H */

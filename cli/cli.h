@@ -11,6 +11,10 @@
  *   gen.c          gen (write the generated C) and check (its Jacobians against differences)
  *   flight.c       linearize, trim and modes (their warnings: flight_warnings.c/.h)
  *   explain_cmd.c  explain (explain_cmd.h; the report itself is generator/explain/)
+ *   compile.c      compile (a model's shared object for other programs: the Python module)
+ *   simulate.c     simulate (the nonlinear model under input signals, CVODE)
+ *   response.c     response (step, impulse, initial condition of the linear model)
+ *   tf.c           tf (transfer functions: factored form, poles, transmission zeros)
  *   verify.c       verify FILE.dml (verify.h)
  * and what they share:
  *   load.c         a model file generated, compiled and loaded (cli_load_model)
@@ -69,5 +73,15 @@ int cli_modes(int argc, char **argv);
 
 extern const char cli_usage_explain[];                                     /* explain_cmd.c */
 int cli_explain(int argc, char **argv);
+
+extern const char cli_usage_compile[];                                     /* compile.c */
+int cli_compile(int argc, char **argv);
+
+extern const char cli_usage_simulate[];                                    /* simulate.c */
+int cli_simulate(int argc, char **argv);
+
+extern const char cli_usage_response[], cli_usage_tf[];                    /* response.c, tf.c */
+int cli_response(int argc, char **argv);
+int cli_tf(int argc, char **argv);
 
 #endif /* AEROLIN_CLI_H */

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "flight_export.h"
 #include "flight_setup.h"
 
 enum { CMD_LINEARIZE, CMD_TRIM, CMD_MODES };
@@ -14,7 +15,8 @@ const char cli_usage_linearize[] =
     "                         [--trim KIND [--cond NAME=VALUE ...] [trim options]]\n"
     "                         [--trim-problem NAME]\n"
     "                         [--axes body|stability]\n"
-    "                         [--subsystem full|longitudinal|lateral] [--format text|json]\n"
+    "                         [--subsystem full|longitudinal|lateral]\n"
+    "                         [--format text|json|csv|m|mat] [-o FILE]\n"
     "\n"
     "Generates MODEL, compiles it with the system C compiler ($CC, default cc),\n"
     "loads it and linearises it: at an operating point (the model's first named\n"
@@ -39,7 +41,9 @@ const char cli_usage_linearize[] =
     "                    point's u v w and p q r, and of the derivatives\n"
     "  --subsystem SYS   whose modes the JSON lists: full (default), longitudinal\n"
     "                    [u w q theta] or lateral [v p r phi]\n"
-    "  --format FORMAT   text (default) or json (schema 3, docs/json.md)\n"
+    "  --format FORMAT   text (default), json (schema 4, docs/json.md), or csv, m\n"
+    "                    (Octave/MATLAB script) or mat: named matrices (docs/exports.md)\n"
+    "  -o FILE           csv, m or mat to FILE, atomically (mat needs it)\n"
     "\n"
     "Warnings (a \"warning: \" line first in text, the \"warnings\" array in JSON;\n"
     "they never change the exit status): the point is not an equilibrium (some\n"
@@ -61,7 +65,7 @@ const char cli_usage_trim[] =
     "                    [--cond NAME=VALUE ...] [--free NAME[LO,HI] ...]\n"
     "                    [--xdot STATE[=VALUE] ...] [--target NAME=VALUE ...]\n"
     "                    [--tolerance EQ=TOL ...] [--point NAME] [--max-iter N]\n"
-    "                    [--verbose] [--format text|json]\n"
+    "                    [--verbose] [--format FORMAT] [-o FILE]\n"
     "       aerolin trim MODEL --free NAME[LO,HI] ... --xdot STATE ... [--target ...]\n"
     "       aerolin trim MODEL --problem NAME [--set ...] [--cond ...] [...]\n"
     "\n"
@@ -96,7 +100,8 @@ const char cli_usage_trim[] =
     "  --allow-unused      let --set change a parameter no equation uses\n"
     "  --verbose           one line per iteration on stderr\n"
     "  --format FORMAT     text (default) or json: {\"schema\", \"model\", \"point_name\",\n"
-    "                      \"point\", \"trim\", \"warnings\"} as in docs/json.md\n"
+    "                      \"point\", \"trim\", \"warnings\"} as in docs/json.md; csv,\n"
+    "                      m, mat: the trim point (docs/exports.md); -o FILE\n"
     "Warnings as for `aerolin linearize --help` (a trim started from the model's\n"
     "first point that keeps some of its values; unused parameters).\n"
     "\n" CLI_TRIM_CONDITIONS_HELP
@@ -112,7 +117,7 @@ const char cli_usage_modes[] =
     "                     [--trim KIND [trim options] | --trim-problem NAME]\n"
     "                     [--axes body|stability]\n"
     "                     [--subsystem full|longitudinal|lateral] [--vectors]\n"
-    "                     [--format text|json]\n"
+    "                     [--format text|json|csv|m|mat] [-o FILE]\n"
     "\n"
     "Linearises MODEL as `aerolin linearize` does (at a point, or with --trim at an\n"
     "equilibrium) and prints the modes of A, or of a 4x4 subsystem, in the style\n"
@@ -128,8 +133,9 @@ const char cli_usage_modes[] =
     "                    [v p r phi]\n"
     "  --vectors         also each eigenvector relative to theta (longitudinal\n"
     "                    modes) or phi (lateral): magnitude, phase (deg), share\n"
-    "  --format FORMAT   text (default) or json: the linearize document (schema 3)\n"
-    "                    whose \"modes\" are those of --subsystem\n"
+    "  --format FORMAT   text (default) or json: the linearize document (schema 4)\n"
+    "                    whose \"modes\" are those of --subsystem; csv, m, mat: the\n"
+    "                    linearize document of docs/exports.md (-o FILE as there)\n"
     "The header names the axes and their rotation from body axes (0 in body axes;\n"
     "in stability axes atan2(w, u) of the point) and the point's angle of attack.\n"
     "Warnings, the noise floor and the exit status as for `aerolin linearize`.\n";
@@ -154,7 +160,7 @@ static int print_trim_document(aerolin_ws *ws, const aerolin_trim_report *r,
                                const flight_warnings *fw, FILE *out)
 {
     const aerolin_model *m = aerolin_ws_model(ws);
-    fputs("{\n  \"schema\": 3,\n  \"model\": ", out);
+    fputs("{\n  \"schema\": 4,\n  \"model\": ", out);
     aerolin_print_json_string(m->name, out);
     fputs(",\n  \"point_name\": ", out);
     if (aerolin_ws_point_name(ws))
@@ -223,6 +229,8 @@ static int print_linear(const cli_flight *a, int cmd)
     else if (st != AEROLIN_ERR_UNKNOWN)
         fprintf(stderr, "aerolin linearize: note: no modes: %s\n", aerolin_flight_message(fl));
 
+    if (flight_export_format(a->format))
+        return flight_export_linear(a, command_names[cmd], &lin, rep.flight, rep.modes);
     if (!strcmp(a->format, "json")) {
         st = aerolin_print_report_json(ws, &lin, &rep, stdout);
         return st == AEROLIN_OK ? 0 : cli_flight_status(a, st, aerolin_ws_message(ws));
@@ -269,11 +277,21 @@ static int run(int cmd, int argc, char **argv)
 {
     cli_flight a;
     int rc = cli_flight_parse(&a, command_names[cmd], argc, argv, NULL, NULL);
-    if (!rc && a.output)
+    int exported = flight_export_format(a.format);
+    if (!rc && a.output && !exported)
         rc = cli_flight_usage_error(&a, "-o %s: text and json go to stdout", a.output);
+    if (!rc && (!a.output || !strcmp(a.output, "-")) && !strcmp(a.format, "mat"))
+        rc = cli_flight_usage_error(&a, "--format %s is a binary file: give -o FILE.mat", a.format);
     if (!rc)
         rc = cli_flight_setup(&a);
     int json = !strcmp(a.format, "json");
+    /* csv, m and mat hold a successful trim only: a failed one has its message on stderr */
+    if (exported && cmd == CMD_TRIM) {
+        if (!rc)
+            rc = flight_export_trim(&a);
+        cli_flight_free(&a);
+        return rc;
+    }
     /* The trim's document: what `trim` prints (its report even when the trim failed), and what
      * linearize and modes print in JSON when their trim failed (in text only the message, on
      * stderr: a failed trim is never analysed). */

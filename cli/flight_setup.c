@@ -59,8 +59,10 @@ int cli_flight_parse(cli_flight *a, const char *cmd, int argc, char **argv,
             a->point = val;
         } else if (!strcmp(opt, "--format") && val) {
             a->format = val;
-            if (checks_format && strcmp(val, "text") && strcmp(val, "json"))
-                return cli_flight_usage_error(a, "unknown format '%s' (text or json)", val);
+            int format;
+            if (checks_format && aerolin_format_parse(val, &format) != AEROLIN_OK)
+                return cli_flight_usage_error(a, "unknown format '%s' (text, json, csv, m or mat)",
+                                              val);
         } else if (!strcmp(opt, "-o") && val) {
             a->output = val;
         } else if ((!strcmp(opt, "--problem") || !strcmp(opt, "--trim-problem")) && val) {

@@ -31,6 +31,10 @@ static const command commands[] = {
     {"trim", cli_usage_trim, cli_trim, 1},
     {"modes", cli_usage_modes, cli_modes, 1},
     {"check", cli_usage_check, cli_check, 1},
+    {"compile", cli_usage_compile, cli_compile, 1},
+    {"simulate", cli_usage_simulate, cli_simulate, 1},
+    {"response", cli_usage_response, cli_response, 1},
+    {"tf", cli_usage_tf, cli_tf, 1},
     {"verify", aero_verify_usage, aero_verify_main, 0},
 #endif
 };

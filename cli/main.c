@@ -32,6 +32,10 @@ static const char *usage_main =
     "  trim MODEL ...          find an equilibrium (level, turn, pull-up, general)\n"
     "  modes MODEL ...         eigenvalues and named modes (damp-style table)\n"
     "  check MODEL ...         compare symbolic and numeric Jacobians\n"
+    "  simulate MODEL ...      the nonlinear model under input signals (SUNDIALS CVODE)\n"
+    "  response MODEL ...      step, impulse or initial-condition response of the linear model\n"
+    "  tf MODEL ...            transfer functions: factored form, poles, transmission zeros\n"
+    "  compile MODEL ...       the compiled model as a shared object (for Python)\n"
     "  explain MODEL ...       the symbolic formula behind each named derivative\n"
     "  verify FILE.dml         run a DAVE-ML file's check cases through generated C\n"
     "  help [COMMAND]          this text, or COMMAND's (as `aerolin COMMAND --help`)\n"
@@ -44,7 +48,8 @@ static const struct {
 } commands[] = {
     {"gen", "aerolin-gen"},       {"explain", "aerolin-gen"}, {"linearize", "aerolin-run"},
     {"trim", "aerolin-run"},      {"modes", "aerolin-run"},   {"check", "aerolin-run"},
-    {"verify", "aerolin-run"},
+    {"verify", "aerolin-run"},    {"compile", "aerolin-run"},   {"simulate", "aerolin-run"},
+    {"response", "aerolin-run"},  {"tf", "aerolin-run"},
 };
 
 static const char *helper_of(const char *command)

@@ -19,6 +19,10 @@ foreach(rt aerolin_rt aerolin_rt_shared)
                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/aerolin>)
   # LAPACKE/OpenBLAS are the runtime's own business: nothing of them is in aerolin.h.
   target_link_libraries(${rt} PRIVATE PkgConfig::LAPACKE PkgConfig::OPENBLAS m)
+  # libmatio writes the .mat exports (export_mat.c); nothing of it is in aerolin.h either.
+  target_link_libraries(${rt} PRIVATE PkgConfig::MATIO)
+  # SUNDIALS' CVODE integrates the simulation (sim*.c); aerolin.h names none of its types.
+  target_link_libraries(${rt} PRIVATE aerolin::sundials)
 endforeach()
 set_target_properties(aerolin_rt PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME aerolin_rt_static)
 set_target_properties(aerolin_rt_shared PROPERTIES OUTPUT_NAME aerolin_rt EXPORT_NAME aerolin_rt

@@ -7,7 +7,8 @@
  * Sections: status codes; names; the workspace and its current point;
  * implicit xdot and linearisation; numeric Jacobians; the symbolic-vs-numeric
  * check; report printers; trim; axes, named derivatives and subsystems (the
- * flight workspace); modes; the full JSON report (schema 3) and its warnings.
+ * flight workspace); modes; the full JSON report (schema 4) and its warnings;
+ * exports (documents as CSV, .m, .mat).
  *
  * Conventions
  *   - Every function that can fail returns an int status (aerolin_status):
@@ -54,6 +55,7 @@ extern "C" {
     X(AEROLIN_TRIM_NOT_CONVERGED,   6, "trim did not converge")                                \
     X(AEROLIN_TRIM_SINGULAR,        7, "the trim Jacobian is singular")                        \
     X(AEROLIN_TRIM_BOUND,           8, "trim stopped at a bound of a free variable")           \
+    X(AEROLIN_DOMAIN,               9, "the simulation left the model's domain")               \
     /* fatal: the call or the setup is wrong */                                                \
     X(AEROLIN_ERR_ARGUMENT,        -1, "invalid argument")                                     \
     X(AEROLIN_ERR_NOMEM,           -2, "out of memory")                                        \
@@ -405,9 +407,9 @@ int aerolin_check_main(const aerolin_model *m, int argc, char **argv);
  *   "derivative_units": object derivative name -> unit string
  * Numbers are printed with %.17g (round-trip exact); strings are JSON-escaped;
  * the object ends with a newline. Consumers must ignore unknown keys: later
- * schema versions only add keys. Schema 3 (aerolin_print_report_json, at the
+ * schema versions only add keys. Schema 4 (aerolin_print_report_json, at the
  * end of this header: what `aerolin linearize` prints) is this object with
- * "schema": 3 and the axes, trim, modes and warnings keys added. */
+ * "schema": 4 and the axes, trim, modes and warnings keys added. */
 #define AEROLIN_TEXT_NOISE_FLOOR 1e-12
 
 /* v as a text table shows it: 0 below the noise floor of a column whose largest
@@ -882,7 +884,8 @@ int aerolin_flight_derivatives(aerolin_flight *fl, const aerolin_linear *body, i
 int aerolin_flight_derivative_get(const aerolin_flight_derivs *d, const char *name, double *value);
 /* Aligned table: name, value, definition. */
 int aerolin_print_flight_derivatives_text(const aerolin_flight_derivs *d, FILE *out);
-/* One JSON object name -> value (%.17g), no trailing newline (to embed). */
+/* One JSON object key -> value (%.17g), no trailing newline (to embed); the key is the name
+ * with "'" as "p" (aerolin_flight_derivative_key: "Lp_beta" for L'_beta). */
 int aerolin_print_flight_derivatives_json(const aerolin_flight_derivs *d, FILE *out);
 
 /* The longitudinal [u w q theta] or lateral [v p r phi] rows and columns of
@@ -1048,18 +1051,18 @@ int aerolin_print_warnings_json(const aerolin_warning *w, int n, FILE *out);
  * escaper of every JSON printer here, for programs that write their own JSON around them. */
 void aerolin_print_json_string(const char *s, FILE *out);
 
-/* ---- the full JSON report (schema 3) ---------------------------------------
+/* ---- the full JSON report (schema 4) ---------------------------------------
  * What `aerolin linearize --format json` prints (docs/json.md): the schema-1
- * object of aerolin_print_linear_json with "schema": 3 and, after
+ * object of aerolin_print_linear_json with "schema": 4 and, after
  * "derivative_units", these keys in this order:
  *   "axes":          "body" or "stability": the axes of the u v w and p q r
  *                    components in "point" and "xdot", of A, B, C and of
  *                    "derivatives" (lin as rotated by aerolin_axes_transform)
  *   "alpha0":        the angle from body axes to those axes (rad; 0 for body);
  *                    kept for schema-2 readers, the same as "axes_rotation"
- *   "flight_derivatives": object name -> value, the aerolin_flight_derivatives
- *                    table in those axes (X_u ... N'_dr, CL_alpha ...); {} if
- *                    not given
+ *   "flight_derivatives": object key -> value, the aerolin_flight_derivatives
+ *                    table in those axes (X_u ... Np_dr, CL_alpha ...; schema 4
+ *                    keys: aerolin_flight_derivative_key); {} if not given
  *   "trim":          the trim report object of aerolin_print_trim_json, or
  *                    null when the point was given rather than trimmed
  *   "modes_system":  "full", "longitudinal" or "lateral": the system whose
@@ -1070,6 +1073,10 @@ void aerolin_print_json_string(const char *s, FILE *out);
  *   "axes_rotation": the same angle as "alpha0" under a name that says what it
  *                    is: the rotation of the axes, not a trim result (rad)
  *   "warnings":      aerolin_print_warnings_json of report->warnings ([] if none)
+ * schema 4 names the flight derivatives by identifiers ("Lp_beta" for L'_beta, which
+ * jsondecode would mangle) and adds, at the end:
+ *   "flight_derivative_names": object key -> name ("Lp_beta": "L'_beta"); {} if
+ *                    not given
  * As for schema 1, every value is checked before anything is printed
  * (AEROLIN_NONFINITE names the first non-finite one; the trim condition number
  * of a singular Jacobian is the one documented null). */
@@ -1086,6 +1093,345 @@ typedef struct aerolin_report {
 /* report NULL: body axes, nothing else (every added key empty or null). */
 int aerolin_print_report_json(aerolin_ws *ws, const aerolin_linear *lin,
                               const aerolin_report *report, FILE *out);
+
+/* ---- exports (issue 11, H4) ---- */
+/* Named matrices written as text, JSON, CSV, an Octave/MATLAB script (.m) or a
+ * MATLAB v5 MAT-file (.mat, through libmatio); the layouts are in docs/exports.md.
+ * A document is what one command produced (a linearisation, a trim, modes, a time
+ * history): a list of tables, each one matrix with named and unitted rows and
+ * columns. The .m and the .mat define the same variables: each table's name as a
+ * double matrix and, where given, <name>_row_names, <name>_col_names,
+ * <name>_row_units, <name>_col_units (cell columns of char) and <name>_description;
+ * plus aerolin_model and aerolin_kind. */
+enum { AEROLIN_FORMAT_TEXT, AEROLIN_FORMAT_JSON, AEROLIN_FORMAT_CSV, AEROLIN_FORMAT_M,
+       AEROLIN_FORMAT_MAT };
+
+/* "text", "json", "csv", "m", "mat" -> *format. AEROLIN_ERR_VALUE for another
+ * text (*format unchanged), AEROLIN_ERR_ARGUMENT for NULL. */
+int aerolin_format_parse(const char *text, int *format);
+/* The name aerolin_format_parse reads ("unknown" for another value). Never NULL. */
+const char *aerolin_format_name(int format);
+
+/* One named matrix with labelled rows and columns. */
+typedef struct aerolin_table {
+    const char *name;               /* identifier [A-Za-z][A-Za-z0-9_]*: the variable name */
+    const char *description;        /* one line, or NULL */
+    int rows, cols;
+    const double *data;             /* column-major, rows*cols */
+    const char *const *row_names;   /* rows entries, or NULL */
+    const char *const *col_names;   /* cols entries, or NULL */
+    const char *const *row_units;   /* may be NULL */
+    const char *const *col_units;   /* may be NULL */
+} aerolin_table;
+
+typedef struct aerolin_document {
+    const char *model;              /* model name */
+    const char *kind;               /* "linearize", "trim", "modes", "simulate", "step", "tf", ... */
+    int ntables;
+    const aerolin_table *tables;
+} aerolin_document;
+
+/* Writes doc in format to path (NULL or "-": stdout; MAT needs a path). Files are
+ * written atomically (a temporary in the same directory, fsync, rename): an error
+ * leaves no file, and an existing file at path stays as it was. Returns AEROLIN_OK,
+ * or with a one-line message in err (errlen bytes, may be 0):
+ *   AEROLIN_ERR_ARGUMENT  NULL doc, unknown format, MAT to stdout, negative sizes,
+ *                         NULL data of a non-empty table
+ *   AEROLIN_ERR_VALUE     a table name that is no identifier of at most 51 characters
+ *                         (MATLAB's 63 less "_description"), is a MATLAB keyword, or
+ *                         two variables of the same name; a name, unit or
+ *                         description with a control character
+ *   AEROLIN_ERR_IO        the file could not be created, written, synced or renamed
+ *   AEROLIN_ERR_NOMEM     out of memory (matio)
+ * Non-finite values are written as NaN/Inf (CSV, .m, .mat, text) and null (JSON). */
+int aerolin_document_write(const aerolin_document *doc, int format, const char *path,
+                           char *err, size_t errlen);
+
+/* Octave-safe JSON keys of the flight derivatives (the JSON report's schema 4, docs/json.md):
+ * Octave's and MATLAB's jsondecode turn a key that is no identifier into another name ("L'_beta"
+ * becomes "L__beta"), so the JSON names each entry by its key, the name with every "'" (primed)
+ * as "p": "L'_beta" -> "Lp_beta", "N'_dr" -> "Np_dr"; other names are their own key.
+ * Writes the key of name into buf (size bytes). AEROLIN_ERR_ARGUMENT for NULL or size 0,
+ * AEROLIN_ERR_VALUE if it does not fit (buf holds a truncated key). aerolin_flight_derivative_get
+ * takes the key as well as the name. */
+int aerolin_flight_derivative_key(const char *name, char *buf, size_t size);
+/* One JSON object key -> name ({"X_u": "X_u", "Lp_beta": "L'_beta", ...}), no trailing newline:
+ * the report's "flight_derivative_names". */
+int aerolin_print_flight_derivative_names_json(const aerolin_flight_derivs *d, FILE *out);
+
+
+/* ---- linear simulation, responses and transfer functions (issue 11, H3) ---- */
+
+/* Matrix exponential e^A of the n x n matrix A (column-major; expA may not alias A): scaling and
+ * squaring with the Pade approximant of degree 3, 5, 7, 9 or 13 that Higham (2005, "The scaling
+ * and squaring method for the matrix exponential revisited") chooses from the 1-norm of A, the
+ * rational solve by LAPACK dgesv. AEROLIN_OK; AEROLIN_ERR_ARGUMENT (n < 1, NULL);
+ * AEROLIN_ERR_VALUE if A holds a NaN or Inf; AEROLIN_ERR_NOMEM; AEROLIN_NONFINITE if the result
+ * overflows. Accurate to a few units of rounding times the condition of the exponential. */
+int aerolin_expm(int n, const double *A, double *expA);
+
+/* Exact zero-order-hold discretisation of x' = A x + B u, y = C x + D u at step dt:
+ * Ad = e^{A dt}, Bd = (integral_0^dt e^{A s} ds) B, from the exponential of [[A B],[0 0]] dt.
+ * All column-major, dimensions as aerolin_linear's (A nx*nx, B nx*nu, C ny*nx, D ny*nu; nu and
+ * ny may be 0, C and D NULL when ny is 0); deviations from the trim point are the caller's
+ * business (x = dx, u = du). */
+typedef struct aerolin_lsim aerolin_lsim;
+aerolin_lsim *aerolin_lsim_create(int nx, int nu, int ny);   /* NULL if out of memory or nx < 1 */
+void aerolin_lsim_free(aerolin_lsim *s);
+/* AEROLIN_OK; AEROLIN_ERR_VALUE if dt is not finite and > 0 or a matrix entry is not finite;
+ * otherwise aerolin_expm's status. On failure the previous discretisation is gone (step fails). */
+int aerolin_lsim_discretize(aerolin_lsim *s, const double *A, const double *B, const double *C,
+                            const double *D, double dt);
+/* One step from x with u held: x_next = Ad x + Bd u; y = C x + D u (y may be NULL; u may be NULL
+ * for u = 0). x_next may not alias x. AEROLIN_ERR_ARGUMENT before a successful discretize. */
+int aerolin_lsim_step(const aerolin_lsim *s, const double *x, const double *u, double *x_next,
+                      double *y);
+const double *aerolin_lsim_ad(const aerolin_lsim *s);  /* nx x nx, column-major */
+const double *aerolin_lsim_bd(const aerolin_lsim *s);  /* nx x nu */
+
+/* Responses of the linear model: step, impulse and initial condition, sampled exactly (the
+ * discretisation above, no integration error) at t_k = k dt, k = 0 .. nsamples - 1.
+ *   STEP     u(t) = amplitude e_input for t >= 0, x(0) = x0
+ *   IMPULSE  u(t) = amplitude delta(t) e_input, x(0) = x0: x(0+) = x0 + amplitude B e_input,
+ *            then free; y = C x (the D delta(t) term of y at t = 0 is not representable and
+ *            is left out, as MATLAB's impulse does)
+ *   INITIAL  u = 0, x(0) = x0
+ * x0 may be NULL (zero). All values are deviations from the linearisation point. */
+enum { AEROLIN_RESPONSE_STEP, AEROLIN_RESPONSE_IMPULSE, AEROLIN_RESPONSE_INITIAL };
+const char *aerolin_response_kind_name(int kind);        /* "step", "impulse", "initial"; NULL */
+int aerolin_response_kind_from_name(const char *name);   /* the kind or -1 */
+typedef struct aerolin_response_spec {
+    int kind;           /* AEROLIN_RESPONSE_* */
+    int input;          /* input index for STEP and IMPULSE (ignored for INITIAL) */
+    double amplitude;   /* input amplitude (model units; for IMPULSE the area) */
+    const double *x0;   /* nx initial deviations, or NULL */
+    double dt;          /* sample step > 0 */
+    double duration;    /* > 0; the last sample is the largest k dt <= duration (1e-9 dt slack) */
+} aerolin_response_spec;
+/* The number of samples of spec (floor(duration / dt) + 1), or -1 if dt or duration is not
+ * finite and positive or the count exceeds 10^8. */
+long aerolin_response_samples(const aerolin_response_spec *spec);
+/* Fills out (nsamples rows x (1 + nx + ny) columns, column-major: t, then the states' and the
+ * outputs' deviations) with the response. AEROLIN_OK, AEROLIN_ERR_ARGUMENT (bad kind, input
+ * index, dimensions), AEROLIN_ERR_VALUE (dt, duration, non-finite x0 or amplitude) or
+ * aerolin_lsim_discretize's status. */
+int aerolin_response(int nx, int nu, int ny, const double *A, const double *B, const double *C,
+                     const double *D, const aerolin_response_spec *spec, double *out);
+
+/* Transfer function of one input -> one output of x' = A x + b u, y = c x + d u (SISO; c is a row
+ * of C, or a unit row for a state), in three equivalent forms:
+ *   G(s) = num(s) / den(s)                    real coefficients, highest power first
+ *        = gain prod(s - z_i) / prod(s - p_j) the factored form: gain is the high-frequency gain
+ *                                             (num's leading coefficient), z the transmission zeros
+ * Minimal realisation: aerolin_tf_compute first reduces (A, b, c) by orthogonal transformations
+ * to its controllable and observable part (the Kalman staircase, Householder reflections: a
+ * coupling below tol ||A||_F counts as zero, and so does c's part on the controllable states
+ * below tol ||c||, b only when it is 0); the modes it removes are the ones the
+ * input does not excite or the output does not see, so they cancel exactly from G: they are
+ * listed in removed_re/im and in no factor. Poles are the eigenvalues of the reduced A (dgeev);
+ * zeros the finite generalised eigenvalues of the Rosenbrock pencil [[A, b],[c, d]] - s [[I, 0],
+ * [0, 0]] (dggev; an eigenvalue with |beta| <= 1e-9 |alpha| after scaling the pencil to unit
+ * norm is infinite). Pole-zero pairs of the minimal system that merely coincide numerically are
+ * kept (counted in near_cancel). The gain is the median of G(s) prod(s - p) / prod(s - z) at seven
+ * points off the real axis over the poles' magnitudes. check_error is max |G_factored(jw) - G(jw)| / max(|G(jw)|, 1e-6
+ * max_w |G|) over eight frequencies from a tenth of the slowest to ten times the fastest pole
+ * (0.1 .. 10 rad/s without a nonzero pole), G(jw) = c (jwI - A)^-1 b + d of the full system. */
+typedef struct aerolin_tf {
+    int capacity;              /* the nx of aerolin_tf_create: the largest system it takes */
+    int nx;                    /* order of the full system of the last aerolin_tf_compute */
+    int order;                 /* order of the minimal realisation: den's degree, npoles */
+    int nzeros;                /* finite transmission zeros: num's degree (0 when gain = 0) */
+    double gain;               /* high-frequency gain; 0 for G = 0 */
+    double *den;               /* order + 1 coefficients, den[0] = 1 */
+    double *num;               /* order + 1 coefficients, leading (order - nzeros) ones 0 */
+    double *pole_re, *pole_im; /* order poles, conjugate pairs adjacent (positive im first) */
+    double *zero_re, *zero_im; /* nzeros zeros, the same order */
+    int nremoved;              /* nx - order */
+    double *removed_re, *removed_im; /* nremoved eigenvalues of the removed part */
+    int near_cancel;           /* kept pole-zero pairs within 1e-6 (1 + |p|) of each other */
+    double dc_gain;            /* G(0) (+-HUGE_VAL for a pole at 0, NaN for 0/0) */
+    double check_error;        /* see above */
+} aerolin_tf;
+/* Allocates the arrays for systems up to nx states (free with aerolin_tf_free). NULL if out of
+ * memory. */
+aerolin_tf *aerolin_tf_create(int nx);
+void aerolin_tf_free(aerolin_tf *tf);
+/* A nx x nx column-major, b nx, c nx, d; tol <= 0 means the default 1e-10 (reduce = 0: keep the
+ * full system, every pole and every zero). AEROLIN_OK; AEROLIN_ERR_ARGUMENT (nx larger than
+ * tf's); AEROLIN_ERR_VALUE (a non-finite entry); AEROLIN_ERR_LAPACK; AEROLIN_ERR_NOMEM. */
+int aerolin_tf_compute(aerolin_tf *tf, int nx, const double *A, const double *b, const double *c,
+                       double d, int reduce, double tol);
+/* G(s) at s = re + i im from the factored form (*out_re, *out_im). */
+void aerolin_tf_eval(const aerolin_tf *tf, double re, double im, double *out_re, double *out_im);
+/* CR-2144-style factored form on one line, e.g.
+ *   -11.19 (s + 1.98) / [s^2 + 2(0.69)(3.61)s + 3.61^2]
+ * first-order factors (s + 1/T) printed as (s + a) with a = 1/T, a second-order pair as
+ * [s^2 + 2(zeta)(omega)s + omega^2]; a zero at the origin as s. Writes at most len bytes
+ * (snprintf semantics); returns the length it needed. */
+int aerolin_tf_format(const aerolin_tf *tf, char *buf, size_t len);
+
+/* ---- nonlinear simulation (issue 11, H2) ----
+ * aerolin_sim integrates x' = F(x, u(t)) from x0 with CVODE (SUNDIALS): BDF,
+ * Newton with a dense direct solver and the model's own Jacobian,
+ *   F(x) = the xd of aerolin_resolve_xd (xd = f(x, xd, u, p) solved with
+ *          E = I - df/dxd, exactly as aerolin_linearize; an explicit model
+ *          costs one f call),
+ *   dF/dx = (I - fxd)^-1 fx at (x, F(x)) from the generated jac,
+ * so stiff states (an engine or actuator lag) take few steps. Inputs are
+ * u(t) = u0 + the sum of the signals given for each input (aerolin_signal).
+ * Each signal's jump times are stop times: CVODE stops on them exactly and
+ * restarts there (CVodeReInit), so a step or a doublet never gets smeared.
+ * Samples: t_k = k dt, k = 0 .. floor(duration/dt) (plus t = duration when it
+ * is not on the grid), interpolated with CVODE's dense output (CVodeGetDky).
+ *
+ * Tolerances: rtol (default 1e-8) and per state atol_i = atol if atol > 0,
+ * else rtol * max(|x0_i|, s_i), s_i the workspace's step scale of the state
+ * (aerolin_ws_set_scale; default 1, i.e. 1e-8 in the state's unit).
+ *
+ * Domain checks (the run stops, keeping the samples before the stop):
+ *   - a non-finite state after a step, or a non-finite f / output, or an
+ *     xd that cannot be resolved, that CVODE cannot get round by shorter
+ *     steps: AEROLIN_NONFINITE (or the resolve's status), the message names
+ *     the function element or state and the time, e.g.
+ *     "at t = 2.0003 s: f[h] is NaN (evaluating f)";
+ *   - a limit (aerolin_sim_set_limit) on a state, output or input broken at
+ *     a sample: AEROLIN_DOMAIN, "at t = 3.1 s: output alpha = 0.81 rad is
+ *     above its limit 0.79 rad";
+ *     (The descriptor does not give the values of table arguments, only
+ *     whether one sits on a breakpoint, so a table's range is enforced by a
+ *     limit on the output that feeds it: docs/simulate.md.)
+ *   - CVODE failing (repeated error-test or convergence failures), more than
+ *     max_steps steps, or more than 20000 steps between two samples (the
+ *     step size collapsed on a discontinuity of the model):
+ *     AEROLIN_NOT_CONVERGED with CVODE's own message and the time.
+ * Allocation: aerolin_sim_create allocates the CVODE memory, its vectors,
+ * matrix and solver and every buffer of the right-hand side; a run allocates
+ * only its sample table (once, when it needs more rows than the last run);
+ * nothing is allocated per step. One sim per workspace and thread. */
+
+typedef enum aerolin_signal_kind {
+    AEROLIN_SIGNAL_STEP = 0,   /* amp for t >= start */
+    AEROLIN_SIGNAL_PULSE,      /* amp on [start, start + width) */
+    AEROLIN_SIGNAL_DOUBLET,    /* +amp on [start, start + width), -amp on the next width */
+    AEROLIN_SIGNAL_3211,       /* +amp 3 width, -amp 2 width, +amp width, -amp width */
+    AEROLIN_SIGNAL_SINE,       /* amp sin(2 pi freq (t - start) + phase) from start, for
+                                  duration (0: to the end) */
+    AEROLIN_SIGNAL_CHIRP,      /* amp sin(2 pi (f0 tau + (f1 - f0) tau^2 / (2 duration))),
+                                  tau = t - start in [0, duration): linear sweep f0 -> f1 */
+    AEROLIN_SIGNAL_TABLE       /* samples (t_i, v_i), linear between them, the end values
+                                  held outside (a CSV file in a spec) */
+} aerolin_signal_kind;
+
+/* One input signal: a deviation added to u0 of its input. Times in s,
+ * frequencies in Hz, amp and values in the input's unit, phase in rad. */
+typedef struct aerolin_signal {
+    int kind;                  /* aerolin_signal_kind */
+    int input;                 /* index in the model's inputs */
+    double amp, start, width, freq, freq_end, duration, phase;
+    int nsamples;              /* TABLE: >= 1 samples, t strictly increasing */
+    const double *t, *value;
+} aerolin_signal;
+
+/* The signal's value at t (0 outside its support). */
+double aerolin_signal_value(const aerolin_signal *s, double t);
+/* "step", "pulse", "doublet", "3211", "sine", "chirp", "csv" (NULL if unknown). */
+const char *aerolin_signal_kind_name(int kind);
+
+typedef struct aerolin_sim aerolin_sim;
+
+typedef struct aerolin_sim_options {
+    double duration;    /* s, > 0 (no default: 0 is refused) */
+    double dt;          /* output step, s (default 0.01) */
+    double rtol;        /* relative tolerance (default 1e-8) */
+    double atol;        /* absolute tolerance of every state; <= 0: the scaled default above */
+    long max_steps;     /* CVODE steps in one run (default 1000000) */
+    double max_step;    /* largest step, s (default 0: none) */
+} aerolin_sim_options;
+
+void aerolin_sim_options_init(aerolin_sim_options *o);
+
+/* Why a run ended. */
+typedef enum aerolin_sim_stop {
+    AEROLIN_SIM_DONE = 0,       /* reached duration */
+    AEROLIN_SIM_NONFINITE = 1,  /* NaN/Inf state or function value */
+    AEROLIN_SIM_LIMIT = 2,      /* a limit of aerolin_sim_set_limit */
+    AEROLIN_SIM_SOLVER = 3      /* CVODE failed, max_steps, or a collapsed step size */
+} aerolin_sim_stop;
+
+/* A run's result. The sample table is column-major, rows x cols: columns t,
+ * every state, every output, every input (the applied u(t)), named and with
+ * units in col_names / col_units ("s" for t). Arrays are sim-owned, valid
+ * until the next run or aerolin_sim_free. */
+typedef struct aerolin_sim_result {
+    int status;                 /* as returned by aerolin_sim_run */
+    int stop;                   /* aerolin_sim_stop */
+    double t_end;               /* time reached (the stop's time when stopped) */
+    int rows, cols;
+    const double *data;
+    const char *const *col_names;
+    const char *const *col_units;
+    int col_state, col_output, col_input; /* first column of each group */
+    const char *message;        /* "" when DONE, else why (names the state / table and t) */
+    /* what SUNDIALS did, summed over the restarts at jump times */
+    long steps;                 /* CVODE steps taken */
+    long rhs_evals;             /* right-hand side F evaluations by CVODE */
+    long jac_evals;             /* Jacobian dF/dx evaluations */
+    long lin_setups;            /* factorisations of I - gamma J */
+    long newton_iters;          /* nonlinear solver iterations */
+    long error_test_fails;      /* rejected steps (local error test) */
+    long conv_fails;            /* nonlinear convergence failures */
+    long restarts;              /* CVodeReInit at jump times */
+    long model_f_calls;         /* the model's f calls (Newton iterations of the xd resolves) */
+    long model_jac_calls;       /* the model's jac calls (resolves and Jacobians) */
+} aerolin_sim_result;
+
+/* A simulator on ws (which must outlive it): everything allocated here
+ * through ws's allocator (and CVODE's own memory). NULL on out of memory or
+ * a SUNDIALS failure (ws message set). */
+aerolin_sim *aerolin_sim_create(aerolin_ws *ws);
+void aerolin_sim_free(aerolin_sim *s);
+/* The message of the last error on s ("" if none). */
+const char *aerolin_sim_message(const aerolin_sim *s);
+
+/* Parses and adds an input signal (at most 64 per sim):
+ *   NAME=KIND[:key=value[,key=value]...]
+ *   step:amp=A[,start=T]            pulse:amp=A,width=W[,start=T]
+ *   doublet:amp=A,width=W[,start=T] 3211:amp=A,width=W[,start=T] (also 3-2-1-1)
+ *   sine:amp=A,freq=F[,start=T][,duration=D][,phase=P]
+ *   chirp:amp=A,f0=F0,f1=F1,duration=D[,start=T]
+ *   csv:file=PATH   lines "t,value" (',', ';' or white space between; '#'
+ *                   comments; a first line that is not numbers is a header),
+ *                   t strictly increasing, values in the input's unit
+ * NAME is an input of the model. A and P take the input's unit or a suffix
+ * "deg" / "rad" (a deg amp on a rad input is converted; on an input that is
+ * no angle it is an error); times s, frequencies Hz; start >= 0, width,
+ * duration, f0, f1 > 0 (sine's duration >= 0). Errors: AEROLIN_ERR_UNKNOWN (input), AEROLIN_ERR_VALUE (kind, key,
+ * value, missing key: the message quotes the spec), AEROLIN_ERR_IO (the CSV
+ * file), AEROLIN_ERR_NOMEM. */
+int aerolin_sim_add_input(aerolin_sim *s, const char *spec);
+/* Adds a signal given as a struct (a TABLE's samples are copied). */
+int aerolin_sim_add_signal(aerolin_sim *s, const aerolin_signal *sig);
+/* Removes every signal and limit. */
+void aerolin_sim_clear(aerolin_sim *s);
+int aerolin_sim_nsignals(const aerolin_sim *s);
+const aerolin_signal *aerolin_sim_signal(const aerolin_sim *s, int i);
+/* du[j] = the sum of the signals of input j at t (nu values): u(t) - u0. */
+void aerolin_sim_input_deviation(const aerolin_sim *s, double t, double *du);
+
+/* Stops a run when state, output or input `name` leaves [lower, upper]
+ * (checked at every sample; -HUGE_VAL / HUGE_VAL for no bound).
+ * AEROLIN_ERR_UNKNOWN, AEROLIN_ERR_VALUE (lower > upper or NaN). */
+int aerolin_sim_set_limit(aerolin_sim *s, const char *name, double lower, double upper);
+
+/* Simulates from x0 with inputs u0 + signals and parameters p (NULL: the
+ * model's defaults). out is filled on every return with the samples up to
+ * the stop (AEROLIN_ERR_* before any sample: rows 0). Returns AEROLIN_OK,
+ * AEROLIN_NONFINITE / AEROLIN_SINGULAR / AEROLIN_NOT_CONVERGED /
+ * AEROLIN_MODEL_FAILED / AEROLIN_DOMAIN (stopped: out->stop says why),
+ * AEROLIN_ERR_ARGUMENT / AEROLIN_ERR_VALUE (options, non-finite x0 or u0),
+ * AEROLIN_ERR_NOMEM. */
+int aerolin_sim_run(aerolin_sim *s, const double *x0, const double *u0, const double *p,
+                    const aerolin_sim_options *opts, aerolin_sim_result *out);
 
 #ifdef __cplusplus
 }

@@ -292,12 +292,32 @@ int aerolin_flight_derivatives(aerolin_flight *fl, const aerolin_linear *body, i
     return AEROLIN_OK;
 }
 
+int aerolin_flight_derivative_key(const char *name, char *buf, size_t size)
+{
+    if (!name || !buf || size == 0)
+        return AEROLIN_ERR_ARGUMENT;
+    size_t i = 0;
+    for (; name[i] && i + 1 < size; i++)
+        buf[i] = name[i] == '\'' ? 'p' : name[i];
+    buf[i] = '\0';
+    return name[i] ? AEROLIN_ERR_VALUE : AEROLIN_OK;
+}
+
+/* name is the entry's name or its JSON key ("L'_p" or "Lp_p"). */
+static int names_entry(const char *entry, const char *name)
+{
+    for (; *entry && *name; entry++, name++)
+        if (*entry != *name && !(*entry == '\'' && *name == 'p'))
+            return 0;
+    return *entry == *name;
+}
+
 int aerolin_flight_derivative_get(const aerolin_flight_derivs *d, const char *name, double *value)
 {
     if (!d || !name)
         return AEROLIN_ERR_ARGUMENT;
     for (int k = 0; k < d->n; k++)
-        if (strcmp(d->items[k].name, name) == 0) {
+        if (names_entry(d->items[k].name, name)) {
             if (value)
                 *value = d->items[k].value;
             return AEROLIN_OK;

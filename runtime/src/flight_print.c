@@ -45,9 +45,27 @@ int aerolin_print_flight_derivatives_json(const aerolin_flight_derivs *d, FILE *
     int rc = derivs_ok(d, out);
     if (rc != AEROLIN_OK)
         return rc;
+    char key[64];
     fputc('{', out);
-    for (int k = 0; k < d->n; k++)
-        fprintf(out, "%s\"%s\": %.17g", k ? ", " : "", d->items[k].name, d->items[k].value);
+    for (int k = 0; k < d->n; k++) {
+        aerolin_flight_derivative_key(d->items[k].name, key, sizeof key);
+        fprintf(out, "%s\"%s\": %.17g", k ? ", " : "", key, d->items[k].value);
+    }
+    fputc('}', out);
+    return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;
+}
+
+int aerolin_print_flight_derivative_names_json(const aerolin_flight_derivs *d, FILE *out)
+{
+    if (!d || !out || d->n < 0 || (d->n > 0 && !d->items))
+        return AEROLIN_ERR_ARGUMENT;
+    char key[64];
+    fputc('{', out);
+    for (int k = 0; k < d->n; k++) {
+        aerolin_flight_derivative_key(d->items[k].name, key, sizeof key);
+        fprintf(out, "%s\"%s\": ", k ? ", " : "", key);
+        aerolin_print_json_string(d->items[k].name, out);
+    }
     fputc('}', out);
     return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;
 }

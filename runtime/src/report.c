@@ -1,4 +1,4 @@
-/* report.c - text and JSON printers of a linearisation (JSON schemas 1 and 3), and the text summary of a Jacobian check. */
+/* report.c - text and JSON printers of a linearisation (JSON schemas 1 and 4), and the text summary of a Jacobian check. */
 #include "rt_internal.h"
 
 #include <math.h>
@@ -370,7 +370,7 @@ int aerolin_print_report_json(aerolin_ws *ws, const aerolin_linear *lin,
         return rc;
     if (!out)
         return rt_fail(ws, AEROLIN_ERR_ARGUMENT, "no output stream");
-    json_linear_keys(ws, lin, 3, out);
+    json_linear_keys(ws, lin, 4, out);
     fputs(",\n  \"axes\": ", out);
     aerolin_print_json_string(aerolin_axes_name(r->axes), out);
     fputs(",\n  \"alpha0\": ", out);
@@ -406,6 +406,14 @@ int aerolin_print_report_json(aerolin_ws *ws, const aerolin_linear *lin,
     fputs(",\n  \"warnings\": ", out);
     if ((rc = aerolin_print_warnings_json(r->warnings, r->nwarnings, out)) != AEROLIN_OK)
         return rt_fail(ws, rc, "cannot print the warnings");
+    /* schema 4: the flight_derivatives keys are identifiers (L'_p as Lp_p); their names */
+    fputs(",\n  \"flight_derivative_names\": ", out);
+    if (r->flight) {
+        if ((rc = aerolin_print_flight_derivative_names_json(r->flight, out)) != AEROLIN_OK)
+            return rt_fail(ws, rc, "cannot print the flight derivative names");
+    } else {
+        fputs("{}", out);
+    }
     fputs("\n}\n", out);
     return finish(ws, out);
 }

@@ -21,6 +21,10 @@
  *   modes.c          eigen-analysis and mode names; knows neither the workspace nor the axes
  *   axes.c           the flight workspace              then flight_derivs.c, flight_print.c
  *   report.c         the combined text and JSON reports
+ *   expm.c, lsim.c, response.c  e^A; exact ZOH discretisation; step/impulse/initial responses
+ *   tf_reduce.c, tf.c, tf_format.c  transfer functions: minimal realisation, poles and zeros, text
+ *   export*.c        documents as text, CSV, JSON, .m, .mat (order in export_internal.h)
+ *   signal*.c, sim*.c  input signals, then the CVODE simulation (order in sim_internal.h)
  *   check_main.c     the per-model check program's command line
  *
  * When a lower file needs something of a higher one, move that piece down (here: the default

@@ -86,7 +86,7 @@ def test_trim_level():
     if not doc:
         return
     t, pt = doc["trim"], doc["point"]
-    check(doc["schema"] == 3 and doc["model"] == "navion", "trim document schema 3 of navion")
+    check(doc["schema"] == 4 and doc["model"] == "navion", "trim document schema 4 of navion")
     check(list(doc) == ["schema", "model", "point_name", "point", "trim", "warnings"],
           "trim document keys (docs/json.md): %s" % list(doc))
     check(t["status"] == 0 and t["status_name"] == "AEROLIN_OK" and t["kind"] == "level",
@@ -243,8 +243,8 @@ def check_published(modes, label):
 def test_modes():
     doc = run_json("modes", NAVION, "--trim", "level", "--set", "V=176", "--format", "json")
     if doc:
-        check(doc["schema"] == 3 and doc["trim"]["status"] == 0 and doc["modes_system"] == "full",
-              "modes JSON: schema 3, trimmed, full system")
+        check(doc["schema"] == 4 and doc["trim"]["status"] == 0 and doc["modes_system"] == "full",
+              "modes JSON: schema 4, trimmed, full system")
         check_published(doc["modes"], "trim V=176, full 8x8")
     status, out, err = run("modes", NAVION, "--trim", "level", "--set", "V=176")
     check(all(n in out for n in PUBLISHED_ROOTS) and "Damping" in out and "Frequency" in out,
@@ -303,14 +303,20 @@ SCHEMA1 = ["schema", "model", "point_name", "states", "inputs", "outputs", "para
            "A", "B", "C", "D", "derivatives", "derivative_units"]
 ADDED = ["axes", "alpha0", "flight_derivatives", "trim", "modes_system", "modes"]  # schema 2
 ADDED3 = ["axes_rotation", "warnings"]                                             # schema 3
+ADDED4 = ["flight_derivative_names"]                                               # schema 4
 
 
 def test_linearize_json():
     doc = run_json("linearize", NAVION, "--point", "reference", "--format", "json")
     if doc:
-        check(list(doc) == SCHEMA1 + ADDED + ADDED3,
-              "schema 3 keys in order: %s" % list(doc)[len(SCHEMA1):])
-        check(doc["schema"] == 3 and doc["trim"] is None and doc["point_name"] == "reference" and
+        check(list(doc) == SCHEMA1 + ADDED + ADDED3 + ADDED4,
+              "schema 4 keys in order: %s" % list(doc)[len(SCHEMA1):])
+        # schema 4: identifier keys (Octave's jsondecode keeps them), the names beside them
+        fd, names = doc["flight_derivatives"], doc["flight_derivative_names"]
+        check(list(names) == list(fd) and names["Lp_beta"] == "L'_beta" and names["X_u"] == "X_u"
+              and all(k.replace("_", "").isalnum() and k[0].isalpha() for k in fd)
+              and names["Np_dr"] == "N'_dr", "flight derivative keys are identifiers (Lp_beta)")
+        check(doc["schema"] == 4 and doc["trim"] is None and doc["point_name"] == "reference" and
               len(doc["modes"]) == 5, "at a point: trim null, five modes")
         check(rel(doc["flight_derivatives"]["X_u"], -0.0451) < 0.005,
               "X_u at the reference is CR-96008's -0.0451 (%.5g)" % doc["flight_derivatives"]["X_u"])

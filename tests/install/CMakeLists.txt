@@ -34,3 +34,10 @@ set_tests_properties(install_runtime PROPERTIES FIXTURES_REQUIRED aerolin_instal
 # add_subdirectory() needs no install.
 add_test(NAME install_subdirectory COMMAND ${driver} subdir ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${work})
 set_tests_properties(install_subdirectory PROPERTIES TIMEOUT 600)
+# The Python module from the installed prefix, with Debian's python3 (numpy; tests/python says why that one).
+find_program(AEROLIN_NUMPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(AEROLIN_NUMPY_PYTHON)
+  add_test(NAME install_python COMMAND ${driver} python ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${work}
+                                       ${AEROLIN_NUMPY_PYTHON})
+  set_tests_properties(install_python PROPERTIES FIXTURES_REQUIRED aerolin_installed SKIP_RETURN_CODE 77)
+endif()

@@ -11,11 +11,15 @@ or pkg-config, added with add_subdirectory.
   install_test.py data       BUILD SRC WORK             DATA, NAME and configure errors of aerolin_add_model;
                                                         `aerolin gen -o` and --depfile
   install_test.py subdir     BUILD SRC WORK             add_subdirectory(aerolin): no tests, a model builds
+  install_test.py python     BUILD SRC WORK PYTHON      the installed Python module, run by PYTHON (with numpy)
+                                                        from a moved copy of the prefix: it finds the prefix's
+                                                        aerolin and libaerolin_rt and linearises the Navion
 
 Every expected number is derived by hand in examples/glider/README.md, never taken from the program.
 The "install" test is the fixture the others that read WORK/prefix require.
 """
 import glob
+import json
 import math
 import os
 import re
@@ -121,11 +125,13 @@ def t_install(build, src, work):
                 "share/aerolin/templates/model.c.in", "share/aerolin/templates/model.h.in",
                 "share/aerolin/templates/aerolin_model.h", "lib/libaerolin_rt.a", "lib/pkgconfig/aerolin.pc",
                 "lib/cmake/aerolin/aerolinConfig.cmake", "lib/cmake/aerolin/aerolinConfigVersion.cmake",
-                "lib/cmake/aerolin/aerolinTargets.cmake", "lib/cmake/aerolin/AerolinModel.cmake"):
+                "lib/cmake/aerolin/aerolinTargets.cmake", "lib/cmake/aerolin/AerolinModel.cmake",
+                "share/aerolin/python/aerolin/__init__.py", "share/aerolin/python/aerolin/_install.py"):
         check(os.path.exists(os.path.join(prefix, rel)), "installed " + rel)
     # The package names nothing of the tree it came from: a user has only the prefix.
     texts = glob.glob(os.path.join(prefix, "lib", "cmake", "aerolin", "*")) + \
-        glob.glob(os.path.join(prefix, "lib", "pkgconfig", "*"))
+        glob.glob(os.path.join(prefix, "lib", "pkgconfig", "*")) + \
+        glob.glob(os.path.join(prefix, "share", "aerolin", "python", "aerolin", "*.py"))
     for f in texts:
         text = open(f, encoding="utf-8").read()
         for tree in sorted({os.path.realpath(src), os.path.realpath(build), src, build}):
@@ -241,6 +247,7 @@ def t_runtime(build, src, work, version, soversion):
     check(ver.strip() == version, "pkg-config --modversion is %s" % version)
     _, static = run(["pkg-config", "--static", "--libs", "aerolin"], env=env)
     check("-llapacke" in static.split(), "pkg-config --static adds LAPACKE (Requires.private)")
+    check("-lmatio" in static.split(), "pkg-config --static adds libmatio (the .mat exports)")
     return 0
 
 
@@ -322,15 +329,50 @@ def t_subdir(build, src, work):
     return 0
 
 
+def t_python(build, src, work, python):
+    rc, _ = run([python, "-c", "import numpy"], expect=None)
+    if rc != 0:
+        print("skipped: %s has no numpy" % python)
+        return 77
+    prefix = os.path.join(work, "python-prefix")
+    shutil.rmtree(prefix, ignore_errors=True)
+    shutil.copytree(os.path.join(work, "prefix"), prefix, symlinks=True)
+    env = clean_env(prefix)
+    env["PATH"] = "/usr/bin:/bin"  # no aerolin on PATH: the module must find the prefix's own
+    env["AEROLIN_CACHE_DIR"] = os.path.join(work, "python-cache")  # never the user's ~/.cache
+    env["PYTHONPATH"] = os.path.join(prefix, "share", "aerolin", "python")
+    script = (
+        "import json, aerolin, numpy\n"
+        "m = aerolin.load(%r)\n"
+        "lin = m.linearize(trim='level', V=176)\n"
+        "print(json.dumps({'module': aerolin.__file__, 'command': m.command, 'runtime': m._rt.path,\n"
+        "                  'A': numpy.asarray(lin.A).tolist(), 'modes': lin.modes().names}))\n"
+        % os.path.join(src, "models", "navion.aero"))
+    _, out = run([python, "-c", script], cwd=work, env=env)
+    got = json.loads(out.strip().splitlines()[-1])
+    real = os.path.realpath(prefix)
+    for key in ("module", "command", "runtime"):
+        check(os.path.realpath(got[key]).startswith(real + os.sep), "the module's %s is the moved prefix's: %s" %
+              (key, got[key]))
+    _, out = run([os.path.join(build, "aerolin"), "linearize", os.path.join(src, "models", "navion.aero"), "--trim",
+                  "level", "--set", "V=176", "--format", "json"])
+    want = json.loads(out[out.index("{"):])["A"]
+    check(all(abs(a - b) <= 1e-12 * max(1, abs(b)) for ra, rb in zip(got["A"], want) for a, b in zip(ra, rb)),
+          "the installed module's A of the Navion trimmed at 176 ft/s equals the build's CLI's")
+    check("phugoid" in got["modes"] and "short period" in got["modes"], "and names its modes: %s" % got["modes"])
+    return 0
+
+
 def main(argv):
     tests = {"install": t_install, "package": t_package, "pkgconfig": t_pkgconfig, "runtime": t_runtime,
-             "data": t_data, "subdir": t_subdir}
+             "data": t_data, "subdir": t_subdir, "python": t_python}
     if len(argv) < 5 or argv[1] not in tests:
         print(__doc__)
         return 2
     build, src, work = (os.path.abspath(a) for a in argv[2:5])
     os.makedirs(work, exist_ok=True)
-    tests[argv[1]](build, src, work, *argv[5:])
+    if tests[argv[1]](build, src, work, *argv[5:]) == 77:
+        return 77
     if FAILURES:
         print("%d check(s) failed" % len(FAILURES))
         return 1

@@ -28,7 +28,7 @@ static void test_status(void)
 #undef CODE_
     };
     int n = (int)(sizeof codes / sizeof codes[0]);
-    EXPECT(n == 17, "17 status codes (13 + the 4 of trim), got %d", n);
+    EXPECT(n == 18, "18 status codes (13 + the 4 of trim + the simulation's domain), got %d", n);
     for (int i = 0; i < n; i++)
         for (int j = i + 1; j < n; j++)
             EXPECT(codes[i] != codes[j] &&

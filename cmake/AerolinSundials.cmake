@@ -1,0 +1,50 @@
+# AerolinSundials.cmake - aerolin_find_sundials(): the SUNDIALS libraries of the runtime's simulation
+# (CVODE, serial N_Vector, dense SUNMatrix and SUNLinearSolver) as one imported target, aerolin::sundials.
+#
+# Used by aerolin's own build (REQUIRED) and by the installed aerolinConfig.cmake, for a static link
+# of the runtime (the shared libaerolin_rt names its SUNDIALS libraries itself). SUNDIALS' own CMake
+# package (Debian's libsundials-dev ships one) when there is one, else the libraries and cvode/cvode.h
+# by name (find_library / find_path: SUNDIALS installs no pkg-config file).
+function(aerolin_find_sundials)
+  cmake_parse_arguments(arg "REQUIRED" "" "" ${ARGN})
+  if(TARGET aerolin::sundials)
+    return()
+  endif()
+  set(components cvode nvecserial sunmatrixdense sunlinsoldense)
+  find_package(SUNDIALS 6 CONFIG QUIET COMPONENTS ${components})
+  set(libs "")
+  set(include_dir "")
+  if(SUNDIALS_FOUND)
+    foreach(c ${components})
+      list(APPEND libs SUNDIALS::${c})
+    endforeach()
+  else()
+    find_path(AEROLIN_SUNDIALS_INCLUDE_DIR cvode/cvode.h)
+    set(missing "")
+    if(NOT AEROLIN_SUNDIALS_INCLUDE_DIR)
+      list(APPEND missing cvode/cvode.h)
+    endif()
+    foreach(c ${components})
+      find_library(AEROLIN_SUNDIALS_${c}_LIBRARY sundials_${c})
+      if(AEROLIN_SUNDIALS_${c}_LIBRARY)
+        list(APPEND libs ${AEROLIN_SUNDIALS_${c}_LIBRARY})
+      else()
+        list(APPEND missing libsundials_${c})
+      endif()
+    endforeach()
+    if(missing)
+      if(arg_REQUIRED)
+        message(FATAL_ERROR "aerolin: SUNDIALS 6 not found (missing ${missing}); on Debian/Ubuntu "
+                            "install libsundials-dev, elsewhere set CMAKE_PREFIX_PATH to its prefix")
+      endif()
+      return()
+    endif()
+    set(include_dir ${AEROLIN_SUNDIALS_INCLUDE_DIR})
+  endif()
+  # GLOBAL: a project that add_subdirectory()s aerolin links the static runtime from its own directories.
+  add_library(aerolin::sundials INTERFACE IMPORTED GLOBAL)
+  target_link_libraries(aerolin::sundials INTERFACE ${libs})
+  if(include_dir)
+    target_include_directories(aerolin::sundials INTERFACE ${include_dir})
+  endif()
+endfunction()
