@@ -1188,49 +1188,51 @@ static int f16_breakpoint_hits(const double *x, const double *xd, const double *
     double a[32];
     int n = 0;
     (void)xd;
-    const double t0 = 57.29577951308232*atan2(x[2], x[0]); /* aero_alpha */
-    a[0] = t0;
-    const double t1 = 57.29577951308232*u[1]; /* aero_el */
-    a[1] = t1;
-    a[2] = t0;
-    const double t2 = x[0]*x[0] + x[1]*x[1] + x[2]*x[2];
-    const double t3 = sqrt(t2); /* V */
-    const double t4 = 1.0/(20855531.49606299 + p[0]);
-    const double t5 = 20855531.49606299*p[0];
-    const double t6 = t5*t4;
-    const double t7 = 65616.79790026246 - t6;
-    const double t8 = t3/(1.1832159566199232*sqrt(3089.813552355926*((36089.238845144355 - t6) > 0 ? (288.15 - 0.0019812*t6) : (t7 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t7))))); /* Mach */
-    a[3] = t8;
+    const double t0 = atan2(x[2], x[0]); /* alpha */
+    const double t1 = x[0]*x[0] + x[1]*x[1] + x[2]*x[2];
+    const double t2 = sqrt(t1); /* V */
+    const double t3 = asin(x[1]/t2); /* beta */
+    const double t4 = 57.29577951308232*t0; /* aero_alpha */
+    a[0] = t4;
+    const double t5 = 57.29577951308232*u[1]; /* aero_el */
+    a[1] = t5;
+    a[2] = t4;
+    const double t6 = 1.0/(20855531.49606299 + p[0]);
+    const double t7 = 20855531.49606299*p[0];
+    const double t8 = t7*t6;
+    const double t9 = 65616.79790026246 - t8;
+    const double t10 = t2/(1.1832159566199232*sqrt(3089.813552355926*((36089.238845144355 - t8) > 0 ? (288.15 - 0.0019812*t8) : (t9 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t9))))); /* Mach */
+    a[3] = t10;
     a[4] = p[0];
-    a[5] = t8;
+    a[5] = t10;
     a[6] = p[0];
-    a[7] = t8;
+    a[7] = t10;
     a[8] = p[0];
-    a[9] = t0;
-    a[10] = t0;
-    a[11] = t0;
-    a[12] = t0;
-    const double t9 = 57.29577951308232*asin(x[1]/t3); /* aero_beta */
-    a[13] = t9;
-    a[14] = t0;
-    a[15] = t9;
-    a[16] = t0;
-    const double t10 = fabs(t9); /* aero_absbeta */
-    a[17] = t10;
-    a[18] = t0;
-    a[19] = t0;
-    a[20] = t0;
-    a[21] = t9;
-    a[22] = t0;
-    a[23] = t9;
-    a[24] = t0;
-    a[25] = t10;
-    a[26] = t0;
-    a[27] = t0;
-    a[28] = t0;
-    a[29] = t0;
-    a[30] = t1;
-    a[31] = t0;
+    a[9] = t4;
+    a[10] = t4;
+    a[11] = t4;
+    a[12] = t4;
+    const double t11 = 57.29577951308232*t3; /* aero_beta */
+    a[13] = t11;
+    a[14] = t4;
+    a[15] = t11;
+    a[16] = t4;
+    const double t12 = fabs(t11); /* aero_absbeta */
+    a[17] = t12;
+    a[18] = t4;
+    a[19] = t4;
+    a[20] = t4;
+    a[21] = t11;
+    a[22] = t4;
+    a[23] = t11;
+    a[24] = t4;
+    a[25] = t12;
+    a[26] = t4;
+    a[27] = t4;
+    a[28] = t4;
+    a[29] = t4;
+    a[30] = t5;
+    a[31] = t4;
     n = f16_on_breakpoint(5, 0, a[0], hits, max, n);
     n = f16_on_breakpoint(0, 0, a[1], hits, max, n);
     n = f16_on_breakpoint(0, 1, a[2], hits, max, n);
@@ -1279,67 +1281,71 @@ int f16_f(const double *x, const double *xd, const double *u,
     (void)xd;
     const double t0 = x[0]*x[0] + x[1]*x[1] + x[2]*x[2];
     const double t1 = sqrt(t0); /* V */
-    const double t2 = 1.0/(2.0*fmax(t1, 0.1));
-    const double t3 = 11.32*x[4]*t2; /* aero_cq2v */
-    const double t4 = 57.29577951308232*atan2(x[2], x[0]); /* aero_alpha */
-    const double t5 = f16_lookup__aero_CXq_table_def(t4); /* aero_cxq */
-    const double t6 = 57.29577951308232*u[1]; /* aero_el */
-    const double t7 = f16_lookup__aero_CX_table_def(t6, t4); /* aero_cxt */
-    const double t8 = 1.0/(20855531.49606299 + p[0]);
-    const double t9 = 20855531.49606299*p[0];
-    const double t10 = t9*t8;
-    const double t11 = 36089.238845144355 - t10;
-    const double t12 = 65616.79790026246 - t10;
-    const double t13 = (t11 > 0 ? (288.15 - 0.0019812*t10) : (t12 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t12))); /* T_air */
-    const double t14 = 0.5*t0*(0.00032364412384608724*(t11 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t13, 5.255876113278519)) : (t12 > 0 ? (472.6804836782062*exp(4.806342836661621e-05*t11)) : (114.34542724437398*pow(0.004615739672282484*t13, -34.16319473631037))))/t13); /* qbar */
-    const double t15 = 3e+02*t14;
-    const double t16 = 5e+01 - u[0];
-    const double t17 = t1/(1.1832159566199232*sqrt(3089.813552355926*t13)); /* Mach */
-    const double t18 = f16_lookup__prop_T_MIL_table(t17, p[0]); /* prop_T_MIL */
-    const double t19 = f16_lookup__prop_T_IDLE_table(t17, p[0]); /* prop_T_IDLE */
-    const double t20 = f16_lookup__prop_T_MAX_table(t17, p[0]); /* prop_T_MAX */
-    f[0] = x[1]*x[5] + 0.001569465730323412*(t15*(t3*t5 + t7) + (t16 > 0 ? (t19 - 0.02*u[0]*(t19 - t18)) : (0.02*t16*(t18 - t20) + t18))) - p[2]*sin(x[7]) - x[2]*x[4]; /* der(u) */
-    const double t21 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
-    const double t22 = 0.05*57.29577951308232*u[2]; /* aero_dail */
-    const double t23 = asin(x[1]/t1); /* beta */
-    const double t24 = 57.29577951308232*t23; /* aero_beta */
-    const double t25 = f16_lookup__aero_CYp_table_def(t4); /* aero_cyp */
-    const double t26 = f16_lookup__aero_CYr_table_def(t4); /* aero_cyr */
-    const double t27 = 3e+01*t2; /* aero_b2v */
-    const double t28 = (x[3]*t25 + x[5]*t26)*t27 - (0.02*t24 - 0.086*t21 - 0.021*t22); /* aero_cy */
-    const double t29 = 0.001569465730323412*t15;
-    const double t30 = sin(x[6]);
-    const double t31 = cos(x[7]);
-    const double t32 = p[2]*t31;
-    f[1] = t29*t28 + t32*t30 + x[2]*x[3] - x[0]*x[5]; /* der(v) */
-    const double t33 = f16_lookup__aero_CZ0_table_def(t4); /* aero_czt */
-    const double t34 = f16_lookup__aero_CZq_table_def(t4); /* aero_czq */
-    const double t35 = (1.0 - 0.00030461741909055623*(t24*t24))*t33 - 0.04*0.19*t6 + t3*t34; /* aero_cz */
-    const double t36 = cos(x[6]);
-    f[2] = t29*t35 + t32*t36 + x[0]*x[4] - x[1]*x[3]; /* der(w) */
-    const double t37 = f16_lookup__aero_dndr_table_def(t24, t4); /* aero_dcndr */
-    const double t38 = f16_lookup__aero_dnda_table_def(t24, t4); /* aero_dcnda */
-    const double t39 = fabs(t24); /* aero_absbeta */
-    const double t40 = f16_lookup__aero_Cn0_table_def(t39, t4); /* aero_absCn0 */
-    const double t41 = f16_lookup__aero_Cnp_table_def(t4); /* aero_cnp */
-    const double t42 = f16_lookup__aero_Cnr_table_def(t4); /* aero_cnr */
-    const double t43 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
-    const double t44 = 9e+03*t14;
-    const double t45 = 982.0*x[4];
-    const double t46 = t45*x[5] + 46318.0*x[3]*x[4] - t44*(t21*t37 + t22*t38 + ((-t24) > 0 ? (-t40) : t40) + (x[3]*t41 + x[5]*t42)*t27 - 0.03333333333333333*t28*t43) - p[3]*x[4]; /* -Nz_tot */
-    const double t47 = f16_lookup__aero_dldr_table_def(t24, t4); /* aero_dcldr */
-    const double t48 = f16_lookup__aero_dlda_table_def(t24, t4); /* aero_dclda */
-    const double t49 = f16_lookup__aero_Cl0_table_def(t39, t4); /* aero_absCl0 */
-    const double t50 = f16_lookup__aero_Clp_table_def(t4); /* aero_clp */
-    const double t51 = f16_lookup__aero_Clr_table_def(t4); /* aero_clr */
-    const double t52 = 7286.0*x[4]*x[5] - t44*(t21*t47 + t22*t48 + ((-t24) > 0 ? (-t49) : t49) + (x[3]*t50 + x[5]*t51)*t27) - t45*x[3]; /* -Lx_tot */
-    f[3] = 1.6715887265354995e-09*(-982.0*t46 - 6.31e+04*t52); /* der(p) */
-    const double t53 = f16_lookup__aero_Cmq_table_def(t4); /* aero_cmq */
-    const double t54 = f16_lookup__aero_Cm0_table_def(t6, t4); /* aero_cmt */
-    f[4] = 1.7916651736123554e-05*(982.0*(x[5]*x[5] - x[3]*x[3]) + 3396.0*(t3*t53 + t54 + 0.08833922261484099*t35*t43)*t14 + 53604.0*x[3]*x[5] - p[3]*x[5]); /* der(q) */
-    f[5] = 1.6715887265354995e-09*(-982.0*t52 - 9496.0*t46); /* der(r) */
-    f[6] = x[3] + (x[4]*t30 + x[5]*t36)*tan(x[7]); /* der(phi) */
-    f[7] = x[4]*t36 - x[5]*t30; /* der(theta) */
+    const double t2 = atan2(x[2], x[0]); /* alpha */
+    const double t3 = 57.29577951308232*t2; /* aero_alpha */
+    const double t4 = f16_lookup__aero_CXq_table_def(t3); /* aero_cxq */
+    const double t5 = 57.29577951308232*u[1]; /* aero_el */
+    const double t6 = f16_lookup__aero_CX_table_def(t5, t3); /* aero_cxt */
+    const double t7 = 1.0/(20855531.49606299 + p[0]);
+    const double t8 = 20855531.49606299*p[0];
+    const double t9 = t8*t7;
+    const double t10 = 36089.238845144355 - t9;
+    const double t11 = 65616.79790026246 - t9;
+    const double t12 = (t10 > 0 ? (288.15 - 0.0019812*t9) : (t11 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t11))); /* T_air */
+    const double t13 = exp(4.806342836661621e-05*t10);
+    const double t14 = t1/(1.1832159566199232*sqrt(3089.813552355926*t12)); /* Mach */
+    const double t15 = f16_lookup__prop_T_MIL_table(t14, p[0]); /* prop_T_MIL */
+    const double t16 = f16_lookup__prop_T_IDLE_table(t14, p[0]); /* prop_T_IDLE */
+    const double t17 = f16_lookup__prop_T_MAX_table(t14, p[0]); /* prop_T_MAX */
+    const double t18 = sin(x[7]);
+    const double t19 = asin(x[1]/t1); /* beta */
+    const double t20 = 57.29577951308232*t19; /* aero_beta */
+    const double t21 = f16_lookup__aero_CYp_table_def(t3); /* aero_cyp */
+    const double t22 = f16_lookup__aero_CYr_table_def(t3); /* aero_cyr */
+    const double t23 = sin(x[6]);
+    const double t24 = cos(x[7]);
+    const double t25 = f16_lookup__aero_CZ0_table_def(t3); /* aero_czt */
+    const double t26 = f16_lookup__aero_CZq_table_def(t3); /* aero_czq */
+    const double t27 = cos(x[6]);
+    const double t28 = f16_lookup__aero_dndr_table_def(t20, t3); /* aero_dcndr */
+    const double t29 = f16_lookup__aero_dnda_table_def(t20, t3); /* aero_dcnda */
+    const double t30 = fabs(t20); /* aero_absbeta */
+    const double t31 = f16_lookup__aero_Cn0_table_def(t30, t3); /* aero_absCn0 */
+    const double t32 = f16_lookup__aero_Cnp_table_def(t3); /* aero_cnp */
+    const double t33 = f16_lookup__aero_Cnr_table_def(t3); /* aero_cnr */
+    const double t34 = f16_lookup__aero_dldr_table_def(t20, t3); /* aero_dcldr */
+    const double t35 = f16_lookup__aero_dlda_table_def(t20, t3); /* aero_dclda */
+    const double t36 = f16_lookup__aero_Cl0_table_def(t30, t3); /* aero_absCl0 */
+    const double t37 = f16_lookup__aero_Clp_table_def(t3); /* aero_clp */
+    const double t38 = f16_lookup__aero_Clr_table_def(t3); /* aero_clr */
+    const double t39 = f16_lookup__aero_Cmq_table_def(t3); /* aero_cmq */
+    const double t40 = f16_lookup__aero_Cm0_table_def(t5, t3); /* aero_cmt */
+    const double t41 = tan(x[7]);
+    const double t42 = 1.0/(2.0*fmax(t1, 0.1));
+    const double t43 = 11.32*x[4]*t42; /* aero_cq2v */
+    const double t44 = 0.5*t0*(0.00032364412384608724*(t10 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t12, 5.255876113278519)) : (t11 > 0 ? (472.6804836782062*t13) : (114.34542724437398*pow(0.004615739672282484*t12, -34.16319473631037))))/t12); /* qbar */
+    const double t45 = 3e+02*t44;
+    const double t46 = 5e+01 - u[0];
+    f[0] = x[1]*x[5] + 0.001569465730323412*(t45*(t43*t4 + t6) + (t46 > 0 ? (t16 - 0.02*u[0]*(t16 - t15)) : (0.02*t46*(t15 - t17) + t15))) - p[2]*t18 - x[2]*x[4]; /* der(u) */
+    const double t47 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
+    const double t48 = 0.05*57.29577951308232*u[2]; /* aero_dail */
+    const double t49 = 3e+01*t42; /* aero_b2v */
+    const double t50 = (x[3]*t21 + x[5]*t22)*t49 - (0.02*t20 - 0.086*t47 - 0.021*t48); /* aero_cy */
+    const double t51 = 0.001569465730323412*t45;
+    const double t52 = p[2]*t24;
+    f[1] = t51*t50 + t52*t23 + x[2]*x[3] - x[0]*x[5]; /* der(v) */
+    const double t53 = (1.0 - 0.00030461741909055623*(t20*t20))*t25 - 0.04*0.19*t5 + t43*t26; /* aero_cz */
+    f[2] = t51*t53 + t52*t27 + x[0]*x[4] - x[1]*x[3]; /* der(w) */
+    const double t54 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
+    const double t55 = 9e+03*t44;
+    const double t56 = 982.0*x[4];
+    const double t57 = t56*x[5] + 46318.0*x[3]*x[4] - t55*(t47*t28 + t48*t29 + ((-t20) > 0 ? (-t31) : t31) + (x[3]*t32 + x[5]*t33)*t49 - 0.03333333333333333*t50*t54) - p[3]*x[4]; /* -Nz_tot */
+    const double t58 = 7286.0*x[4]*x[5] - t55*(t47*t34 + t48*t35 + ((-t20) > 0 ? (-t36) : t36) + (x[3]*t37 + x[5]*t38)*t49) - t56*x[3]; /* -Lx_tot */
+    f[3] = 1.6715887265354995e-09*(-982.0*t57 - 6.31e+04*t58); /* der(p) */
+    f[4] = 1.7916651736123554e-05*(982.0*(x[5]*x[5] - x[3]*x[3]) + 3396.0*(t43*t39 + t40 + 0.08833922261484099*t53*t54)*t44 + 53604.0*x[3]*x[5] - p[3]*x[5]); /* der(q) */
+    f[5] = 1.6715887265354995e-09*(-982.0*t58 - 9496.0*t57); /* der(r) */
+    f[6] = x[3] + (x[4]*t23 + x[5]*t27)*t41; /* der(phi) */
+    f[7] = x[4]*t27 - x[5]*t23; /* der(theta) */
     return 0;
 }
 
@@ -1348,257 +1354,258 @@ int f16_jac(const double *x, const double *xd, const double *u,
 {
     (void)xd;
     (void)fxd;
-    const double t0 = 0.02*u[0];
-    const double t1 = 1.0 - t0;
-    const double t2 = x[0]*x[0];
-    const double t3 = x[1]*x[1];
-    const double t4 = x[2]*x[2];
-    const double t5 = t2 + t3 + t4;
-    const double t6 = sqrt(t5); /* V */
-    const double t7 = 1.0/t6;
-    const double t8 = x[0]*t7;
-    const double t9 = 1.0/(20855531.49606299 + p[0]);
-    const double t10 = 20855531.49606299*p[0];
-    const double t11 = t10*t9;
-    const double t12 = 36089.238845144355 - t11;
-    const double t13 = 65616.79790026246 - t11;
-    const double t14 = (t12 > 0 ? (288.15 - 0.0019812*t11) : (t13 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t13))); /* T_air */
-    const double t15 = 1.0/(1.1832159566199232*sqrt(3089.813552355926*t14));
-    const double t16 = t8*t15;
-    const double t17 = t6*t15; /* Mach */
-    double t18[3];
-    f16_lookup__prop_T_IDLE_table__grad(t17, p[0], t18); /* prop_T_IDLE */
-    const double t19 = 5e+01 - u[0];
-    const double t20 = (t19 > 0 ? 1.0 : 0.0);
-    const double t21 = t1*t20;
-    const double t22 = t21*t18[1];
-    const double t23 = 0.02*t19;
-    const double t24 = (t19 > 0 ? 0.0 : 1.0);
-    const double t25 = t0*t20 + (1.0 + t23)*t24;
-    double t26[3];
-    f16_lookup__prop_T_MIL_table__grad(t17, p[0], t26); /* prop_T_MIL */
-    const double t27 = t25*t26[1];
-    double t28[3];
-    f16_lookup__prop_T_MAX_table__grad(t17, p[0], t28); /* prop_T_MAX */
-    const double t29 = t23*t24;
-    const double t30 = t29*t28[1];
-    const double t31 = 2.0*fmax(t6, 0.1); /* aero_tvt */
-    const double t32 = 1.0/t31;
-    const double t33 = 11.32*x[4];
-    const double t34 = t33*t32; /* aero_cq2v */
-    const double t35 = 57.29577951308232*atan2(x[2], x[0]); /* aero_alpha */
-    double t36[2];
-    f16_lookup__aero_CXq_table_def__grad(t35, t36); /* aero_cxq */
-    const double t37 = 57.29577951308232*u[1]; /* aero_el */
+    const double t0 = x[0]*x[0];
+    const double t1 = x[1]*x[1];
+    const double t2 = x[2]*x[2];
+    const double t3 = t0 + t1 + t2;
+    const double t4 = sqrt(t3); /* V */
+    const double t5 = 1.0/t4;
+    const double t6 = 1.0/(20855531.49606299 + p[0]);
+    const double t7 = 20855531.49606299*p[0];
+    const double t8 = t7*t6;
+    const double t9 = 36089.238845144355 - t8;
+    const double t10 = 65616.79790026246 - t8;
+    const double t11 = (t9 > 0 ? (288.15 - 0.0019812*t8) : (t10 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t10))); /* T_air */
+    const double t12 = 1.0/(1.1832159566199232*sqrt(3089.813552355926*t11));
+    const double t13 = t4*t12; /* Mach */
+    double t14[3];
+    f16_lookup__prop_T_IDLE_table__grad(t13, p[0], t14); /* prop_T_IDLE */
+    double t15[3];
+    f16_lookup__prop_T_MIL_table__grad(t13, p[0], t15); /* prop_T_MIL */
+    double t16[3];
+    f16_lookup__prop_T_MAX_table__grad(t13, p[0], t16); /* prop_T_MAX */
+    const double t17 = atan2(x[2], x[0]); /* alpha */
+    const double t18 = 57.29577951308232*t17; /* aero_alpha */
+    double t19[2];
+    f16_lookup__aero_CXq_table_def__grad(t18, t19); /* aero_cxq */
+    const double t20 = 57.29577951308232*u[1]; /* aero_el */
+    double t21[3];
+    f16_lookup__aero_CX_table_def__grad(t20, t18, t21); /* aero_cxt */
+    const double t22 = exp(4.806342836661621e-05*t9);
+    const double t23 = x[1]*t5;
+    const double t24 = asin(t23); /* beta */
+    const double t25 = 57.29577951308232*t24; /* aero_beta */
+    double t26[2];
+    f16_lookup__aero_CYp_table_def__grad(t18, t26); /* aero_cyp */
+    double t27[2];
+    f16_lookup__aero_CYr_table_def__grad(t18, t27); /* aero_cyr */
+    double t28[2];
+    f16_lookup__aero_CZ0_table_def__grad(t18, t28); /* aero_czt */
+    double t29[2];
+    f16_lookup__aero_CZq_table_def__grad(t18, t29); /* aero_czq */
+    double t30[3];
+    f16_lookup__aero_dldr_table_def__grad(t25, t18, t30); /* aero_dcldr */
+    double t31[3];
+    f16_lookup__aero_dlda_table_def__grad(t25, t18, t31); /* aero_dclda */
+    const double t32 = fabs(t25); /* aero_absbeta */
+    double t33[3];
+    f16_lookup__aero_Cl0_table_def__grad(t32, t18, t33); /* aero_absCl0 */
+    double t34[2];
+    f16_lookup__aero_Clp_table_def__grad(t18, t34); /* aero_clp */
+    double t35[2];
+    f16_lookup__aero_Clr_table_def__grad(t18, t35); /* aero_clr */
+    double t36[3];
+    f16_lookup__aero_Cn0_table_def__grad(t32, t18, t36); /* aero_absCn0 */
+    double t37[3];
+    f16_lookup__aero_dnda_table_def__grad(t25, t18, t37); /* aero_dcnda */
     double t38[3];
-    f16_lookup__aero_CX_table_def__grad(t37, t35, t38); /* aero_cxt */
-    const double t39 = t34*t36[0] + t38[0]; /* aero_cx */
-    const double t40 = 0.00032364412384608724*(t12 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t14, 5.255876113278519)) : (t13 > 0 ? (472.6804836782062*exp(4.806342836661621e-05*t12)) : (114.34542724437398*pow(0.004615739672282484*t14, -34.16319473631037))))/t14; /* rho */
-    const double t41 = t40*t6;
-    const double t42 = t41*t8;
-    const double t43 = 3e+02*t39;
-    const double t44 = ((t6 - 0.1) >= 0 ? 1.0 : 0.0);
-    const double t45 = 2.0*t44;
-    const double t46 = t45*t8;
-    const double t47 = t32*t32;
-    const double t48 = t33*t47;
-    const double t49 = t48*t46;
-    const double t50 = 1.0/(t2 + t4);
-    const double t51 = 57.29577951308232*t50;
-    const double t52 = t51*x[2];
-    const double t53 = t34*t52;
-    const double t54 = 0.5*t5*t40; /* qbar */
-    const double t55 = 3e+02*t54;
-    fx[0] = 0.001569465730323412*(t43*t42 - (t30*t16 - t22*t16 - t27*t16) - t55*(t49*t36[0] + t53*t36[1] + t52*t38[2])); /* X_u */
-    const double t56 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
-    const double t57 = 0.05*57.29577951308232*u[2]; /* aero_dail */
-    const double t58 = x[1]*t7;
-    const double t59 = asin(t58); /* beta */
-    const double t60 = 57.29577951308232*t59; /* aero_beta */
-    double t61[2];
-    f16_lookup__aero_CYp_table_def__grad(t35, t61); /* aero_cyp */
-    double t62[2];
-    f16_lookup__aero_CYr_table_def__grad(t35, t62); /* aero_cyr */
-    const double t63 = x[3]*t61[0] + x[5]*t62[0];
-    const double t64 = 3e+01*t32; /* aero_b2v */
-    const double t65 = t63*t64 - (0.02*t60 - 0.086*t56 - 0.021*t57); /* aero_cy */
-    const double t66 = t7*t7;
-    const double t67 = 1.0 - t3*t66;
-    const double t68 = 1.0/sqrt(t67);
-    const double t69 = 57.29577951308232*t68;
-    const double t70 = x[1]*t66;
-    const double t71 = t69*t70;
-    const double t72 = t71*t8;
-    const double t73 = x[3]*t64;
-    const double t74 = t73*t52;
-    const double t75 = x[5]*t64;
-    const double t76 = t75*t52;
-    const double t77 = 3e+01*t47;
-    const double t78 = t77*t46;
-    const double t79 = t74*t61[1] + t76*t62[1] + t63*t78 - 0.02*t72;
-    const double t80 = 0.001569465730323412*3e+02;
-    fx[1] = -x[5] - t80*(t79*t54 - t65*t42); /* Y_u */
-    const double t81 = 1.0 - 0.00030461741909055623*(t60*t60);
-    double t82[2];
-    f16_lookup__aero_CZ0_table_def__grad(t35, t82); /* aero_czt */
-    double t83[2];
-    f16_lookup__aero_CZq_table_def__grad(t35, t83); /* aero_czq */
-    const double t84 = t81*t82[0] - 0.04*0.19*t37 + t34*t83[0]; /* aero_cz */
-    const double t85 = t81*t82[1];
-    const double t86 = 0.0006092348381811125*t60;
-    const double t87 = t86*t82[0];
-    const double t88 = t49*t83[0] + t53*t83[1] - (t87*t72 - t85*t52);
-    fx[2] = x[4] - t80*(t88*t54 - t84*t42); /* Z_u */
-    double t89[3];
-    f16_lookup__aero_dndr_table_def__grad(t60, t35, t89); /* aero_dcndr */
-    double t90[3];
-    f16_lookup__aero_dnda_table_def__grad(t60, t35, t90); /* aero_dcnda */
-    const double t91 = fabs(t60); /* aero_absbeta */
-    double t92[3];
-    f16_lookup__aero_Cn0_table_def__grad(t91, t35, t92); /* aero_absCn0 */
-    double t93[2];
-    f16_lookup__aero_Cnp_table_def__grad(t35, t93); /* aero_cnp */
-    double t94[2];
-    f16_lookup__aero_Cnr_table_def__grad(t35, t94); /* aero_cnr */
-    const double t95 = x[3]*t93[0] + x[5]*t94[0];
-    const double t96 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
-    const double t97 = 0.03333333333333333*t96;
-    const double t98 = t56*t89[0] + t57*t90[0] + ((-t60) > 0 ? (-t92[0]) : t92[0]) + t95*t64 - t97*t65; /* Cn */
-    const double t99 = ((-t60) > 0 ? 0.0 : 1.0) - ((-t60) > 0 ? 1.0 : 0.0);
-    const double t100 = ((t60) >= 0 ? 1.0 : -1.0);
-    const double t101 = t72*t100;
-    const double t102 = 9e+03*((t99*(t52*t92[2] + t101*t92[1]) + (t72*t90[1] + t52*t90[2])*t57 + (t72*t89[1] + t52*t89[2])*t56 + t74*t93[1] + t76*t94[1] + t95*t78 - t97*t79)*t54 - t98*t42);
-    double t103[3];
-    f16_lookup__aero_dldr_table_def__grad(t60, t35, t103); /* aero_dcldr */
-    double t104[3];
-    f16_lookup__aero_dlda_table_def__grad(t60, t35, t104); /* aero_dclda */
-    double t105[3];
-    f16_lookup__aero_Cl0_table_def__grad(t91, t35, t105); /* aero_absCl0 */
-    double t106[2];
-    f16_lookup__aero_Clp_table_def__grad(t35, t106); /* aero_clp */
-    double t107[2];
-    f16_lookup__aero_Clr_table_def__grad(t35, t107); /* aero_clr */
-    const double t108 = x[3]*t106[0] + x[5]*t107[0];
-    const double t109 = t56*t103[0] + t57*t104[0] + ((-t60) > 0 ? (-t105[0]) : t105[0]) + t108*t64; /* aero_cl */
-    const double t110 = 9e+03*((t99*(t52*t105[2] + t101*t105[1]) + (t72*t104[1] + t52*t104[2])*t57 + (t72*t103[1] + t52*t103[2])*t56 + t74*t106[1] + t76*t107[1] + t108*t78)*t54 - t109*t42);
-    fx[3] = -1.6415001294578605e-06*t102 - 0.00010547724864439002*t110; /* L_u */
-    double t111[2];
-    f16_lookup__aero_Cmq_table_def__grad(t35, t111); /* aero_cmq */
-    double t112[3];
-    f16_lookup__aero_Cm0_table_def__grad(t37, t35, t112); /* aero_cmt */
-    const double t113 = 0.08833922261484099*t96;
-    const double t114 = t34*t111[0] + t112[0] + t113*t84; /* Cm */
-    const double t115 = 1.7916651736123554e-05*3396.0;
-    fx[4] = -t115*((t49*t111[0] + t53*t111[1] + t52*t112[2] + t113*t88)*t54 - t114*t42); /* M_u */
-    fx[5] = -1.6415001294578605e-06*t110 - 1.5873406547181105e-05*t102; /* N_u */
-    const double t116 = t58*t15;
-    const double t117 = t45*t58;
-    const double t118 = t48*t117;
-    const double t119 = t41*t58;
-    fx[8] = x[5] + 0.001569465730323412*(t22*t116 + t27*t116 - t30*t116 + t43*t119 - t55*t118*t36[0]); /* X_v */
-    const double t120 = t69*(t70*t58 - t7);
-    const double t121 = t77*t117;
-    const double t122 = t63*t121 - 0.02*t120;
-    fx[9] = -t80*(t122*t54 - t65*t119); /* Y_v */
-    const double t123 = t118*t83[0] - t87*t120;
-    fx[10] = -x[3] - t80*(t123*t54 - t84*t119); /* Z_v */
-    const double t124 = t120*t100;
-    const double t125 = t99*t124;
-    const double t126 = t56*t120;
-    const double t127 = t57*t120;
-    const double t128 = 9e+03*(t98*t119 + (t97*t122 - (t125*t92[1] + t126*t89[1] + t127*t90[1] + t95*t121))*t54);
-    const double t129 = 9e+03*((t125*t105[1] + t126*t103[1] + t127*t104[1] + t108*t121)*t54 - t109*t119);
-    fx[11] = 1.6415001294578605e-06*t128 - 0.00010547724864439002*t129; /* L_v */
-    fx[12] = t115*(t114*t119 - (t113*t123 + t118*t111[0])*t54); /* M_v */
-    fx[13] = 1.5873406547181105e-05*t128 - 1.6415001294578605e-06*t129; /* N_v */
-    const double t130 = x[2]*t7;
-    const double t131 = t130*t15;
-    const double t132 = t45*t130;
-    const double t133 = t48*t132;
-    const double t134 = t51*x[0];
-    const double t135 = t34*t134;
-    const double t136 = t41*t130;
-    fx[16] = 0.001569465730323412*(t22*t131 + t27*t131 - t30*t131 + t55*(t135*t36[1] + t134*t38[2] - t133*t36[0]) + t43*t136) - x[4]; /* X_w */
-    const double t137 = t73*t134;
-    const double t138 = t75*t134;
-    const double t139 = t71*t130;
-    const double t140 = t77*t132;
-    const double t141 = t63*t140 - t137*t61[1] - t138*t62[1] - 0.02*t139;
-    fx[17] = x[3] + t80*(t65*t136 - t141*t54); /* Y_w */
-    const double t142 = t133*t83[0] - (t87*t139 + t85*t134) - t135*t83[1];
-    fx[18] = -t80*(t142*t54 - t84*t136); /* Z_w */
-    const double t143 = t139*t100;
-    const double t144 = 9e+03*(((t134*t90[2] - t139*t90[1])*t57 + (t134*t89[2] - t139*t89[1])*t56 + (t134*t92[2] - t143*t92[1])*t99 + t137*t93[1] + t138*t94[1] - t95*t140 + t97*t141)*t54 + t98*t136);
-    const double t145 = 9e+03*(((t134*t104[2] - t139*t104[1])*t57 + (t134*t103[2] - t139*t103[1])*t56 - (t143*t105[1] - t134*t105[2])*t99 + t137*t106[1] + t138*t107[1] - t108*t140)*t54 + t109*t136);
-    fx[19] = 1.6415001294578605e-06*t144 + 0.00010547724864439002*t145; /* L_w */
-    fx[20] = -t115*((t113*t142 - (t135*t111[1] + t134*t112[2] - t133*t111[0]))*t54 - t114*t136); /* M_w */
-    fx[21] = 1.6415001294578605e-06*t145 + 1.5873406547181105e-05*t144; /* N_w */
-    const double t146 = t64*t61[0];
-    const double t147 = t80*t54;
-    fx[25] = x[2] + t147*t146; /* Y_p */
+    f16_lookup__aero_dndr_table_def__grad(t25, t18, t38); /* aero_dcndr */
+    double t39[2];
+    f16_lookup__aero_Cnp_table_def__grad(t18, t39); /* aero_cnp */
+    double t40[2];
+    f16_lookup__aero_Cnr_table_def__grad(t18, t40); /* aero_cnr */
+    double t41[2];
+    f16_lookup__aero_Cmq_table_def__grad(t18, t41); /* aero_cmq */
+    double t42[3];
+    f16_lookup__aero_Cm0_table_def__grad(t20, t18, t42); /* aero_cmt */
+    const double t43 = sin(x[6]);
+    const double t44 = tan(x[7]);
+    const double t45 = cos(x[6]);
+    const double t46 = cos(x[7]);
+    const double t47 = sin(x[7]);
+    const double t48 = 0.02*u[0];
+    const double t49 = 1.0 - t48;
+    const double t50 = x[0]*t5;
+    const double t51 = t50*t12;
+    const double t52 = 5e+01 - u[0];
+    const double t53 = (t52 > 0 ? 1.0 : 0.0);
+    const double t54 = t49*t53;
+    const double t55 = t54*t14[1];
+    const double t56 = 0.02*t52;
+    const double t57 = (t52 > 0 ? 0.0 : 1.0);
+    const double t58 = t48*t53 + (1.0 + t56)*t57;
+    const double t59 = t58*t15[1];
+    const double t60 = t56*t57;
+    const double t61 = t60*t16[1];
+    const double t62 = 2.0*fmax(t4, 0.1); /* aero_tvt */
+    const double t63 = 1.0/t62;
+    const double t64 = 11.32*x[4];
+    const double t65 = t64*t63; /* aero_cq2v */
+    const double t66 = t65*t19[0] + t21[0]; /* aero_cx */
+    const double t67 = 0.00032364412384608724*(t9 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t11, 5.255876113278519)) : (t10 > 0 ? (472.6804836782062*t22) : (114.34542724437398*pow(0.004615739672282484*t11, -34.16319473631037))))/t11; /* rho */
+    const double t68 = x[0]*t67;
+    const double t69 = 3e+02*t66;
+    const double t70 = ((t4 - 0.1) >= 0 ? 1.0 : 0.0);
+    const double t71 = 2.0*t70;
+    const double t72 = t71*t50;
+    const double t73 = t63*t63;
+    const double t74 = t64*t73;
+    const double t75 = t74*t72;
+    const double t76 = 1.0/(t0 + t2);
+    const double t77 = 57.29577951308232*t76;
+    const double t78 = t77*x[2];
+    const double t79 = t65*t78;
+    const double t80 = 0.5*t3*t67; /* qbar */
+    const double t81 = 3e+02*t80;
+    fx[0] = 0.001569465730323412*(t69*t68 - (t61*t51 - t55*t51 - t59*t51) - t81*(t75*t19[0] + t79*t19[1] + t78*t21[2])); /* X_u */
+    const double t82 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
+    const double t83 = 0.05*57.29577951308232*u[2]; /* aero_dail */
+    const double t84 = x[3]*t26[0] + x[5]*t27[0];
+    const double t85 = 3e+01*t63; /* aero_b2v */
+    const double t86 = t84*t85 - (0.02*t25 - 0.086*t82 - 0.021*t83); /* aero_cy */
+    const double t87 = t5*t5;
+    const double t88 = 1.0 - t1*t87;
+    const double t89 = 1.0/sqrt(t88);
+    const double t90 = 57.29577951308232*t89;
+    const double t91 = x[1]*t87;
+    const double t92 = t90*t91;
+    const double t93 = t92*t50;
+    const double t94 = x[3]*t85;
+    const double t95 = t94*t78;
+    const double t96 = x[5]*t85;
+    const double t97 = t96*t78;
+    const double t98 = 3e+01*t73;
+    const double t99 = t98*t72;
+    const double t100 = t95*t26[1] + t97*t27[1] + t84*t99 - 0.02*t93;
+    const double t101 = 0.001569465730323412*3e+02;
+    fx[1] = -x[5] - t101*(t100*t80 - t86*t68); /* Y_u */
+    const double t102 = 1.0 - 0.00030461741909055623*(t25*t25);
+    const double t103 = t102*t28[0] - 0.04*0.19*t20 + t65*t29[0]; /* aero_cz */
+    const double t104 = t102*t28[1];
+    const double t105 = 0.0006092348381811125*t25;
+    const double t106 = t105*t28[0];
+    const double t107 = t75*t29[0] + t79*t29[1] - (t106*t93 - t104*t78);
+    fx[2] = x[4] - t101*(t107*t80 - t103*t68); /* Z_u */
+    const double t108 = x[3]*t34[0] + x[5]*t35[0];
+    const double t109 = t82*t30[0] + t83*t31[0] + ((-t25) > 0 ? (-t33[0]) : t33[0]) + t108*t85; /* aero_cl */
+    const double t110 = ((-t25) > 0 ? 0.0 : 1.0) - ((-t25) > 0 ? 1.0 : 0.0);
+    const double t111 = ((t25) >= 0 ? 1.0 : -1.0);
+    const double t112 = t93*t111;
+    const double t113 = 9e+03*((t110*(t78*t33[2] + t112*t33[1]) + (t93*t31[1] + t78*t31[2])*t83 + (t93*t30[1] + t78*t30[2])*t82 + t95*t34[1] + t97*t35[1] + t108*t99)*t80 - t109*t68);
+    const double t114 = x[3]*t39[0] + x[5]*t40[0];
+    const double t115 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
+    const double t116 = 0.03333333333333333*t115;
+    const double t117 = t82*t38[0] + t83*t37[0] + ((-t25) > 0 ? (-t36[0]) : t36[0]) + t114*t85 - t116*t86; /* Cn */
+    const double t118 = 9e+03*(t117*t68 - (t110*(t78*t36[2] + t112*t36[1]) + (t93*t37[1] + t78*t37[2])*t83 + (t93*t38[1] + t78*t38[2])*t82 + t95*t39[1] + t97*t40[1] + t114*t99 - t116*t100)*t80);
+    fx[3] = 1.6415001294578605e-06*t118 - 0.00010547724864439002*t113; /* L_u */
+    const double t119 = 0.08833922261484099*t115;
+    const double t120 = t65*t41[0] + t42[0] + t119*t103; /* Cm */
+    const double t121 = 1.7916651736123554e-05*3396.0;
+    fx[4] = t121*(t120*t68 - (t75*t41[0] + t79*t41[1] + t78*t42[2] + t119*t107)*t80); /* M_u */
+    fx[5] = 1.5873406547181105e-05*t118 - 1.6415001294578605e-06*t113; /* N_u */
+    const double t122 = t23*t12;
+    const double t123 = t71*t23;
+    const double t124 = t74*t123;
+    const double t125 = x[1]*t67;
+    fx[8] = x[5] + 0.001569465730323412*(t55*t122 + t59*t122 - t61*t122 + t69*t125 - t81*t124*t19[0]); /* X_v */
+    const double t126 = t90*(t91*t23 - t5);
+    const double t127 = t98*t123;
+    const double t128 = t84*t127 - 0.02*t126;
+    fx[9] = t101*(t86*t125 - t128*t80); /* Y_v */
+    const double t129 = t124*t29[0] - t106*t126;
+    fx[10] = -x[3] - t101*(t129*t80 - t103*t125); /* Z_v */
+    const double t130 = t126*t111;
+    const double t131 = t110*t130;
+    const double t132 = t82*t126;
+    const double t133 = t83*t126;
+    const double t134 = 9e+03*(t117*t125 + (t116*t128 - (t131*t36[1] + t132*t38[1] + t133*t37[1] + t114*t127))*t80);
+    const double t135 = 9e+03*(t109*t125 - (t131*t33[1] + t132*t30[1] + t133*t31[1] + t108*t127)*t80);
+    fx[11] = 1.6415001294578605e-06*t134 + 0.00010547724864439002*t135; /* L_v */
+    fx[12] = t121*(t120*t125 - (t119*t129 + t124*t41[0])*t80); /* M_v */
+    fx[13] = 1.6415001294578605e-06*t135 + 1.5873406547181105e-05*t134; /* N_v */
+    const double t136 = x[2]*t5;
+    const double t137 = t136*t12;
+    const double t138 = t71*t136;
+    const double t139 = t74*t138;
+    const double t140 = t77*x[0];
+    const double t141 = t65*t140;
+    const double t142 = x[2]*t67;
+    fx[16] = 0.001569465730323412*(t55*t137 + t59*t137 - t61*t137 + t81*(t141*t19[1] + t140*t21[2] - t139*t19[0]) + t69*t142) - x[4]; /* X_w */
+    const double t143 = t94*t140;
+    const double t144 = t96*t140;
+    const double t145 = t92*t136;
+    const double t146 = t98*t138;
+    const double t147 = t84*t146 - t143*t26[1] - t144*t27[1] - 0.02*t145;
+    fx[17] = x[3] - t101*(t147*t80 - t86*t142); /* Y_w */
+    const double t148 = t139*t29[0] - (t106*t145 + t104*t140) - t141*t29[1];
+    fx[18] = t101*(t103*t142 - t148*t80); /* Z_w */
+    const double t149 = t145*t111;
+    const double t150 = 9e+03*(((t140*t37[2] - t145*t37[1])*t83 + (t140*t38[2] - t145*t38[1])*t82 + (t140*t36[2] - t149*t36[1])*t110 + t143*t39[1] + t144*t40[1] - t114*t146 + t116*t147)*t80 + t117*t142);
+    const double t151 = 9e+03*(((t140*t31[2] - t145*t31[1])*t83 + (t140*t30[2] - t145*t30[1])*t82 - (t149*t33[1] - t140*t33[2])*t110 + t143*t34[1] + t144*t35[1] - t108*t146)*t80 + t109*t142);
+    fx[19] = 1.6415001294578605e-06*t150 + 0.00010547724864439002*t151; /* L_w */
+    fx[20] = t121*(t120*t142 - (t119*t148 - (t141*t41[1] + t140*t42[2] - t139*t41[0]))*t80); /* M_w */
+    fx[21] = 1.6415001294578605e-06*t151 + 1.5873406547181105e-05*t150; /* N_w */
+    const double t152 = t85*t26[0];
+    const double t153 = t101*t80;
+    fx[25] = x[2] + t153*t152; /* Y_p */
     fx[26] = -x[1]; /* Z_p */
-    const double t148 = 9e+03*t54;
-    const double t149 = t148*(t97*t146 - t64*t93[0]) + 46318.0*x[4];
-    const double t150 = 982.0*x[4];
-    const double t151 = t148*t64;
-    const double t152 = t150 + t151*t106[0];
-    fx[27] = 0.00010547724864439002*t152 - 1.6415001294578605e-06*t149; /* L_p */
-    fx[28] = 1.7916651736123554e-05*(53604.0*x[5] - 1964.0*x[3]); /* M_p */
-    fx[29] = 1.6415001294578605e-06*t152 - 1.5873406547181105e-05*t149; /* N_p */
+    const double t154 = 9e+03*t80;
+    const double t155 = t154*(t116*t152 - t85*t39[0]) + 46318.0*x[4];
+    const double t156 = 982.0*x[4];
+    const double t157 = t154*t85;
+    const double t158 = t156 + t157*t34[0];
+    fx[27] = 0.00010547724864439002*t158 - 1.6415001294578605e-06*t155; /* L_p */
+    fx[28] = 0.9604041996631669*x[5] - 0.03518830400974666*x[3]; /* M_p */
+    fx[29] = 1.6415001294578605e-06*t158 - 1.5873406547181105e-05*t155; /* N_p */
     fx[30] = 1.0; /* phi_p */
-    const double t153 = 11.32*t32;
-    fx[32] = t147*t153*t36[0] - x[2]; /* X_q */
-    const double t154 = t153*t83[0];
-    fx[34] = x[0] + t147*t154; /* Z_q */
-    const double t155 = 982.0*x[5] + 46318.0*x[3] - p[3];
-    const double t156 = 7286.0*x[5] - 982.0*x[3];
-    fx[35] = -1.6415001294578605e-06*t155 - 0.00010547724864439002*t156; /* L_q */
-    const double t157 = t115*t54;
-    fx[36] = t157*(t113*t154 + t153*t111[0]); /* M_q */
-    fx[37] = -1.6415001294578605e-06*t156 - 1.5873406547181105e-05*t155; /* N_q */
-    const double t158 = sin(x[6]);
-    const double t159 = tan(x[7]);
-    fx[38] = t158*t159; /* phi_q */
-    const double t160 = cos(x[6]);
-    fx[39] = t160; /* theta_q */
+    const double t159 = 11.32*t63;
+    fx[32] = t153*t159*t19[0] - x[2]; /* X_q */
+    const double t160 = t159*t29[0];
+    fx[34] = x[0] + t153*t160; /* Z_q */
+    const double t161 = 982.0*x[5] + 46318.0*x[3] - p[3];
+    const double t162 = 7286.0*x[5] - 982.0*x[3];
+    fx[35] = -1.6415001294578605e-06*t161 - 0.00010547724864439002*t162; /* L_q */
+    const double t163 = t121*t80;
+    fx[36] = t163*(t119*t160 + t159*t41[0]); /* M_q */
+    fx[37] = -1.6415001294578605e-06*t162 - 1.5873406547181105e-05*t161; /* N_q */
+    fx[38] = t43*t44; /* phi_q */
+    fx[39] = t45; /* theta_q */
     fx[40] = x[1]; /* X_r */
-    const double t161 = t64*t62[0];
-    fx[41] = t147*t161 - x[0]; /* Y_r */
-    const double t162 = t150 + t148*(t97*t161 - t64*t94[0]);
-    const double t163 = t151*t107[0] - 7286.0*x[4];
-    fx[43] = 0.00010547724864439002*t163 - 1.6415001294578605e-06*t162; /* L_r */
-    fx[44] = 1.7916651736123554e-05*(1964.0*x[5] + 53604.0*x[3] - p[3]); /* M_r */
-    fx[45] = 1.6415001294578605e-06*t163 - 1.5873406547181105e-05*t162; /* N_r */
-    fx[46] = t160*t159; /* phi_r */
-    fx[47] = -t158; /* theta_r */
-    const double t164 = cos(x[7]);
-    const double t165 = p[2]*t164;
-    fx[49] = t165*t160; /* Y_phi */
-    fx[50] = -t165*t158; /* Z_phi */
-    fx[54] = (x[4]*t160 - x[5]*t158)*t159; /* phi_phi */
-    const double t166 = x[4]*t158 + x[5]*t160;
-    fx[55] = -t166; /* theta_phi */
-    fx[56] = -t165; /* X_theta */
-    const double t167 = sin(x[7]);
-    const double t168 = p[2]*t167;
-    fx[57] = -t168*t158; /* Y_theta */
-    fx[58] = -t168*t160; /* Z_theta */
-    fx[62] = (1.0 + t159*t159)*t166; /* phi_theta */
-    fu[0] = -0.001569465730323412*0.02*((t18[0] - t26[0])*t20 + (t26[0] - t28[0])*t24); /* X_throttle */
-    fu[8] = 57.29577951308232*t147*t38[1]; /* X_de */
-    const double t169 = 0.001569465730323412*t54;
-    fu[10] = -130.63437728982768*t169; /* Z_de */
-    fu[12] = -t157*(0.03846713112185739*t96 - 57.29577951308232*t112[1]); /* M_de */
-    fu[17] = 18.048170546620934*t169; /* Y_da */
-    const double t170 = t148*(2.8647889756541165*t90[0] - 0.0020053522829578817*t96);
-    const double t171 = 2.8647889756541165*t148*t104[0];
-    fu[19] = 1.6415001294578605e-06*t170 + 0.00010547724864439002*t171; /* L_da */
-    fu[21] = 1.6415001294578605e-06*t171 + 1.5873406547181105e-05*t170; /* N_da */
-    fu[25] = 49.27437038125079*t169; /* Y_dr */
-    const double t172 = t148*(1.909859317102744*t89[0] - 0.005474930042361199*t96);
-    const double t173 = 1.909859317102744*t148*t103[0];
-    fu[27] = 1.6415001294578605e-06*t172 + 0.00010547724864439002*t173; /* L_dr */
-    fu[29] = 1.6415001294578605e-06*t173 + 1.5873406547181105e-05*t172; /* N_dr */
+    const double t164 = t85*t27[0];
+    fx[41] = t153*t164 - x[0]; /* Y_r */
+    const double t165 = t156 + t154*(t116*t164 - t85*t40[0]);
+    const double t166 = t157*t35[0] - 7286.0*x[4];
+    fx[43] = 0.00010547724864439002*t166 - 1.6415001294578605e-06*t165; /* L_r */
+    fx[44] = 0.03518830400974666*x[5] + 0.9604041996631669*x[3] - 1.7916651736123554e-05*p[3]; /* M_r */
+    fx[45] = 1.6415001294578605e-06*t166 - 1.5873406547181105e-05*t165; /* N_r */
+    fx[46] = t45*t44; /* phi_r */
+    fx[47] = -t43; /* theta_r */
+    const double t167 = p[2]*t46;
+    fx[49] = t167*t45; /* Y_phi */
+    fx[50] = -t167*t43; /* Z_phi */
+    fx[54] = (x[4]*t45 - x[5]*t43)*t44; /* phi_phi */
+    const double t168 = x[4]*t43 + x[5]*t45;
+    fx[55] = -t168; /* theta_phi */
+    fx[56] = -t167; /* X_theta */
+    const double t169 = p[2]*t47;
+    fx[57] = -t169*t43; /* Y_theta */
+    fx[58] = -t169*t45; /* Z_theta */
+    fx[62] = (1.0 + t44*t44)*t168; /* phi_theta */
+    fu[0] = 0.001569465730323412*0.02*(-(t14[0] - t15[0])*t53 - (t15[0] - t16[0])*t57); /* X_throttle */
+    fu[8] = 57.29577951308232*t153*t21[1]; /* X_de */
+    const double t170 = 0.001569465730323412*t80;
+    fu[10] = -130.63437728982768*t170; /* Z_de */
+    fu[12] = t163*(57.29577951308232*t42[1] - 0.03846713112185739*t115); /* M_de */
+    fu[17] = 18.048170546620934*t170; /* Y_da */
+    const double t171 = t154*(2.8647889756541165*t37[0] - 0.0020053522829578817*t115);
+    const double t172 = 2.8647889756541165*t154*t31[0];
+    fu[19] = 1.6415001294578605e-06*t171 + 0.00010547724864439002*t172; /* L_da */
+    fu[21] = 1.6415001294578605e-06*t172 + 1.5873406547181105e-05*t171; /* N_da */
+    fu[25] = 49.27437038125079*t170; /* Y_dr */
+    const double t173 = t154*(1.909859317102744*t38[0] - 0.005474930042361199*t115);
+    const double t174 = 1.909859317102744*t154*t30[0];
+    fu[27] = 1.6415001294578605e-06*t173 + 0.00010547724864439002*t174; /* L_dr */
+    fu[29] = 1.6415001294578605e-06*t174 + 1.5873406547181105e-05*t173; /* N_dr */
     return 0;
 }
 
@@ -1612,78 +1619,85 @@ int f16_out(const double *x, const double *xd, const double *u,
     const double t3 = 36089.238845144355 - t2;
     const double t4 = 65616.79790026246 - t2;
     const double t5 = (t3 > 0 ? (288.15 - 0.0019812*t2) : (t4 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t4))); /* T_air */
+    const double t6 = exp(4.806342836661621e-05*t3);
+    const double t7 = 1.1832159566199232*sqrt(3089.813552355926*t5); /* a_sound */
+    const double t8 = x[0]*x[0] + x[1]*x[1] + x[2]*x[2];
+    const double t9 = sqrt(t8); /* V */
+    const double t10 = atan2(x[2], x[0]); /* alpha */
+    const double t11 = 1.0/t9;
+    const double t12 = asin(x[1]*t11); /* beta */
+    const double t13 = t9/t7; /* Mach */
+    const double t14 = 57.29577951308232*t10; /* aero_alpha */
+    const double t15 = f16_lookup__aero_CXq_table_def(t14); /* aero_cxq */
+    const double t16 = 57.29577951308232*u[1]; /* aero_el */
+    const double t17 = f16_lookup__aero_CX_table_def(t16, t14); /* aero_cxt */
+    const double t18 = 57.29577951308232*t12; /* aero_beta */
+    const double t19 = f16_lookup__aero_CYp_table_def(t14); /* aero_cyp */
+    const double t20 = f16_lookup__aero_CYr_table_def(t14); /* aero_cyr */
+    const double t21 = f16_lookup__aero_CZ0_table_def(t14); /* aero_czt */
+    const double t22 = f16_lookup__aero_CZq_table_def(t14); /* aero_czq */
+    const double t23 = f16_lookup__aero_dldr_table_def(t18, t14); /* aero_dcldr */
+    const double t24 = f16_lookup__aero_dlda_table_def(t18, t14); /* aero_dclda */
+    const double t25 = fabs(t18); /* aero_absbeta */
+    const double t26 = f16_lookup__aero_Cl0_table_def(t25, t14); /* aero_absCl0 */
+    const double t27 = f16_lookup__aero_Clp_table_def(t14); /* aero_clp */
+    const double t28 = f16_lookup__aero_Clr_table_def(t14); /* aero_clr */
+    const double t29 = f16_lookup__aero_Cmq_table_def(t14); /* aero_cmq */
+    const double t30 = f16_lookup__aero_Cm0_table_def(t16, t14); /* aero_cmt */
+    const double t31 = f16_lookup__aero_dndr_table_def(t18, t14); /* aero_dcndr */
+    const double t32 = f16_lookup__aero_dnda_table_def(t18, t14); /* aero_dcnda */
+    const double t33 = f16_lookup__aero_Cn0_table_def(t25, t14); /* aero_absCn0 */
+    const double t34 = f16_lookup__aero_Cnp_table_def(t14); /* aero_cnp */
+    const double t35 = f16_lookup__aero_Cnr_table_def(t14); /* aero_cnr */
+    const double t36 = sin(t10);
+    const double t37 = cos(t10);
+    const double t38 = sin(t12);
+    const double t39 = cos(t12);
+    const double t40 = f16_lookup__prop_T_MIL_table(t13, p[0]); /* prop_T_MIL */
+    const double t41 = f16_lookup__prop_T_IDLE_table(t13, p[0]); /* prop_T_IDLE */
+    const double t42 = f16_lookup__prop_T_MAX_table(t13, p[0]); /* prop_T_MAX */
+    const double t43 = sin(x[7]);
+    const double t44 = sin(x[6]);
+    const double t45 = cos(x[7]);
+    const double t46 = cos(x[6]);
+    const double t47 = asin((x[0]*t43 - x[1]*t44*t45 - x[2]*t46*t45)*t11); /* gamma */
     y[0] = t5; /* T_air */
-    const double t6 = (t3 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t5, 5.255876113278519)) : (t4 > 0 ? (472.6804836782062*exp(4.806342836661621e-05*t3)) : (114.34542724437398*pow(0.004615739672282484*t5, -34.16319473631037)))); /* p_air */
-    y[1] = t6; /* p_air */
-    const double t7 = 0.00032364412384608724*t6/t5; /* rho */
-    y[2] = t7; /* rho */
-    const double t8 = 1.1832159566199232*sqrt(3089.813552355926*t5); /* a_sound */
-    y[3] = t8; /* a_sound */
-    const double t9 = x[0]*x[0] + x[1]*x[1] + x[2]*x[2];
-    const double t10 = sqrt(t9); /* V */
-    y[4] = t10; /* V */
-    const double t11 = atan2(x[2], x[0]); /* alpha */
-    y[5] = t11; /* alpha */
-    const double t12 = 1.0/t10;
-    const double t13 = asin(x[1]*t12); /* beta */
-    y[6] = t13; /* beta */
-    const double t14 = t10/t8; /* Mach */
-    y[7] = t14; /* Mach */
-    y[8] = 0.5*t9*t7; /* qbar */
-    const double t15 = 1.0/(2.0*fmax(t10, 0.1));
-    const double t16 = 11.32*x[4]*t15; /* aero_cq2v */
-    const double t17 = 57.29577951308232*t11; /* aero_alpha */
-    const double t18 = f16_lookup__aero_CXq_table_def(t17); /* aero_cxq */
-    const double t19 = 57.29577951308232*u[1]; /* aero_el */
-    const double t20 = f16_lookup__aero_CX_table_def(t19, t17); /* aero_cxt */
-    const double t21 = t16*t18 + t20; /* aero_cx */
-    y[9] = t21; /* CX */
-    const double t22 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
-    const double t23 = 0.05*57.29577951308232*u[2]; /* aero_dail */
-    const double t24 = 57.29577951308232*t13; /* aero_beta */
-    const double t25 = f16_lookup__aero_CYp_table_def(t17); /* aero_cyp */
-    const double t26 = f16_lookup__aero_CYr_table_def(t17); /* aero_cyr */
-    const double t27 = 3e+01*t15; /* aero_b2v */
-    const double t28 = (x[3]*t25 + x[5]*t26)*t27 - (0.02*t24 - 0.086*t22 - 0.021*t23); /* aero_cy */
-    y[10] = t28; /* CY */
-    const double t29 = f16_lookup__aero_CZ0_table_def(t17); /* aero_czt */
-    const double t30 = f16_lookup__aero_CZq_table_def(t17); /* aero_czq */
-    const double t31 = (1.0 - 0.00030461741909055623*(t24*t24))*t29 - 0.04*0.19*t19 + t16*t30; /* aero_cz */
-    y[11] = t31; /* CZ */
-    const double t32 = f16_lookup__aero_dldr_table_def(t24, t17); /* aero_dcldr */
-    const double t33 = f16_lookup__aero_dlda_table_def(t24, t17); /* aero_dclda */
-    const double t34 = fabs(t24); /* aero_absbeta */
-    const double t35 = f16_lookup__aero_Cl0_table_def(t34, t17); /* aero_absCl0 */
-    const double t36 = f16_lookup__aero_Clp_table_def(t17); /* aero_clp */
-    const double t37 = f16_lookup__aero_Clr_table_def(t17); /* aero_clr */
-    const double t38 = t22*t32 + t23*t33 + ((-t24) > 0 ? (-t35) : t35) + (x[3]*t36 + x[5]*t37)*t27; /* aero_cl */
-    y[12] = t38; /* Cl_mrc */
-    const double t39 = f16_lookup__aero_Cmq_table_def(t17); /* aero_cmq */
-    const double t40 = f16_lookup__aero_Cm0_table_def(t19, t17); /* aero_cmt */
-    const double t41 = t16*t39 + t40; /* aero_cm */
-    y[13] = t41; /* Cm_mrc */
-    const double t42 = f16_lookup__aero_dndr_table_def(t24, t17); /* aero_dcndr */
-    const double t43 = f16_lookup__aero_dnda_table_def(t24, t17); /* aero_dcnda */
-    const double t44 = f16_lookup__aero_Cn0_table_def(t34, t17); /* aero_absCn0 */
-    const double t45 = f16_lookup__aero_Cnp_table_def(t17); /* aero_cnp */
-    const double t46 = f16_lookup__aero_Cnr_table_def(t17); /* aero_cnr */
-    const double t47 = t22*t42 + t23*t43 + ((-t24) > 0 ? (-t44) : t44) + (x[3]*t45 + x[5]*t46)*t27; /* aero_cn */
-    y[14] = t47; /* Cn_mrc */
-    y[15] = t38; /* Cl */
-    const double t48 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
-    y[16] = t41 + 0.08833922261484099*t31*t48; /* Cm */
-    y[17] = t47 - 0.03333333333333333*t28*t48; /* Cn */
-    const double t49 = sin(t11);
-    const double t50 = cos(t11);
-    y[18] = t21*t49 - t31*t50; /* CL */
-    y[19] = -t28*sin(t13) - (t31*t49 + t21*t50)*cos(t13); /* CD */
-    const double t51 = 5e+01 - u[0];
-    const double t52 = f16_lookup__prop_T_MIL_table(t14, p[0]); /* prop_T_MIL */
-    const double t53 = f16_lookup__prop_T_IDLE_table(t14, p[0]); /* prop_T_IDLE */
-    const double t54 = f16_lookup__prop_T_MAX_table(t14, p[0]); /* prop_T_MAX */
-    y[20] = (t51 > 0 ? (t53 - 0.02*u[0]*(t53 - t52)) : (0.02*t51*(t52 - t54) + t52)); /* engine_thrust */
-    const double t55 = cos(x[7]);
-    y[21] = asin((x[0]*sin(x[7]) - x[1]*sin(x[6])*t55 - x[2]*cos(x[6])*t55)*t12); /* gamma */
+    const double t48 = (t3 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t5, 5.255876113278519)) : (t4 > 0 ? (472.6804836782062*t6) : (114.34542724437398*pow(0.004615739672282484*t5, -34.16319473631037)))); /* p_air */
+    y[1] = t48; /* p_air */
+    const double t49 = 0.00032364412384608724*t48/t5; /* rho */
+    y[2] = t49; /* rho */
+    y[3] = t7; /* a_sound */
+    y[4] = t9; /* V */
+    y[5] = t10; /* alpha */
+    y[6] = t12; /* beta */
+    y[7] = t13; /* Mach */
+    y[8] = 0.5*t8*t49; /* qbar */
+    const double t50 = 1.0/(2.0*fmax(t9, 0.1));
+    const double t51 = 11.32*x[4]*t50; /* aero_cq2v */
+    const double t52 = t51*t15 + t17; /* aero_cx */
+    y[9] = t52; /* CX */
+    const double t53 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
+    const double t54 = 0.05*57.29577951308232*u[2]; /* aero_dail */
+    const double t55 = 3e+01*t50; /* aero_b2v */
+    const double t56 = (x[3]*t19 + x[5]*t20)*t55 - (0.02*t18 - 0.086*t53 - 0.021*t54); /* aero_cy */
+    y[10] = t56; /* CY */
+    const double t57 = (1.0 - 0.00030461741909055623*(t18*t18))*t21 - 0.04*0.19*t16 + t51*t22; /* aero_cz */
+    y[11] = t57; /* CZ */
+    const double t58 = t53*t23 + t54*t24 + ((-t18) > 0 ? (-t26) : t26) + (x[3]*t27 + x[5]*t28)*t55; /* aero_cl */
+    y[12] = t58; /* Cl_mrc */
+    const double t59 = t51*t29 + t30; /* aero_cm */
+    y[13] = t59; /* Cm_mrc */
+    const double t60 = t53*t31 + t54*t32 + ((-t18) > 0 ? (-t33) : t33) + (x[3]*t34 + x[5]*t35)*t55; /* aero_cn */
+    y[14] = t60; /* Cn_mrc */
+    y[15] = t58; /* Cl */
+    const double t61 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
+    y[16] = t59 + 0.08833922261484099*t57*t61; /* Cm */
+    y[17] = t60 - 0.03333333333333333*t56*t61; /* Cn */
+    y[18] = t52*t36 - t57*t37; /* CL */
+    y[19] = -t56*t38 - (t57*t36 + t52*t37)*t39; /* CD */
+    const double t62 = 5e+01 - u[0];
+    y[20] = (t62 > 0 ? (t41 - 0.02*u[0]*(t41 - t40)) : (0.02*t62*(t40 - t42) + t40)); /* engine_thrust */
+    y[21] = t47; /* gamma */
     return 0;
 }
 
@@ -1698,295 +1712,295 @@ int f16_out_jac(const double *x, const double *xd, const double *u,
     const double t3 = t0 + t1 + t2;
     const double t4 = sqrt(t3); /* V */
     const double t5 = 1.0/t4;
-    const double t6 = x[0]*t5;
-    yx[4] = t6; /* V_u */
-    const double t7 = 1.0/(t0 + t2);
-    const double t8 = x[2]*t7;
-    yx[5] = -t8; /* alpha_u */
-    const double t9 = t5*t5;
-    const double t10 = 1.0 - t1*t9;
-    const double t11 = 1.0/sqrt(t10);
-    const double t12 = x[1]*t9;
-    const double t13 = t12*t11;
-    const double t14 = t13*t6;
-    yx[6] = -t14; /* beta_u */
-    const double t15 = 1.0/(20855531.49606299 + p[0]);
-    const double t16 = 20855531.49606299*p[0];
-    const double t17 = t16*t15;
-    const double t18 = 36089.238845144355 - t17;
-    const double t19 = 65616.79790026246 - t17;
-    const double t20 = (t18 > 0 ? (288.15 - 0.0019812*t17) : (t19 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t19))); /* T_air */
-    const double t21 = 1.0/(1.1832159566199232*sqrt(3089.813552355926*t20));
-    const double t22 = t6*t21;
-    yx[7] = t22; /* Mach_u */
-    const double t23 = 0.00032364412384608724*(t18 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t20, 5.255876113278519)) : (t19 > 0 ? (472.6804836782062*exp(4.806342836661621e-05*t18)) : (114.34542724437398*pow(0.004615739672282484*t20, -34.16319473631037))))/t20; /* rho */
-    const double t24 = t23*t4;
-    yx[8] = t24*t6; /* qbar_u */
-    const double t25 = ((t4 - 0.1) >= 0 ? 1.0 : 0.0);
-    const double t26 = 2.0*t25;
-    const double t27 = t26*t6;
-    const double t28 = 2.0*fmax(t4, 0.1); /* aero_tvt */
-    const double t29 = 1.0/t28;
-    const double t30 = t29*t29;
-    const double t31 = 11.32*x[4];
-    const double t32 = t31*t30;
-    const double t33 = t32*t27;
-    const double t34 = atan2(x[2], x[0]); /* alpha */
-    const double t35 = 57.29577951308232*t34; /* aero_alpha */
-    double t36[2];
-    f16_lookup__aero_CXq_table_def__grad(t35, t36); /* aero_cxq */
-    const double t37 = t31*t29; /* aero_cq2v */
-    const double t38 = 57.29577951308232*t8;
-    const double t39 = t37*t38;
-    const double t40 = 57.29577951308232*u[1]; /* aero_el */
-    double t41[3];
-    f16_lookup__aero_CX_table_def__grad(t40, t35, t41); /* aero_cxt */
-    const double t42 = t33*t36[0] + t39*t36[1] + t38*t41[2];
-    yx[9] = -t42; /* CX_u */
-    const double t43 = 57.29577951308232*t14;
-    const double t44 = 3e+01*t29; /* aero_b2v */
-    double t45[2];
-    f16_lookup__aero_CYp_table_def__grad(t35, t45); /* aero_cyp */
-    const double t46 = x[3]*t44;
-    const double t47 = t46*t38;
-    double t48[2];
-    f16_lookup__aero_CYr_table_def__grad(t35, t48); /* aero_cyr */
-    const double t49 = x[5]*t44;
-    const double t50 = t49*t38;
-    const double t51 = x[3]*t45[0] + x[5]*t48[0];
-    const double t52 = 3e+01*t30;
-    const double t53 = t52*t27;
-    const double t54 = t47*t45[1] + t50*t48[1] + t51*t53 - 0.02*t43;
-    yx[10] = -t54; /* CY_u */
-    const double t55 = x[1]*t5;
-    const double t56 = asin(t55); /* beta */
-    const double t57 = 57.29577951308232*t56; /* aero_beta */
-    const double t58 = 1.0 - 0.00030461741909055623*(t57*t57);
-    double t59[2];
-    f16_lookup__aero_CZ0_table_def__grad(t35, t59); /* aero_czt */
-    const double t60 = t58*t59[1];
-    const double t61 = 0.0006092348381811125*t57;
-    const double t62 = t61*t59[0];
-    double t63[2];
-    f16_lookup__aero_CZq_table_def__grad(t35, t63); /* aero_czq */
-    const double t64 = t33*t63[0] + t39*t63[1] - (t62*t43 - t60*t38);
-    yx[11] = -t64; /* CZ_u */
-    const double t65 = ((-t57) > 0 ? 0.0 : 1.0) - ((-t57) > 0 ? 1.0 : 0.0);
-    const double t66 = fabs(t57); /* aero_absbeta */
-    double t67[3];
-    f16_lookup__aero_Cl0_table_def__grad(t66, t35, t67);
-    const double t68 = ((t57) >= 0 ? 1.0 : -1.0);
-    const double t69 = t43*t68;
-    double t70[3];
-    f16_lookup__aero_dlda_table_def__grad(t57, t35, t70); /* aero_dclda */
-    const double t71 = 0.05*57.29577951308232*u[2]; /* aero_dail */
-    double t72[3];
-    f16_lookup__aero_dldr_table_def__grad(t57, t35, t72); /* aero_dcldr */
-    const double t73 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
-    double t74[2];
-    f16_lookup__aero_Clp_table_def__grad(t35, t74); /* aero_clp */
-    double t75[2];
-    f16_lookup__aero_Clr_table_def__grad(t35, t75); /* aero_clr */
-    const double t76 = x[3]*t74[0] + x[5]*t75[0];
-    const double t77 = -(t65*(t38*t67[2] + t69*t67[1]) + (t43*t70[1] + t38*t70[2])*t71 + (t43*t72[1] + t38*t72[2])*t73) - t47*t74[1] - t50*t75[1] - t76*t53;
-    yx[12] = t77; /* Cl_mrc_u */
-    double t78[2];
-    f16_lookup__aero_Cmq_table_def__grad(t35, t78); /* aero_cmq */
-    double t79[3];
-    f16_lookup__aero_Cm0_table_def__grad(t40, t35, t79);
-    const double t80 = t33*t78[0] + t39*t78[1] + t38*t79[2];
-    yx[13] = -t80; /* Cm_mrc_u */
-    double t81[3];
-    f16_lookup__aero_Cn0_table_def__grad(t66, t35, t81);
-    double t82[3];
-    f16_lookup__aero_dnda_table_def__grad(t57, t35, t82); /* aero_dcnda */
-    double t83[3];
-    f16_lookup__aero_dndr_table_def__grad(t57, t35, t83); /* aero_dcndr */
-    double t84[2];
-    f16_lookup__aero_Cnp_table_def__grad(t35, t84); /* aero_cnp */
-    double t85[2];
-    f16_lookup__aero_Cnr_table_def__grad(t35, t85); /* aero_cnr */
-    const double t86 = x[3]*t84[0] + x[5]*t85[0];
-    const double t87 = t65*(t38*t81[2] + t69*t81[1]) + (t43*t82[1] + t38*t82[2])*t71 + (t43*t83[1] + t38*t83[2])*t73 + t47*t84[1] + t50*t85[1] + t86*t53;
-    yx[14] = -t87; /* Cn_mrc_u */
-    yx[15] = t77; /* Cl_u */
-    const double t88 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
-    const double t89 = 0.08833922261484099*t88;
-    yx[16] = -t80 - t89*t64; /* Cm_u */
-    const double t90 = 0.03333333333333333*t88;
-    yx[17] = t90*t54 - t87; /* Cn_u */
-    const double t91 = cos(t34);
-    const double t92 = t58*t59[0] - 0.04*0.19*t40 + t37*t63[0]; /* aero_cz */
-    const double t93 = sin(t34);
-    const double t94 = t37*t36[0] + t41[0]; /* aero_cx */
-    const double t95 = t92*t93 + t94*t91;
-    yx[18] = t64*t91 - t95*t8 - t42*t93; /* CL_u */
-    const double t96 = cos(t56);
-    const double t97 = t93*t96;
-    const double t98 = sin(t56);
-    const double t99 = (t51*t44 - (0.02*t57 - 0.086*t73 - 0.021*t71))*t96 - t95*t98;
-    const double t100 = t92*t91 - t94*t93; /* -CL */
-    const double t101 = t100*t96;
-    const double t102 = t96*t91;
-    yx[19] = t97*t64 + t99*t14 + t101*t8 + t54*t98 + t102*t42; /* CD_u */
-    const double t103 = 0.02*u[0];
-    const double t104 = 1.0 - t103;
-    const double t105 = t4*t21; /* Mach */
-    double t106[3];
-    f16_lookup__prop_T_IDLE_table__grad(t105, p[0], t106); /* prop_T_IDLE */
-    const double t107 = 5e+01 - u[0];
-    const double t108 = (t107 > 0 ? 1.0 : 0.0);
-    const double t109 = t104*t108;
-    const double t110 = t109*t106[1];
-    const double t111 = 0.02*t107;
-    const double t112 = (t107 > 0 ? 0.0 : 1.0);
-    const double t113 = t103*t108 + (1.0 + t111)*t112;
-    double t114[3];
-    f16_lookup__prop_T_MIL_table__grad(t105, p[0], t114); /* prop_T_MIL */
-    const double t115 = t113*t114[1];
-    double t116[3];
-    f16_lookup__prop_T_MAX_table__grad(t105, p[0], t116); /* prop_T_MAX */
-    const double t117 = t111*t112;
-    const double t118 = t117*t116[1];
-    yx[20] = t110*t22 + t115*t22 - t118*t22; /* engine_thrust_u */
-    const double t119 = sin(x[7]);
-    const double t120 = sin(x[6]);
-    const double t121 = cos(x[7]);
-    const double t122 = x[1]*t120;
-    const double t123 = cos(x[6]);
-    const double t124 = x[2]*t123;
-    const double t125 = t122*t121 + t124*t121 - x[0]*t119;
-    const double t126 = t125*t9;
-    const double t127 = 1.0 - t125*t125*t9;
+    const double t6 = 1.0/(20855531.49606299 + p[0]);
+    const double t7 = 20855531.49606299*p[0];
+    const double t8 = t7*t6;
+    const double t9 = 36089.238845144355 - t8;
+    const double t10 = 65616.79790026246 - t8;
+    const double t11 = (t9 > 0 ? (288.15 - 0.0019812*t8) : (t10 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t10))); /* T_air */
+    const double t12 = 1.0/(1.1832159566199232*sqrt(3089.813552355926*t11));
+    const double t13 = exp(4.806342836661621e-05*t9);
+    const double t14 = atan2(x[2], x[0]); /* alpha */
+    const double t15 = 57.29577951308232*t14; /* aero_alpha */
+    double t16[2];
+    f16_lookup__aero_CXq_table_def__grad(t15, t16); /* aero_cxq */
+    const double t17 = 57.29577951308232*u[1]; /* aero_el */
+    double t18[3];
+    f16_lookup__aero_CX_table_def__grad(t17, t15, t18); /* aero_cxt */
+    double t19[2];
+    f16_lookup__aero_CYp_table_def__grad(t15, t19); /* aero_cyp */
+    double t20[2];
+    f16_lookup__aero_CYr_table_def__grad(t15, t20); /* aero_cyr */
+    const double t21 = x[1]*t5;
+    const double t22 = asin(t21); /* beta */
+    const double t23 = 57.29577951308232*t22; /* aero_beta */
+    double t24[2];
+    f16_lookup__aero_CZ0_table_def__grad(t15, t24); /* aero_czt */
+    double t25[2];
+    f16_lookup__aero_CZq_table_def__grad(t15, t25); /* aero_czq */
+    const double t26 = fabs(t23); /* aero_absbeta */
+    double t27[3];
+    f16_lookup__aero_Cl0_table_def__grad(t26, t15, t27);
+    double t28[3];
+    f16_lookup__aero_dlda_table_def__grad(t23, t15, t28); /* aero_dclda */
+    double t29[3];
+    f16_lookup__aero_dldr_table_def__grad(t23, t15, t29); /* aero_dcldr */
+    double t30[2];
+    f16_lookup__aero_Clp_table_def__grad(t15, t30); /* aero_clp */
+    double t31[2];
+    f16_lookup__aero_Clr_table_def__grad(t15, t31); /* aero_clr */
+    double t32[2];
+    f16_lookup__aero_Cmq_table_def__grad(t15, t32); /* aero_cmq */
+    double t33[3];
+    f16_lookup__aero_Cm0_table_def__grad(t17, t15, t33);
+    double t34[3];
+    f16_lookup__aero_Cn0_table_def__grad(t26, t15, t34);
+    double t35[3];
+    f16_lookup__aero_dnda_table_def__grad(t23, t15, t35); /* aero_dcnda */
+    double t36[3];
+    f16_lookup__aero_dndr_table_def__grad(t23, t15, t36); /* aero_dcndr */
+    double t37[2];
+    f16_lookup__aero_Cnp_table_def__grad(t15, t37); /* aero_cnp */
+    double t38[2];
+    f16_lookup__aero_Cnr_table_def__grad(t15, t38); /* aero_cnr */
+    const double t39 = cos(t14);
+    const double t40 = sin(t14);
+    const double t41 = cos(t22);
+    const double t42 = sin(t22);
+    const double t43 = t4*t12; /* Mach */
+    double t44[3];
+    f16_lookup__prop_T_IDLE_table__grad(t43, p[0], t44); /* prop_T_IDLE */
+    double t45[3];
+    f16_lookup__prop_T_MIL_table__grad(t43, p[0], t45); /* prop_T_MIL */
+    double t46[3];
+    f16_lookup__prop_T_MAX_table__grad(t43, p[0], t46); /* prop_T_MAX */
+    const double t47 = sin(x[7]);
+    const double t48 = sin(x[6]);
+    const double t49 = cos(x[7]);
+    const double t50 = cos(x[6]);
+    const double t51 = x[0]*t5;
+    yx[4] = t51; /* V_u */
+    const double t52 = 1.0/(t0 + t2);
+    const double t53 = x[2]*t52;
+    yx[5] = -t53; /* alpha_u */
+    const double t54 = t5*t5;
+    const double t55 = 1.0 - t1*t54;
+    const double t56 = 1.0/sqrt(t55);
+    const double t57 = x[1]*t54;
+    const double t58 = t57*t56;
+    const double t59 = t58*t51;
+    yx[6] = -t59; /* beta_u */
+    const double t60 = t51*t12;
+    yx[7] = t60; /* Mach_u */
+    const double t61 = 0.00032364412384608724*(t9 > 0 ? (2116.2166236739367*pow(0.00347041471455839*t11, 5.255876113278519)) : (t10 > 0 ? (472.6804836782062*t13) : (114.34542724437398*pow(0.004615739672282484*t11, -34.16319473631037))))/t11; /* rho */
+    yx[8] = x[0]*t61; /* qbar_u */
+    const double t62 = ((t4 - 0.1) >= 0 ? 1.0 : 0.0);
+    const double t63 = 2.0*t62;
+    const double t64 = t63*t51;
+    const double t65 = 2.0*fmax(t4, 0.1); /* aero_tvt */
+    const double t66 = 1.0/t65;
+    const double t67 = t66*t66;
+    const double t68 = 11.32*x[4];
+    const double t69 = t68*t67;
+    const double t70 = t69*t64;
+    const double t71 = t68*t66; /* aero_cq2v */
+    const double t72 = 57.29577951308232*t53;
+    const double t73 = t71*t72;
+    const double t74 = t70*t16[0] + t73*t16[1] + t72*t18[2];
+    yx[9] = -t74; /* CX_u */
+    const double t75 = 57.29577951308232*t59;
+    const double t76 = 3e+01*t66; /* aero_b2v */
+    const double t77 = x[3]*t76;
+    const double t78 = t77*t72;
+    const double t79 = x[5]*t76;
+    const double t80 = t79*t72;
+    const double t81 = x[3]*t19[0] + x[5]*t20[0];
+    const double t82 = 3e+01*t67;
+    const double t83 = t82*t64;
+    const double t84 = t78*t19[1] + t80*t20[1] + t81*t83 - 0.02*t75;
+    yx[10] = -t84; /* CY_u */
+    const double t85 = 1.0 - 0.00030461741909055623*(t23*t23);
+    const double t86 = t85*t24[1];
+    const double t87 = 0.0006092348381811125*t23;
+    const double t88 = t87*t24[0];
+    const double t89 = t70*t25[0] + t73*t25[1] - (t88*t75 - t86*t72);
+    yx[11] = -t89; /* CZ_u */
+    const double t90 = ((-t23) > 0 ? 0.0 : 1.0) - ((-t23) > 0 ? 1.0 : 0.0);
+    const double t91 = ((t23) >= 0 ? 1.0 : -1.0);
+    const double t92 = t75*t91;
+    const double t93 = 0.05*57.29577951308232*u[2]; /* aero_dail */
+    const double t94 = 0.03333333333333333*57.29577951308232*u[3]; /* aero_drdr */
+    const double t95 = x[3]*t30[0] + x[5]*t31[0];
+    const double t96 = -(t90*(t72*t27[2] + t92*t27[1]) + (t75*t28[1] + t72*t28[2])*t93 + (t75*t29[1] + t72*t29[2])*t94) - t78*t30[1] - t80*t31[1] - t95*t83;
+    yx[12] = t96; /* Cl_mrc_u */
+    const double t97 = t70*t32[0] + t73*t32[1] + t72*t33[2];
+    yx[13] = -t97; /* Cm_mrc_u */
+    const double t98 = x[3]*t37[0] + x[5]*t38[0];
+    const double t99 = t90*(t72*t34[2] + t92*t34[1]) + (t75*t35[1] + t72*t35[2])*t93 + (t75*t36[1] + t72*t36[2])*t94 + t78*t37[1] + t80*t38[1] + t98*t83;
+    yx[14] = -t99; /* Cn_mrc_u */
+    yx[15] = t96; /* Cl_u */
+    const double t100 = 0.11320000000000001*(35.0 - p[1]); /* mass_DXCG */
+    const double t101 = 0.08833922261484099*t100;
+    yx[16] = -t97 - t101*t89; /* Cm_u */
+    const double t102 = 0.03333333333333333*t100;
+    yx[17] = t102*t84 - t99; /* Cn_u */
+    const double t103 = t85*t24[0] - 0.04*0.19*t17 + t71*t25[0]; /* aero_cz */
+    const double t104 = t71*t16[0] + t18[0]; /* aero_cx */
+    const double t105 = t103*t40 + t104*t39;
+    yx[18] = t89*t39 - t105*t53 - t74*t40; /* CL_u */
+    const double t106 = t40*t41;
+    const double t107 = (t81*t76 - (0.02*t23 - 0.086*t94 - 0.021*t93))*t41 - t105*t42;
+    const double t108 = t103*t39 - t104*t40; /* -CL */
+    const double t109 = t108*t41;
+    const double t110 = t41*t39;
+    yx[19] = t106*t89 + t107*t59 + t109*t53 + t84*t42 + t110*t74; /* CD_u */
+    const double t111 = 0.02*u[0];
+    const double t112 = 1.0 - t111;
+    const double t113 = 5e+01 - u[0];
+    const double t114 = (t113 > 0 ? 1.0 : 0.0);
+    const double t115 = t112*t114;
+    const double t116 = t115*t44[1];
+    const double t117 = 0.02*t113;
+    const double t118 = (t113 > 0 ? 0.0 : 1.0);
+    const double t119 = t111*t114 + (1.0 + t117)*t118;
+    const double t120 = t119*t45[1];
+    const double t121 = t117*t118;
+    const double t122 = t121*t46[1];
+    yx[20] = t116*t60 + t120*t60 - t122*t60; /* engine_thrust_u */
+    const double t123 = x[1]*t48;
+    const double t124 = x[2]*t50;
+    const double t125 = t123*t49 + t124*t49 - x[0]*t47;
+    const double t126 = t125*t54;
+    const double t127 = 1.0 - t125*t125*t54;
     const double t128 = 1.0/sqrt(t127);
-    yx[21] = (t126*t6 + t5*t119)*t128; /* gamma_u */
-    yx[26] = t55; /* V_v */
-    const double t129 = t12*t55 - t5;
-    const double t130 = t129*t11;
+    yx[21] = (t126*t51 + t5*t47)*t128; /* gamma_u */
+    yx[26] = t21; /* V_v */
+    const double t129 = t57*t21 - t5;
+    const double t130 = t129*t56;
     yx[28] = -t130; /* beta_v */
-    const double t131 = t55*t21;
+    const double t131 = t21*t12;
     yx[29] = t131; /* Mach_v */
-    yx[30] = t24*t55; /* qbar_v */
-    const double t132 = t26*t55;
-    const double t133 = t32*t132;
-    const double t134 = t133*t36[0];
+    yx[30] = x[1]*t61; /* qbar_v */
+    const double t132 = t63*t21;
+    const double t133 = t69*t132;
+    const double t134 = t133*t16[0];
     yx[31] = -t134; /* CX_v */
     const double t135 = 57.29577951308232*t130;
-    const double t136 = t52*t132;
-    const double t137 = t51*t136 - 0.02*t135;
+    const double t136 = t82*t132;
+    const double t137 = t81*t136 - 0.02*t135;
     yx[32] = -t137; /* CY_v */
-    const double t138 = t133*t63[0] - t62*t135;
+    const double t138 = t133*t25[0] - t88*t135;
     yx[33] = -t138; /* CZ_v */
-    const double t139 = t135*t68;
-    const double t140 = t65*t139;
-    const double t141 = t73*t135;
-    const double t142 = t71*t135;
-    const double t143 = -(t140*t67[1] + t141*t72[1] + t142*t70[1]) - t76*t136;
+    const double t139 = t135*t91;
+    const double t140 = t90*t139;
+    const double t141 = t94*t135;
+    const double t142 = t93*t135;
+    const double t143 = -(t140*t27[1] + t141*t29[1] + t142*t28[1]) - t95*t136;
     yx[34] = t143; /* Cl_mrc_v */
-    const double t144 = t133*t78[0];
+    const double t144 = t133*t32[0];
     yx[35] = -t144; /* Cm_mrc_v */
-    const double t145 = -(t140*t81[1] + t141*t83[1] + t142*t82[1]) - t86*t136;
+    const double t145 = -(t140*t34[1] + t141*t36[1] + t142*t35[1]) - t98*t136;
     yx[36] = t145; /* Cn_mrc_v */
     yx[37] = t143; /* Cl_v */
-    yx[38] = -t89*t138 - t144; /* Cm_v */
-    yx[39] = t145 + t90*t137; /* Cn_v */
-    yx[40] = t138*t91 - t134*t93; /* CL_v */
-    yx[41] = t99*t130 + t137*t98 + t97*t138 + t102*t134; /* CD_v */
-    yx[42] = t110*t131 + t115*t131 - t118*t131; /* engine_thrust_v */
-    const double t146 = t5*t121;
-    yx[43] = (t126*t55 - t146*t120)*t128; /* gamma_v */
+    yx[38] = -t101*t138 - t144; /* Cm_v */
+    yx[39] = t145 + t102*t137; /* Cn_v */
+    yx[40] = t138*t39 - t134*t40; /* CL_v */
+    yx[41] = t107*t130 + t137*t42 + t106*t138 + t110*t134; /* CD_v */
+    yx[42] = t116*t131 + t120*t131 - t122*t131; /* engine_thrust_v */
+    const double t146 = t5*t49;
+    yx[43] = (t126*t21 - t146*t48)*t128; /* gamma_v */
     const double t147 = x[2]*t5;
     yx[48] = t147; /* V_w */
-    const double t148 = x[0]*t7;
+    const double t148 = x[0]*t52;
     yx[49] = t148; /* alpha_w */
-    const double t149 = t13*t147;
+    const double t149 = t58*t147;
     yx[50] = -t149; /* beta_w */
-    const double t150 = t147*t21;
+    const double t150 = t147*t12;
     yx[51] = t150; /* Mach_w */
-    yx[52] = t24*t147; /* qbar_w */
-    const double t151 = t26*t147;
-    const double t152 = t32*t151;
+    yx[52] = x[2]*t61; /* qbar_w */
+    const double t151 = t63*t147;
+    const double t152 = t69*t151;
     const double t153 = 57.29577951308232*t148;
-    const double t154 = t37*t153;
-    const double t155 = t154*t36[1] + t153*t41[2] - t152*t36[0];
+    const double t154 = t71*t153;
+    const double t155 = t154*t16[1] + t153*t18[2] - t152*t16[0];
     yx[53] = t155; /* CX_w */
-    const double t156 = t46*t153;
-    const double t157 = t49*t153;
+    const double t156 = t77*t153;
+    const double t157 = t79*t153;
     const double t158 = 57.29577951308232*t149;
-    const double t159 = t52*t151;
-    const double t160 = t51*t159 - t156*t45[1] - t157*t48[1] - 0.02*t158;
+    const double t159 = t82*t151;
+    const double t160 = t81*t159 - t156*t19[1] - t157*t20[1] - 0.02*t158;
     yx[54] = -t160; /* CY_w */
-    const double t161 = t152*t63[0] - (t62*t158 + t60*t153) - t154*t63[1];
+    const double t161 = t152*t25[0] - (t88*t158 + t86*t153) - t154*t25[1];
     yx[55] = -t161; /* CZ_w */
-    const double t162 = t158*t68;
-    const double t163 = (t153*t70[2] - t158*t70[1])*t71 + (t153*t72[2] - t158*t72[1])*t73 - (t162*t67[1] - t153*t67[2])*t65 + t156*t74[1] + t157*t75[1] - t76*t159;
+    const double t162 = t158*t91;
+    const double t163 = (t153*t28[2] - t158*t28[1])*t93 + (t153*t29[2] - t158*t29[1])*t94 - (t162*t27[1] - t153*t27[2])*t90 + t156*t30[1] + t157*t31[1] - t95*t159;
     yx[56] = t163; /* Cl_mrc_w */
-    const double t164 = t154*t78[1] + t153*t79[2] - t152*t78[0];
+    const double t164 = t154*t32[1] + t153*t33[2] - t152*t32[0];
     yx[57] = t164; /* Cm_mrc_w */
-    const double t165 = (t153*t82[2] - t158*t82[1])*t71 + (t153*t83[2] - t158*t83[1])*t73 + (t153*t81[2] - t162*t81[1])*t65 + t156*t84[1] + t157*t85[1] - t86*t159;
+    const double t165 = (t153*t35[2] - t158*t35[1])*t93 + (t153*t36[2] - t158*t36[1])*t94 + (t153*t34[2] - t162*t34[1])*t90 + t156*t37[1] + t157*t38[1] - t98*t159;
     yx[58] = t165; /* Cn_mrc_w */
     yx[59] = t163; /* Cl_w */
-    yx[60] = t164 - t89*t161; /* Cm_w */
-    yx[61] = t165 + t90*t160; /* Cn_w */
-    yx[62] = t161*t91 + t155*t93 + t95*t148; /* CL_w */
-    yx[63] = t160*t98 + t97*t161 + t99*t149 - t101*t148 - t102*t155; /* CD_w */
-    yx[64] = t110*t150 + t115*t150 - t118*t150; /* engine_thrust_w */
-    yx[65] = (t126*t147 - t146*t123)*t128; /* gamma_w */
-    const double t166 = t44*t45[0];
+    yx[60] = t164 - t101*t161; /* Cm_w */
+    yx[61] = t165 + t102*t160; /* Cn_w */
+    yx[62] = t161*t39 + t155*t40 + t105*t148; /* CL_w */
+    yx[63] = t160*t42 + t106*t161 + t107*t149 - t109*t148 - t110*t155; /* CD_w */
+    yx[64] = t116*t150 + t120*t150 - t122*t150; /* engine_thrust_w */
+    yx[65] = (t126*t147 - t146*t50)*t128; /* gamma_w */
+    const double t166 = t76*t19[0];
     yx[76] = t166; /* CY_p */
-    const double t167 = t44*t74[0];
+    const double t167 = t76*t30[0];
     yx[78] = t167; /* Cl_mrc_p */
-    const double t168 = t44*t84[0];
+    const double t168 = t76*t37[0];
     yx[80] = t168; /* Cn_mrc_p */
     yx[81] = t167; /* Cl_p */
-    yx[83] = t168 - t90*t166; /* Cn_p */
-    yx[85] = -t166*t98; /* CD_p */
-    const double t169 = 11.32*t29;
-    const double t170 = t169*t36[0];
+    yx[83] = t168 - t102*t166; /* Cn_p */
+    yx[85] = -t166*t42; /* CD_p */
+    const double t169 = 11.32*t66;
+    const double t170 = t169*t16[0];
     yx[97] = t170; /* CX_q */
-    const double t171 = t169*t63[0];
+    const double t171 = t169*t25[0];
     yx[99] = t171; /* CZ_q */
-    const double t172 = t169*t78[0];
+    const double t172 = t169*t32[0];
     yx[101] = t172; /* Cm_mrc_q */
-    yx[104] = t89*t171 + t172; /* Cm_q */
-    yx[106] = t170*t93 - t171*t91; /* CL_q */
-    yx[107] = (-t170*t91 - t171*t93)*t96; /* CD_q */
-    const double t173 = t44*t48[0];
+    yx[104] = t101*t171 + t172; /* Cm_q */
+    yx[106] = t170*t40 - t171*t39; /* CL_q */
+    yx[107] = (-t170*t39 - t171*t40)*t41; /* CD_q */
+    const double t173 = t76*t20[0];
     yx[120] = t173; /* CY_r */
-    const double t174 = t44*t75[0];
+    const double t174 = t76*t31[0];
     yx[122] = t174; /* Cl_mrc_r */
-    const double t175 = t44*t85[0];
+    const double t175 = t76*t38[0];
     yx[124] = t175; /* Cn_mrc_r */
     yx[125] = t174; /* Cl_r */
-    yx[127] = t175 - t90*t173; /* Cn_r */
-    yx[129] = -t173*t98; /* CD_r */
-    yx[153] = -t146*(x[1]*t123 - x[2]*t120)*t128; /* gamma_phi */
-    yx[175] = (x[0]*t121 + t122*t119 + t124*t119)*t128*t5; /* gamma_theta */
-    yu[20] = 0.02*(-(t106[0] - t114[0])*t108 - (t114[0] - t116[0])*t112); /* engine_thrust_throttle */
-    const double t176 = 57.29577951308232*t41[1];
+    yx[127] = t175 - t102*t173; /* Cn_r */
+    yx[129] = -t173*t42; /* CD_r */
+    yx[153] = t146*(x[2]*t48 - x[1]*t50)*t128; /* gamma_phi */
+    yx[175] = (x[0]*t49 + t123*t47 + t124*t47)*t128*t5; /* gamma_theta */
+    yu[20] = 0.02*(-(t44[0] - t45[0])*t114 - (t45[0] - t46[0])*t118); /* engine_thrust_throttle */
+    const double t176 = 57.29577951308232*t18[1];
     yu[31] = t176; /* CX_de */
     yu[33] = -0.43544792429942564; /* CZ_de */
-    const double t177 = 57.29577951308232*t79[1];
+    const double t177 = 57.29577951308232*t33[1];
     yu[35] = t177; /* Cm_mrc_de */
-    yu[38] = t177 - 0.03846713112185739*t88; /* Cm_de */
-    yu[40] = 0.43544792429942564*t91 + t176*t93; /* CL_de */
-    yu[41] = (0.43544792429942564*t93 - t176*t91)*t96; /* CD_de */
+    yu[38] = t177 - 0.03846713112185739*t100; /* Cm_de */
+    yu[40] = 0.43544792429942564*t39 + t176*t40; /* CL_de */
+    yu[41] = (0.43544792429942564*t40 - t176*t39)*t41; /* CD_de */
     yu[54] = 0.06016056848873645; /* CY_da */
-    const double t178 = 2.8647889756541165*t70[0];
+    const double t178 = 2.8647889756541165*t28[0];
     yu[56] = t178; /* Cl_mrc_da */
-    const double t179 = 2.8647889756541165*t82[0];
+    const double t179 = 2.8647889756541165*t35[0];
     yu[58] = t179; /* Cn_mrc_da */
     yu[59] = t178; /* Cl_da */
-    yu[61] = t179 - 0.0020053522829578817*t88; /* Cn_da */
-    yu[63] = -0.06016056848873645*t98; /* CD_da */
+    yu[61] = t179 - 0.0020053522829578817*t100; /* Cn_da */
+    yu[63] = -0.06016056848873645*t42; /* CD_da */
     yu[76] = 0.16424790127083597; /* CY_dr */
-    const double t180 = 1.909859317102744*t72[0];
+    const double t180 = 1.909859317102744*t29[0];
     yu[78] = t180; /* Cl_mrc_dr */
-    const double t181 = 1.909859317102744*t83[0];
+    const double t181 = 1.909859317102744*t36[0];
     yu[80] = t181; /* Cn_mrc_dr */
     yu[81] = t180; /* Cl_dr */
-    yu[83] = t181 - 0.005474930042361199*t88; /* Cn_dr */
-    yu[85] = -0.16424790127083597*t98; /* CD_dr */
+    yu[83] = t181 - 0.005474930042361199*t100; /* Cn_dr */
+    yu[85] = -0.16424790127083597*t42; /* CD_dr */
     return 0;
 }
 

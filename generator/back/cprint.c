@@ -138,8 +138,16 @@ static int sign_sum(const pctx *c, int n)
     const aero_dag *g = c->g;
     const aero_node *nd = &g->nodes[n];
     const int *k = aero_kids(g, n);
-    if (nd->kind != AN_MUL || g->nodes[k[0]].kind != AN_NUM) return -1;
-    for (int i = 1; i < nd->nkids; i++)
+    if (nd->kind != AN_MUL) return -1;
+    if (c->L && c->L->items_of && c->L->items_of[n] >= 0) {
+        const int *it = c->L->items + c->L->items_of[n];
+        for (int i = 0; i < c->L->nitems[n]; i++)
+            if (it[i] >= 0 && it[i] < AERO_ITEM_COEF && g->nodes[it[i]].kind == AN_ADD &&
+                !aero_is_temp(c->temp_of, it[i]))
+                return it[i];
+        return -1;
+    }
+    for (int i = g->nodes[k[0]].kind == AN_NUM; i < nd->nkids; i++)
         if (g->nodes[k[i]].kind == AN_ADD && !aero_is_temp(c->temp_of, k[i])) return k[i];
     return -1;
 }

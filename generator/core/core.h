@@ -4,6 +4,7 @@
  *   dag.c         the DAG itself: hash-consed nodes, exact constants, canonical order, calls
  *   dag_normal.c  sums, products and powers in normal form (like terms, signs, common factors)
  *   dag_build.c   a differentiated model's GiNaC expressions -> DAG nodes (aero_dag_build)
+ *   dag_params.c  the Jacobians' parameter-only factors moved into their sums (dag_params.h)
  *   lower.c       one generated function's outputs -> an assignment list with temporaries
  *   lower_pairs.c the greedy product CSE lower.c calls (lower_internal.h)
  *   shape.c       how a node prints (op counts, factor order), shared by lower.c and back/

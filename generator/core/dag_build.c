@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "core/dag.h"
+#include "core/dag_params.h"
 
 enum { SYM_UNSEEN = -1, SYM_BUSY = -2, SYM_FAILED = -3 };
 
@@ -372,6 +373,65 @@ static int convert_block(builder *b, const gx_ex *src, int *dst, int n, int rows
     return errs;
 }
 
+/* Operations of the n nodes lowered as one function (as back/ lowers a
+ * block), or -1 on failure. */
+static double lowered_ops(const aero_dag *g, const int *nodes, int n)
+{
+    aero_output *outs = malloc((size_t)(n ? n : 1) * sizeof *outs);
+    aero_lowered L;
+    double ops = -1;
+    if (!outs) return -1;
+    for (int i = 0; i < n; i++) outs[i] = (aero_output){"j", i, nodes[i], NULL};
+    if (aero_lower(g, outs, n, &L) == 0) ops = L.ops_after;
+    aero_lowered_free(&L);
+    free(outs);
+    return ops;
+}
+
+/* Operations of the Jacobian functions back/ makes of the blocks (jac and
+ * out_jac), or -1 on failure. Lowering only the entries the rewrite changes
+ * would be cheaper but misjudges: what they share with the other entries
+ * decides as much. */
+static double jacobians_ops(const aero_dag *g, const aero_dag_model *dm, const int *all)
+{
+    int nx = dm->nx, nu = dm->nu, ny = dm->ny, njac = nx * (2 * nx + nu), nyjac = ny * (2 * nx + nu);
+    double jac = lowered_ops(g, all + nx, njac), ojac = lowered_ops(g, all + nx + njac + ny, nyjac);
+    return jac < 0 || ojac < 0 ? -1 : jac + ojac;
+}
+
+/* The Jacobian blocks' parameter-only factors distributed into their sums
+ * (dag_params.c), all at once so that what they share stays shared; what
+ * they share with f and y stays as it is (eval computes both: rewritten, a
+ * node shared with f would be computed twice there). Kept only if jac and
+ * out_jac have fewer operations in all: whether the parameter-only products
+ * it makes are shared depends on the model. Failures leave the blocks as
+ * they were. */
+static void distribute_blocks(aero_dag *g, aero_dag_model *dm)
+{
+    int nx = dm->nx, ny = dm->ny, njac = nx * (2 * nx + dm->nu), nyjac = ny * (2 * nx + dm->nu);
+    int n = nx + njac + ny + nyjac;
+    int *alt = malloc((size_t)(n ? n : 1) * sizeof *alt);
+    int *work = malloc((size_t)(n ? n : 1) * sizeof *work);
+    if (!alt || !work) goto out;
+    /* work: f, y (context only), then the Jacobians' blocks */
+    memcpy(work, dm->f, (size_t)nx * sizeof *work);
+    memcpy(work + nx, dm->y, (size_t)ny * sizeof *work);
+    memcpy(work + nx + ny, dm->fx, (size_t)njac * sizeof *work);
+    memcpy(work + nx + ny + njac, dm->yx, (size_t)nyjac * sizeof *work);
+    if (aero_dag_distribute_params(g, work, n, nx + ny) < 0) goto out;
+    memcpy(alt, dm->f, (size_t)n * sizeof *alt);
+    memcpy(alt + nx, work + nx + ny, (size_t)njac * sizeof *alt);
+    memcpy(alt + nx + njac + ny, work + nx + ny + njac, (size_t)nyjac * sizeof *alt);
+    if (memcmp(alt, dm->f, (size_t)n * sizeof *alt)) {
+        double before = jacobians_ops(g, dm, dm->f), after = jacobians_ops(g, dm, alt);
+        if (after >= 0 && before >= 0 && after < before) memcpy(dm->f, alt, (size_t)n * sizeof *alt);
+    }
+out:
+    g->err[0] = 0;
+    free(alt);
+    free(work);
+}
+
 int aero_dag_build(aero_dag *g, aero_model *m, aero_derived *dv,
                    aero_dag_model *dm, aero_diag *d)
 {
@@ -419,6 +479,7 @@ int aero_dag_build(aero_dag *g, aero_model *m, aero_derived *dv,
     convert_block(&b, dv->yx, dm->yx, ny * nx, ny ? ny : 1, "yx", &w);
     convert_block(&b, dv->yxd, dm->yxd, ny * nx, ny ? ny : 1, "yxd", &w);
     convert_block(&b, dv->yu, dm->yu, ny * nu, ny ? ny : 1, "yu", &w);
+    if (d->errors == errors0) distribute_blocks(g, dm);
 
     /* Name the nodes that are defs, first def (in dependency order) wins. */
     dm->nlabel = g->n;

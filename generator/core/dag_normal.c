@@ -4,7 +4,9 @@
  * an order that depends on their values only); a product carries its sign
  * outermost and a sum is kept in a sign normal form, because the sign GiNaC
  * gives a sum varies from run to run; factors common to every term of a sum
- * are taken out. Nodes are made by dag.c's interning (dag_internal.h).
+ * are taken out; a product's operand products are kept whole (shared defs)
+ * unless a factor of one cancels its reciprocal in another ((rho*V)*(u/V)
+ * is rho*u). Nodes are made by dag.c's interning (dag_internal.h).
  *
  * The constructors call one another, but only a bounded number of levels
  * deep whatever the model: they look at their operands' own kids (already
@@ -79,7 +81,9 @@ static numval combine(numval *vs, int n, int product)
 
 static int negate_term(aero_dag *g, int t);
 
-int aero_dag_mul(aero_dag *g, int n, const int *ops)
+/* The normal form of the product of ops (aero_dag_mul's, once the
+ * cancelling operands are opened). */
+static int mul_normal(aero_dag *g, int n, const int *ops)
 {
     factor *fs = malloc((size_t)(n ? n : 1) * sizeof *fs);
     int *ids = malloc((size_t)(n + 1) * sizeof *ids);
@@ -161,6 +165,100 @@ out:
     free(ids);
     free(cs);
     return result;
+}
+
+/* A factor of an operand of a product: base^e, from operand op. */
+typedef struct opfactor {
+    int base, op;
+    numval e;
+} opfactor;
+
+static int cmp_opfactor(const void *a, const void *b)
+{
+    const opfactor *x = a, *y = b;
+    if (x->base != y->base) return x->base < y->base ? -1 : 1;
+    return x->op < y->op ? -1 : x->op > y->op;
+}
+
+/* The operands of a product with every product operand that has a factor
+ * b^e where another operand has b^-e (an operand's factors are its kids
+ * when it is a product, else itself) replaced by its kids, so that the
+ * factor and its reciprocal meet and vanish: (rho*V)*(u*(1/V)), what the
+ * chain rule leaves of d(rho*V^2/2)/du, is rho*u, one product instead of
+ * two, and exact. Taking a shared def apart costs its products again, so
+ * only where something cancels. The factors are sorted by base, so this
+ * costs what sorting them does. *out: malloc'd, or NULL when nothing
+ * cancels; returns the new count (-1 on failure). */
+static int open_cancelling(aero_dag *g, int n, const int *ops, int **out)
+{
+    size_t nf = 0;
+    int m = 0, any = 0, nmul = 0;
+    *out = NULL;
+    for (int i = 0; i < n; i++) {
+        if (ops[i] < 0) return n; /* mul_normal reports it */
+        nmul += g->nodes[ops[i]].kind == AN_MUL;
+        nf += g->nodes[ops[i]].kind == AN_MUL ? (size_t)g->nodes[ops[i]].nkids : 1;
+    }
+    if (!nmul || n < 2) return n;
+    opfactor *fs = malloc(nf * sizeof *fs);
+    char *open = calloc((size_t)n, 1);
+    if (!fs || !open) {
+        free(fs);
+        free(open);
+        return dag_fail(g, "out of memory");
+    }
+    nf = 0;
+    for (int i = 0; i < n; i++) {
+        int one = ops[i], mul = g->nodes[ops[i]].kind == AN_MUL;
+        const int *k = mul ? aero_kids(g, ops[i]) : &one;
+        for (int j = 0; j < (mul ? g->nodes[ops[i]].nkids : 1); j++) {
+            factor f;
+            if (dag_is_num(g, k[j])) continue;
+            split_factor(g, k[j], &f);
+            fs[nf++] = (opfactor){f.base, i, f.e};
+        }
+    }
+    qsort(fs, nf, sizeof *fs, cmp_opfactor);
+    for (size_t a = 0; a < nf; a++)
+        for (size_t b = a + 1; b < nf && fs[b].base == fs[a].base; b++)
+            if (fs[b].op != fs[a].op && nv_is(nv_add(fs[a].e, fs[b].e), 0)) {
+                any = 1;
+                open[fs[a].op] |= g->nodes[ops[fs[a].op]].kind == AN_MUL;
+                open[fs[b].op] |= g->nodes[ops[fs[b].op]].kind == AN_MUL;
+            }
+    free(fs);
+    if (!any) {
+        free(open);
+        return n;
+    }
+    for (int i = 0; i < n; i++) m += open[i] ? g->nodes[ops[i]].nkids : 1;
+    *out = malloc((size_t)m * sizeof **out);
+    if (!*out) {
+        free(open);
+        return dag_fail(g, "out of memory");
+    }
+    m = 0;
+    for (int i = 0; i < n; i++) {
+        if (!open[i]) {
+            (*out)[m++] = ops[i];
+            continue;
+        }
+        const int *k = aero_kids(g, ops[i]);
+        for (int j = 0; j < g->nodes[ops[i]].nkids; j++) (*out)[m++] = k[j];
+    }
+    free(open);
+    return m;
+}
+
+int aero_dag_mul(aero_dag *g, int n, const int *ops)
+{
+    int *opened = NULL;
+    int m = open_cancelling(g, n, ops, &opened);
+    if (m < 0) return -1;
+    if (!opened) return mul_normal(g, n, ops);
+    int r = mul_normal(g, m, opened);
+    free(opened);
+    return r;
 }
 
 /* ---- sums ---------------------------------------------------------------- */

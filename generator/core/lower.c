@@ -10,8 +10,13 @@
  * well: the products are regrouped around them.
  *
  * Statements follow the outputs in order, each preceded by the temporaries it
- * needs (post-order, kids in canonical order); structural zeros are written
- * last. Nothing here depends on node ids or addresses, only on content.
+ * needs (post-order, kids in canonical order), except that every libm call
+ * (a temporary even when used once) comes first, with what it needs, in the
+ * order the outputs reach them: a call clobbers every floating-point
+ * register, so arithmetic interleaved with calls spills its live
+ * temporaries (peer model L0: f 77 -> 72 ns, jac 131 -> 120 ns). Structural
+ * zeros are written last. Nothing here depends on node ids or addresses,
+ * only on content.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -154,6 +159,86 @@ static void emit_temp(aero_lowered *L, char *hoist, const int *exact_of, int *st
     add_stmt(L, AERO_STMT_TEMP, w, L->temp_of[w]);
 }
 
+/* 1 if node v, as printed, calls libm (or a lookup function): such a call
+ * clobbers every floating-point register, so temporaries live across it are
+ * spilled. fabs, sign, fmin, fmax and the conditionals compile to inline
+ * instructions. */
+static int prints_call(const aero_dag *g, int v, const int *temp_of)
+{
+    const aero_node *nd = &g->nodes[v];
+    long num = 0, den = 1;
+    switch (nd->kind) {
+    case AN_LOOKUP:
+        return 1;
+    case AN_CALL:
+        return nd->fn != AF_FABS && nd->fn != AF_SIGN && nd->fn != AF_FMIN && nd->fn != AF_FMAX &&
+               nd->fn != AF_IFPOS && nd->fn != AF_IFNONNEG && nd->fn != AF_SIGNR;
+    case AN_POW:
+        if (aero_uses_alt(g, v, temp_of)) return 0;
+        if (!aero_exact_exponent(g, v, &num, &den)) return 1; /* pow() */
+        if (num < 0) num = -num;
+        if (!aero_nice_power(num, den)) return 1;
+        return den == 2 && nd->aux < 0; /* its own sqrt */
+    default:
+        return 0;
+    }
+}
+
+/* mark[v] (g->n entries, reset here) = 1 for every temporary that prints a
+ * call and everything it needs: parents have larger ids than their kids, so
+ * one pass down the ids closes the set. */
+static void mark_call_closure(const aero_dag *g, const char *seen, const int *temp_of, int *mark)
+{
+    for (int v = 0; v < g->n; v++) mark[v] = seen[v] && temp_of[v] >= 0 && prints_call(g, v, temp_of);
+    for (int v = g->n - 1; v >= 0; v--) {
+        if (!mark[v]) continue;
+        const aero_node *nd = &g->nodes[v];
+        const int *k = aero_kids(g, v);
+        for (int i = 0; i < nd->nkids; i++) mark[k[i]] = 1;
+        if (nd->aux >= 0) mark[nd->aux] = 1;
+        if (aero_uses_alt(g, v, temp_of)) mark[nd->alt] = 1;
+    }
+}
+
+/* Post-order walk from root over the nodes not yet seen: kids, then the
+ * shared sqrt, then the power's alternative base when it is used; each node
+ * emits its pairs and its temporary. With only (non-NULL) just the nodes
+ * only[] marks emit; with order (non-NULL) every node walked is appended. */
+static void walk_emit(const aero_dag *g, aero_lowered *L, int root, char *seen, frame *stack,
+                      const int *only, char *hoist, const int *pnode, int *pst, int *order,
+                      int *norder)
+{
+    int sp = 0;
+    if (seen[root]) return;
+    stack[sp].node = root;
+    stack[sp++].next = 0;
+    seen[root] = 1;
+    while (sp) {
+        frame *f = &stack[sp - 1];
+        const aero_node *nd = &g->nodes[f->node];
+        int alt = aero_uses_alt(g, f->node, L->temp_of) ? nd->alt : -1;
+        int extra = (nd->aux >= 0) + (alt >= 0);
+        if (f->next < nd->nkids + extra) {
+            int kid = f->next < nd->nkids                    ? aero_kids(g, f->node)[f->next]
+                      : (f->next == nd->nkids && nd->aux >= 0) ? nd->aux
+                                                               : alt;
+            f->next++;
+            if (!seen[kid]) {
+                seen[kid] = 1;
+                stack[sp].node = kid;
+                stack[sp++].next = 0;
+            }
+            continue;
+        }
+        int w = f->node;
+        sp--;
+        if (order) order[(*norder)++] = w;
+        if (only && !only[w]) continue;
+        emit_items(L, hoist, pst, w);
+        emit_temp(L, hoist, pnode, pst, w);
+    }
+}
+
 /* Makes a temporary of every reachable node whose inline expression would
  * nest deeper than AERO_INLINE_DEPTH_MAX (a chain of lets used once each is
  * one expression as deep as the chain is long): so the printer's recursion,
@@ -294,6 +379,9 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
         if (seen[v] && !AN_IS_LEAF(g->nodes[v].kind) && uses[v] > 1 && !is_negated_leaf(g, v) &&
             g->nodes[v].kind != AN_TABV)
             hoist[v] = 1;
+        /* A libm call is a temporary even when used once, so that it can
+         * be computed ahead of the arithmetic (step 3). */
+        if (seen[v] && g->nodes[v].kind == AN_CALL && prints_call(g, v, NULL)) hoist[v] = 1;
         if (hoist[v]) L->temp_of[v] = 0; /* numbered when emitted */
     }
 
@@ -310,43 +398,19 @@ int aero_lower(const aero_dag *g, const aero_output *outs, int nout, aero_lowere
     pst = malloc(((size_t)L->npair + 1) * sizeof *pst);
     if (!pst) goto out;
 
-    /* 3. Statements in output order; the zero writes come last. */
+    /* 3. The libm calls and what they need first, then the statements in
+     * output order; the zero writes come last. */
+    mark_call_closure(g, seen, L->temp_of, uses); /* uses[] is free again: the mark */
+    memset(seen, 0, (size_t)n);
+    for (int o = 0; o < nout; o++)
+        if (!is_zero_number(g, outs[o].node))
+            walk_emit(g, L, outs[o].node, seen, stack, uses, hoist, pnode, pst, NULL, NULL);
     memset(seen, 0, (size_t)n);
     for (int pass = 0; pass < 2; pass++) {
         for (int o = 0; o < nout; o++) {
             int root = outs[o].node;
             if (is_zero_number(g, root) != pass) continue;
-            if (!seen[root]) {
-                int sp = 0;
-                stack[sp].node = root;
-                stack[sp++].next = 0;
-                seen[root] = 1;
-                while (sp) {
-                    frame *f = &stack[sp - 1];
-                    const aero_node *nd = &g->nodes[f->node];
-                    /* kids, then the shared sqrt, then the power's
-                     * alternative base when it is used */
-                    int alt = aero_uses_alt(g, f->node, L->temp_of) ? nd->alt : -1;
-                    int extra = (nd->aux >= 0) + (alt >= 0);
-                    if (f->next < nd->nkids + extra) {
-                        int kid = f->next < nd->nkids ? aero_kids(g, f->node)[f->next]
-                                  : (f->next == nd->nkids && nd->aux >= 0) ? nd->aux
-                                                                           : alt;
-                        f->next++;
-                        if (!seen[kid]) {
-                            seen[kid] = 1;
-                            stack[sp].node = kid;
-                            stack[sp++].next = 0;
-                        }
-                        continue;
-                    }
-                    int w = f->node;
-                    sp--;
-                    order[norder++] = w;
-                    emit_items(L, hoist, pst, w);
-                    emit_temp(L, hoist, pnode, pst, w);
-                }
-            }
+            walk_emit(g, L, root, seen, stack, NULL, hoist, pnode, pst, order, &norder);
             add_stmt(L, AERO_STMT_OUT, root, o);
         }
     }

@@ -61,6 +61,11 @@ def expected_product(cmd, cwd):
     if gen:
         path = os.path.join(cwd, gen.group(2), os.path.basename(gen.group(1)) + ".c")
         return (lambda out: os.path.isfile(path), "%s exists" % os.path.relpath(path, cwd))
+    output = re.search(r"\s-o\s+(\S+)", shell)  # an export's -o FILE (gen's -o DIR is above)
+    if output and output.group(1) != "-":
+        path = os.path.join(cwd, output.group(1))
+        return (lambda out: os.path.isfile(path) and os.path.getsize(path) > 0,
+                "%s is written" % output.group(1))
     return (lambda out: out.strip() != "", "prints a report on stdout")
 
 
