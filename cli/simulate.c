@@ -9,6 +9,7 @@
 const char cli_usage_simulate[] =
     "usage: aerolin simulate MODEL --input SPEC [--input SPEC ...] --duration T [--dt DT]\n"
     "                        [--linear] [--rtol R] [--atol A] [--limit NAME=LO,HI ...]\n"
+    "                        [--table-margin F]\n"
     "                        [--stats] [--point NAME] [--set NAME=VALUE ...] [--trim KIND ...]\n"
     "                        [--format csv|json|m|mat|text] [-o FILE]\n"
     "Integrates the nonlinear model x' = f(x, x', u) from the point or the trim (its der()\n"
@@ -29,7 +30,9 @@ const char cli_usage_simulate[] =
     "Tolerances: --rtol (default 1e-8), --atol (default rtol * max(|x0|, 1) per state).\n"
     "The run stops, keeping the rows before it and exiting 1, when a state or f turns NaN or\n"
     "Inf, when --limit NAME=LO,HI (a state, output or input; either bound may be empty, deg\n"
-    "suffix allowed) is broken at a sample, or when CVODE fails; the message names what and\n"
+    "suffix allowed) is broken at a sample, when a clamped table's argument lies outside its\n"
+    "breakpoints by more than F times their span (--table-margin, default 0.5; negative: no\n"
+    "check), or when CVODE fails; the message names what and\n"
     "when. --stats prints what CVODE did (steps, f and Jacobian evaluations) on stderr; the\n"
     "document also holds it as the table 'solver'. Default format csv; mat needs -o FILE;\n"
     "-o FILE is written atomically. Point and trim options as for linearize (aerolin linearize\n"
@@ -38,7 +41,7 @@ const char cli_usage_simulate[] =
 typedef struct sim_opts {
     const char **inputs, **limits;
     int ninputs, nlimits, linear, stats;
-    const char *duration, *dt, *rtol, *atol;
+    const char *duration, *dt, *rtol, *atol, *table_margin;
 } sim_opts;
 
 static int take_option(void *ud, const char *opt, const char *val, int *used)
@@ -48,6 +51,7 @@ static int take_option(void *ud, const char *opt, const char *val, int *used)
                         : !strcmp(opt, "--dt")     ? &o->dt
                         : !strcmp(opt, "--rtol")   ? &o->rtol
                         : !strcmp(opt, "--atol")   ? &o->atol
+                        : !strcmp(opt, "--table-margin") ? &o->table_margin
                                                    : NULL;
     if (!strcmp(opt, "--linear") || !strcmp(opt, "--stats")) {
         *(!strcmp(opt, "--linear") ? &o->linear : &o->stats) = 1;
@@ -126,6 +130,8 @@ static int configure(const cli_flight *f, const sim_opts *o, aerolin_sim *s, aer
         return cli_flight_usage_error(f, "bad --rtol '%s' (a number in (0, 1))", o->rtol);
     if (o->atol && (parse_text(o->atol, &so->atol) || !(so->atol > 0)))
         return cli_flight_usage_error(f, "bad --atol '%s' (a number > 0)", o->atol);
+    if (o->table_margin && parse_text(o->table_margin, &so->table_margin))
+        return cli_flight_usage_error(f, "bad --table-margin '%s' (a number)", o->table_margin);
     if (o->ninputs == 0)
         fprintf(stderr, "aerolin simulate: note: no --input: the run starts at the point and "
                         "gets no signal\n");

@@ -28,8 +28,10 @@
  * 3: the named trim problems (ntrims, trims) after them.
  * 4: the Jacobian blocks' patterns after them; the evaluators write only the
  *    entries they list, and eval is NULL unless generated (gen --eval). Models
- *    of ABI 1-3, and a NULL pattern, write every entry: treat them as dense. */
-#define AEROLIN_ABI_VERSION 4
+ *    of ABI 1-3, and a NULL pattern, write every entry: treat them as dense.
+ * 5: the lookup arguments (ntable_args, table_args, table_arg_values) after
+ *    them, for domain checks. */
+#define AEROLIN_ABI_VERSION 5
 
 #ifdef __cplusplus
 extern "C" {
@@ -131,6 +133,20 @@ typedef struct aerolin_breakpoint_hit {
 typedef int (*aerolin_breakpoint_hits_fn)(const double *x, const double *xd, const double *u,
                                           const double *p, aerolin_breakpoint_hit *hits, int max);
 
+/* ABI 5: one argument of one lookup the evaluators make: argument (dimension)
+ * arg of table `table` (index in aerolin_model.tables). A clamped argument far
+ * outside its breakpoints means the model is used outside its data (a
+ * simulation stops there). */
+typedef struct aerolin_table_arg {
+    int table;
+    int arg;
+} aerolin_table_arg;
+
+/* Writes the ntable_args lookup arguments at (x, xd, u, p) into args, in the
+ * order of aerolin_model.table_args; returns ntable_args. */
+typedef int (*aerolin_table_args_fn)(const double *x, const double *xd, const double *u,
+                                     const double *p, double *args);
+
 /* ---- named trim problems (model language `trim NAME { ... }`, ABI 3) ----
  * A free variable of a trim problem: kind 0 = state, 1 = input, 2 = parameter,
  * with bounds (-HUGE_VAL / HUGE_VAL when there are none). */
@@ -210,6 +226,12 @@ typedef struct aerolin_model {
      * out_jac and eval write. NULL: none known, every entry may be non-zero
      * and is written (a hand-written descriptor). */
     const aerolin_pattern *pattern;
+    /* ABI 5: the lookup arguments whose derivative can jump or that are clamped
+     * (those breakpoint_hits checks), and their values at a point (NULL when
+     * there are none). */
+    int ntable_args;
+    const aerolin_table_arg *table_args;
+    aerolin_table_args_fn table_arg_values;
 } aerolin_model;
 
 #ifdef __cplusplus

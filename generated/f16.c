@@ -1268,6 +1268,98 @@ static int f16_breakpoint_hits(const double *x, const double *xd, const double *
     return n;
 }
 
+/* The same lookup arguments' values, for domain checks (the descriptor's
+ * table_args and table_arg_values). */
+static const aerolin_table_arg f16_table_args[32] = {
+    {5, 0},
+    {0, 0},
+    {0, 1},
+    {19, 0},
+    {19, 1},
+    {18, 0},
+    {18, 1},
+    {20, 0},
+    {20, 1},
+    {7, 0},
+    {6, 0},
+    {1, 0},
+    {8, 0},
+    {17, 0},
+    {17, 1},
+    {16, 0},
+    {16, 1},
+    {4, 0},
+    {4, 1},
+    {13, 0},
+    {12, 0},
+    {15, 0},
+    {15, 1},
+    {14, 0},
+    {14, 1},
+    {3, 0},
+    {3, 1},
+    {10, 0},
+    {9, 0},
+    {11, 0},
+    {2, 0},
+    {2, 1},
+};
+
+static int f16_table_arg_values(const double *x, const double *xd, const double *u,
+    const double *p, double *args)
+{
+    double a[32];
+    (void)xd;
+    const double t0 = atan2(x[2], x[0]); /* alpha */
+    const double t1 = x[0]*x[0] + x[1]*x[1] + x[2]*x[2];
+    const double t2 = sqrt(t1); /* V */
+    const double t3 = asin(x[1]/t2); /* beta */
+    const double t4 = 57.29577951308232*t0; /* aero_alpha */
+    a[0] = t4;
+    const double t5 = 57.29577951308232*u[1]; /* aero_el */
+    a[1] = t5;
+    a[2] = t4;
+    const double t6 = 1.0/(20855531.49606299 + p[0]);
+    const double t7 = 20855531.49606299*p[0];
+    const double t8 = t7*t6;
+    const double t9 = 65616.79790026246 - t8;
+    const double t10 = t2/(1.1832159566199232*sqrt(3089.813552355926*((36089.238845144355 - t8) > 0 ? (288.15 - 0.0019812*t8) : (t9 > 0 ? 216.64999999999998 : (216.64999999999998 - 0.0003048*t9))))); /* Mach */
+    a[3] = t10;
+    a[4] = p[0];
+    a[5] = t10;
+    a[6] = p[0];
+    a[7] = t10;
+    a[8] = p[0];
+    a[9] = t4;
+    a[10] = t4;
+    a[11] = t4;
+    a[12] = t4;
+    const double t11 = 57.29577951308232*t3; /* aero_beta */
+    a[13] = t11;
+    a[14] = t4;
+    a[15] = t11;
+    a[16] = t4;
+    const double t12 = fabs(t11); /* aero_absbeta */
+    a[17] = t12;
+    a[18] = t4;
+    a[19] = t4;
+    a[20] = t4;
+    a[21] = t11;
+    a[22] = t4;
+    a[23] = t11;
+    a[24] = t4;
+    a[25] = t12;
+    a[26] = t4;
+    a[27] = t4;
+    a[28] = t4;
+    a[29] = t4;
+    a[30] = t5;
+    a[31] = t4;
+    for (int i = 0; i < 32; i++)
+        args[i] = a[i];
+    return 32;
+}
+
 /* ---- evaluators ----
  * Generated statements: `const double tN` are common subexpressions computed
  * once (a comment names the model's definition when there is one), then each
@@ -2039,6 +2131,9 @@ const aerolin_model f16_model = {
     .ntables = F16_NTABLES,
     .tables = f16_tables,
     .breakpoint_hits = f16_breakpoint_hits,
+    .ntable_args = 32,
+    .table_args = f16_table_args,
+    .table_arg_values = f16_table_arg_values,
     .ntrims = 2,
     .trims = f16_trims,
     .pattern = f16_patterns,

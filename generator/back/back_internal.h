@@ -36,8 +36,9 @@ extern const char *const be_block_array[AERO_NBLK];
 void be_note_lookups(emitter *E, const aero_lowered *L);
 /* Prints one evaluator's body. Returns 0, or -2 after reporting the error. */
 int be_function_body(emitter *E, const aero_plan_fn *fn, const aero_lowered *L, aero_buf *body);
-/* The body of NAME_breakpoint_hits; *nchecks: how many arguments it checks (0: no function). */
-int be_breakpoint_body(emitter *E, aero_buf *body, int *nchecks);
+/* The body of NAME_breakpoint_hits (checks_wanted) or of NAME_table_arg_values; *nchecks: how
+ * many arguments it checks (0: no function). */
+int be_breakpoint_body(emitter *E, aero_buf *body, int *nchecks, int checks_wanted);
 
 /* descriptor.c */
 /* Names, units, parameter defaults, named derivatives (*nderiv of them), points, trims and the

@@ -21,8 +21,9 @@ void be_note_lookups(emitter *E, const aero_lowered *L)
 }
 
 /* The breakpoint check: every argument of every lookup (those the evaluators
- * compute, in eval's order) that can lie on a jump (the plan's hits). */
-int be_breakpoint_body(emitter *E, aero_buf *body, int *nchecks)
+ * compute, in eval's order) that can lie on a jump (the plan's hits). Without
+ * checks, the body of NAME_table_arg_values: the same arguments copied out. */
+int be_breakpoint_body(emitter *E, aero_buf *body, int *nchecks, int checks_wanted)
 {
     const aero_model *m = E->m;
     const aero_plan_fn *fn = &E->plan->hits;
@@ -30,12 +31,16 @@ int be_breakpoint_body(emitter *E, aero_buf *body, int *nchecks)
     *nchecks = 0;
     if (!nout) return 0;
     aero_buf checks = {0};
-    for (int o = 0; o < nout; o++)
+    for (int o = 0; checks_wanted && o < nout; o++)
         aero_buf_printf(&checks, "    n = %s_on_breakpoint(%d, %d, a[%d], hits, max, n);\n",
                         m->name, E->tab_index[E->plan->check[o].table], E->plan->check[o].arg, o);
+    if (!checks_wanted)
+        aero_buf_printf(&checks, "    for (int i = 0; i < %d; i++)\n        args[i] = a[i];\n",
+                        nout);
     const aero_lowered *L = E->hits;
     be_note_lookups(E, L);
-    aero_buf_printf(body, "    double a[%d];\n    int n = 0;\n", nout);
+    aero_buf_printf(body, checks_wanted ? "    double a[%d];\n    int n = 0;\n"
+                                        : "    double a[%d];\n", nout);
     for (int i = 0; i < 4; i++)
         if (!L->uses_leaf[in_kind[i]]) aero_buf_printf(body, "    (void)%s;\n", in_params[i]);
     char err[256];

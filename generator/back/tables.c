@@ -242,10 +242,12 @@ int be_make_lookups(emitter *E, aero_buf *b, aero_buf *desc, aero_buf *hmacros)
         if (E->tab_value[k] || E->tab_grad[k]) E->tab_index[k] = used++;
     }
     if (!used) return 0;
-    aero_buf hits = {0};
-    int nchecks = 0, rc = be_breakpoint_body(E, &hits, &nchecks);
+    aero_buf hits = {0}, args = {0};
+    int nchecks = 0, rc = be_breakpoint_body(E, &hits, &nchecks, 1);
+    if (rc == 0) rc = be_breakpoint_body(E, &args, &nchecks, 0);
     if (rc < 0) {
         aero_buf_free(&hits);
+        aero_buf_free(&args);
         return rc;
     }
 
@@ -350,12 +352,26 @@ int be_make_lookups(emitter *E, aero_buf *b, aero_buf *desc, aero_buf *hmacros)
                            "int max)\n{\n", nm);
         if (hits.s) aero_buf_puts(b, hits.s);
         aero_buf_puts(b, "    return n;\n}\n");
+        aero_buf_printf(b, "\n/* The same lookup arguments' values, for domain checks (the "
+                           "descriptor's\n * table_args and table_arg_values). */\n"
+                           "static const aerolin_table_arg %s_table_args[%d] = {\n", nm, nchecks);
+        for (int o = 0; o < nchecks; o++)
+            aero_buf_printf(b, "    {%d, %d},\n", E->tab_index[E->plan->check[o].table],
+                            E->plan->check[o].arg);
+        aero_buf_printf(b, "};\n\nstatic int %s_table_arg_values(const double *x, const double "
+                           "*xd, const double *u,\n    const double *p, double *args)\n{\n", nm);
+        if (args.s) aero_buf_puts(b, args.s);
+        aero_buf_printf(b, "    return %d;\n}\n", nchecks);
     }
-    if (hits.failed) b->failed = 1;
+    if (hits.failed || args.failed) b->failed = 1;
     aero_buf_free(&hits);
+    aero_buf_free(&args);
     aero_buf_printf(desc, "    .ntables = %s_NTABLES,\n    .tables = %s_tables,\n", E->NAME, nm);
     if (nchecks)
-        aero_buf_printf(desc, "    .breakpoint_hits = %s_breakpoint_hits,\n", nm);
+        aero_buf_printf(desc, "    .breakpoint_hits = %s_breakpoint_hits,\n"
+                              "    .ntable_args = %d,\n    .table_args = %s_table_args,\n"
+                              "    .table_arg_values = %s_table_arg_values,\n",
+                        nm, nchecks, nm, nm);
     else
         aero_buf_puts(desc, "    .breakpoint_hits = NULL,\n");
     aero_buf_printf(hmacros, "/* gridded tables in %s_model.tables */\n#define %s_NTABLES %d\n", nm,

@@ -65,7 +65,9 @@ class aerolin_model(C.Structure):
                 ("eval", C.c_void_p),
                 ("ntables", C.c_int), ("tables", C.c_void_p), ("breakpoint_hits", C.c_void_p),
                 ("ntrims", C.c_int), ("trims", C.POINTER(aerolin_trim_problem)),
-                ("pattern", C.c_void_p)]
+                ("pattern", C.c_void_p),
+                ("ntable_args", C.c_int), ("table_args", C.c_void_p),
+                ("table_arg_values", C.c_void_p)]
 
 
 # ---- runtime/include/aerolin.h ----
@@ -148,7 +150,8 @@ class aerolin_signal(C.Structure):
 
 class aerolin_sim_options(C.Structure):
     _fields_ = [("duration", C.c_double), ("dt", C.c_double), ("rtol", C.c_double), ("atol", C.c_double),
-                ("max_steps", C.c_long), ("max_step", C.c_double)]
+                ("max_steps", C.c_long), ("max_step", C.c_double),
+                ("table_margin", C.c_double)]
 
 
 class aerolin_sim_result(C.Structure):

@@ -1346,6 +1346,10 @@ typedef struct aerolin_sim_options {
     double atol;        /* absolute tolerance of every state; <= 0: the scaled default above */
     long max_steps;     /* CVODE steps in one run (default 1000000) */
     double max_step;    /* largest step, s (default 0: none) */
+    /* A clamped table argument (ABI 5 models) further outside its breakpoints
+     * than this fraction of their span stops the run with AEROLIN_DOMAIN: the
+     * model has no data there (default 0.5; negative: no check). */
+    double table_margin;
 } aerolin_sim_options;
 
 void aerolin_sim_options_init(aerolin_sim_options *o);

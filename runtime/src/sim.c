@@ -22,7 +22,7 @@ void aerolin_sim_options_init(aerolin_sim_options *o)
     if (!o)
         return;
     *o = (aerolin_sim_options){.duration = 0.0, .dt = 0.01, .rtol = 1e-8, .atol = 0.0,
-                               .max_steps = 1000000L, .max_step = 0.0};
+                               .max_steps = 1000000L, .max_step = 0.0, .table_margin = 0.5};
 }
 
 const char *aerolin_sim_message(const aerolin_sim *s)
@@ -180,7 +180,9 @@ aerolin_sim *aerolin_sim_create(aerolin_ws *ws)
     s->nx = ws->nx, s->nu = ws->nu, s->ny = ws->ny, s->np = ws->np;
     s->cols = 1 + s->nx + s->ny + s->nu;
     size_t nx = (size_t)s->nx, nu = (size_t)s->nu;
-    size_t ndouble = 2 * nu + (size_t)s->np + 2 * nx + 2 * nx * nx + nx * nu + (size_t)s->ny;
+    s->ntargs = ws->m->abi_version >= 5 && ws->m->table_arg_values ? ws->m->ntable_args : 0;
+    size_t ndouble = 2 * nu + (size_t)s->np + 2 * nx + 2 * nx * nx + nx * nu + (size_t)s->ny +
+                     (size_t)s->ntargs;
     double *d = ws->alloc(ws->alloc_ud, NULL, sizeof(double) * (ndouble + 1));
     const char **names = ws->alloc(ws->alloc_ud, NULL, sizeof(char *) * 2 * (size_t)s->cols);
     s->u0 = d; /* stays NULL-safe: freed below through u0 */
@@ -194,6 +196,7 @@ aerolin_sim *aerolin_sim_create(aerolin_ws *ws)
     s->u = s->u0 + nu, s->p = s->u + nu, s->xd = s->p + s->np, s->xd_guess = s->xd + nx;
     s->fx = s->xd_guess + nx, s->fxd = s->fx + nx * nx, s->fu = s->fxd + nx * nx;
     s->yout = s->fu + nx * nu;
+    s->targs = s->yout + s->ny;
     s->col_units = names + s->cols;
     set_labels(s);
     s->segment_end = HUGE_VAL;

@@ -63,6 +63,9 @@ struct aerolin_sim {
     double *xd, *xd_guess;           /* resolved xdot, the last good one (Newton's warm start) */
     double *fx, *fxd, *fu;           /* the model's jac (zeroed once: ABI 4 patterns) */
     double *yout;                    /* outputs at a sample */
+    double *targs;                   /* the model's lookup arguments at a sample (ABI 5) */
+    int ntargs;
+    double table_margin;             /* of the running options */
     double segment_end;              /* the next jump time: F is evaluated left of it */
     int rhs_status;                  /* the last failed F's status (0: none since reset) */
     double rhs_time;                 /* and its time */

@@ -91,6 +91,34 @@ static int check_limits(aerolin_sim *s, double t, const double *x)
     return AEROLIN_OK;
 }
 
+/* A clamped lookup argument further outside its breakpoints than table_margin times their span:
+ * AEROLIN_DOMAIN naming the table, the argument and how far (the model has no data there). */
+static int check_tables(aerolin_sim *s, double t, const double *x)
+{
+    if (s->ntargs == 0 || s->table_margin < 0.0)
+        return AEROLIN_OK;
+    const aerolin_model *m = s->m;
+    m->table_arg_values(x, s->xd, s->u, s->p, s->targs);
+    for (int k = 0; k < s->ntargs; k++) {
+        const aerolin_table_arg *ta = &m->table_args[k];
+        const aerolin_table_info *tb = &m->tables[ta->table];
+        if (tb->extrapolation[ta->arg] != AEROLIN_EXTRAP_CLAMP)
+            continue;
+        const double *bp = tb->breakpoints[ta->arg];
+        double lo = bp[0], hi = bp[tb->sizes[ta->arg] - 1], v = s->targs[k];
+        double margin = s->table_margin * (hi - lo);
+        if (v >= lo - margin && v <= hi + margin)
+            continue;
+        return rt_sim_fail(s, AEROLIN_DOMAIN,
+                           "at t = %.6g s: table %s argument %d (%s) = %.6g is outside its "
+                           "breakpoints [%.6g, %.6g] by more than %.3g of their span; the table "
+                           "is clamped there, the model has no data (table_margin)",
+                           t, tb->name, ta->arg + 1, tb->bp_names[ta->arg], v, lo, hi,
+                           s->table_margin);
+    }
+    return AEROLIN_OK;
+}
+
 /* Row k: t, x, the outputs at (x, xd resolved, u(t)), u(t) (right of a jump at t). */
 static int record(aerolin_sim *s, int k, double t, const double *x)
 {
@@ -118,7 +146,8 @@ static int record(aerolin_sim *s, int k, double t, const double *x)
     for (int i = 0; i < s->nu; i++)
         s->data[k + ld * (size_t)c++] = s->u[i];
     s->rows = k + 1;
-    return check_limits(s, t, x);
+    rc = check_limits(s, t, x);
+    return rc == AEROLIN_OK ? check_tables(s, t, x) : rc;
 }
 
 static int check_options(aerolin_sim *s, const aerolin_sim_options *o, int *rows)
@@ -277,6 +306,7 @@ static int prepare(aerolin_sim *s, const double *x0, const double *u0, const dou
         return rt_sim_fail(s, AEROLIN_ERR_ARGUMENT, "missing x0, u0 or options");
     if ((rc = check_options(s, o, rows)) != AEROLIN_OK)
         return rc;
+    s->table_margin = isfinite(o->table_margin) ? o->table_margin : -1.0;
     if (!p)
         p = s->m->param_defaults;
     if ((rc = rt_check_args(s->ws, x0, u0, p)) != AEROLIN_OK)

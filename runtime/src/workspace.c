@@ -53,7 +53,8 @@ static int validate(const aerolin_model *m, char *err, size_t errlen)
 #define BAD(...) (snprintf(err, errlen, __VA_ARGS__), AEROLIN_ERR_ABI)
     if (!m)
         return snprintf(err, errlen, "no model"), AEROLIN_ERR_ARGUMENT;
-    /* ABI 2, 3 and 4 only appended fields (the tables; the trim problems; the patterns),
+    /* ABI 2 to 5 only appended fields (the tables; the trim problems; the patterns; the
+     * lookup arguments),
      * which are read only for a descriptor of that version or later. (ABI 4 also lets the
      * evaluators skip the structural zeros: the workspace's matrices start zeroed, and
      * nothing but the evaluators writes them.) */
@@ -97,6 +98,16 @@ static int validate(const aerolin_model *m, char *err, size_t errlen)
             int lim = pv->kind == 0 ? m->nx : pv->kind == 1 ? m->nu : pv->kind == 2 ? m->np : -1;
             if (pv->index < 0 || pv->index >= lim || !isfinite(pv->value))
                 return BAD("model %s: point %s has a bad value #%d", m->name, pt->name, v);
+        }
+    }
+    if (m->abi_version >= 5) {
+        if (m->ntable_args < 0 || (m->ntable_args > 0 && (!m->table_args || !m->table_arg_values)))
+            return BAD("model %s: bad lookup argument list", m->name);
+        for (int k = 0; k < m->ntable_args; k++) {
+            const aerolin_table_arg *ta = &m->table_args[k];
+            if (ta->table < 0 || ta->table >= m->ntables || !m->tables || ta->arg < 0 ||
+                ta->arg >= m->tables[ta->table].ndims)
+                return BAD("model %s: lookup argument #%d names no table argument", m->name, k);
         }
     }
     if (m->abi_version >= 4) {

@@ -339,7 +339,10 @@ def t_compile(aerolin, src, work, ae):
     b747 = os.path.join(src, "models", "b747_fc2.aero")
     _, out, _ = cli(aerolin, ["compile", navion, "--print", "name,symbol,abi,path"])
     name, symbol, abi, path = out.split("\n")[:4]
-    check(name == "navion" and symbol == "navion_model" and abi == "4", "--print name,symbol,abi: %s" % out.split())
+    with open(os.path.join(src, "templates", "aerolin_model.h")) as f:
+        want_abi = re.search(r"#define AEROLIN_ABI_VERSION (\d+)", f.read()).group(1)
+    check(name == "navion" and symbol == "navion_model" and abi == want_abi,
+          "--print name,symbol,abi: %s (ABI of templates/aerolin_model.h: %s)" % (out.split(), want_abi))
     check(os.path.isabs(path) and os.path.isfile(path) and
           os.path.dirname(path) == os.path.realpath(os.environ["AEROLIN_CACHE_DIR"]),
           "without -o the path is the cache entry, in $AEROLIN_CACHE_DIR: %s" % path)

@@ -3,6 +3,7 @@
 
   simulate_test.py AEROLIN SRC WORK bad      bad specs and options: exit 2, the message names the
                                              spec, nothing on stdout, no -o file
+  simulate_test.py AEROLIN SRC WORK table_domain   a clamped table argument leaving its data
   simulate_test.py AEROLIN SRC WORK domain   a right-hand side leaving its domain: exit 1, the
                                              message names f[y] and t = 1, the rows before it kept
   simulate_test.py AEROLIN SRC WORK navion   the Navion trimmed level: small and large elevator
@@ -103,6 +104,31 @@ def test_domain(aerolin, src, work):
     check(10 <= len(rows) <= 11 and abs(rows[-1][0] - (len(rows) - 1) * 0.1) < 1e-9,
           "domain: %d rows before the stop" % len(rows))
     check(all(math.isfinite(v) for r in rows for v in r), "domain: only finite rows")
+
+
+def test_table_domain(aerolin, src, work):
+    """A clamped table's argument beyond its breakpoints by more than the margin stops the run
+    (ABI 5 table_args), naming the table and the argument; a wider margin stops later, a negative
+    one never. s = t, breakpoints [0, 1]: the stop is the first sample past 1 + margin."""
+    model = os.path.join(src, "tests", "sim", "table_domain.aero")
+    for margin, stop in ((None, 1.5), ("2", 3.0), ("-1", None)):
+        out = os.path.join(work, "table_domain_%s.csv" % margin)
+        args = [model, "--point", "start", "--duration", "4", "--dt", "0.1", "-o", out]
+        if margin is not None:
+            args += ["--table-margin", margin]
+        rc, so, se = run(aerolin, work, args)
+        with open(out) as f:
+            names, units, rows = read_csv_table(f.read())
+        if stop is None:
+            check(rc == 0 and abs(rows[-1][0] - 4) < 1e-12, "margin -1: no check, the whole run")
+            continue
+        check(rc == 1 and "table C argument 1 (S)" in se and "outside its breakpoints [0, 1]" in se,
+              "margin %s: exit %d, names the table and argument: %s" % (margin, rc, se))
+        t_end = rows[-1][0]
+        check(stop < t_end <= stop + 0.1 + 1e-9, "margin %s: stops at the first sample past "
+              "s = %g (t = %g)" % (margin, stop, t_end))
+        s_col = names.index("s")
+        check(all(abs(r[s_col] - r[0]) < 1e-6 for r in rows), "s = t in every row")
 
 
 def doublet(aerolin, src, work, amp_deg, fmt="csv"):
@@ -241,8 +267,8 @@ check_table(simulation, simulation_col_names, solver);
 def main():
     aerolin, src, work, what = sys.argv[1:5]
     os.makedirs(work, exist_ok=True)
-    {"bad": test_bad, "domain": test_domain, "navion": test_navion, "scipy": test_scipy,
-     "octave": test_octave}[what](aerolin, src, work)
+    {"bad": test_bad, "domain": test_domain, "table_domain": test_table_domain,
+     "navion": test_navion, "scipy": test_scipy, "octave": test_octave}[what](aerolin, src, work)
     print("%s: %s" % (what, "ok" if failures == 0 else "%d failures" % failures))
     return 1 if failures else 0
 
