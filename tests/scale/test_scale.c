@@ -34,7 +34,14 @@ int main(void)
     }
     check("f", f[0], x[0] * s + u[0]);
     check("fx", fx[0], s);
-    check("fxd", fxd[0], 0.0);
+    /* der() is on no right-hand side: fxd is structurally zero, so the descriptor's pattern
+     * lists no entry and jac never writes it (it keeps the NaN it was filled with). */
+    if (chain_model.pattern && chain_model.pattern[AEROLIN_BLOCK_FXD].nnz == 0 && isnan(fxd[0])) {
+        printf("ok   fxd: structurally zero, not written\n");
+    } else {
+        failures++;
+        printf("FAIL fxd: a pattern entry or a write (%.17g)\n", fxd[0]);
+    }
     check("fu", fu[0], 1.0);
     check("y", y[0], x[0] * s);
     check("yx", yx[0], s);
