@@ -102,6 +102,17 @@ endif()
 
 if(AEROLIN_BUILD_TESTS)
   enable_testing()
+  # The interpreter the tests hand exports and the Python module to: Debian's /usr/bin/python3, which
+  # has python3-numpy and python3-scipy (a python3 first on PATH may be another one without them).
+  # Tests that need numpy skip (77) without it; CI installs it (scripts/run-tests.sh).
+  find_program(AEROLIN_CLIENT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH
+               DOC "the python3 with numpy and scipy that the client tests run")
+  if(NOT AEROLIN_CLIENT_PYTHON)
+    find_package(Python3 COMPONENTS Interpreter)
+    if(Python3_Interpreter_FOUND)
+      set(AEROLIN_CLIENT_PYTHON ${Python3_EXECUTABLE})
+    endif()
+  endif()
   file(GLOB AEROLIN_TEST_DIRS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/*/CMakeLists.txt)
   foreach(t ${AEROLIN_TEST_DIRS})
     get_filename_component(d ${t} DIRECTORY)

@@ -39,6 +39,18 @@ static double entry(const aerolin_table *t, int i, int j)
 }
 
 /* A column's label: its name and unit, or its 1-based number when the table names none. */
+/* s between quote characters q, each q inside doubled (CSV's "" and Octave's ''). */
+static void put_quoted(const char *s, char q, FILE *out)
+{
+    fputc(q, out);
+    for (; *s; s++) {
+        if (*s == q)
+            fputc(q, out);
+        fputc(*s, out);
+    }
+    fputc(q, out);
+}
+
 static void col_label(const aerolin_table *t, int j, char *buf, size_t size)
 {
     if (t->col_names)
@@ -94,16 +106,11 @@ static void csv_field(const char *s, FILE *out)
         fputs(s, out);
         return;
     }
-    fputc('"', out);
-    for (; *s; s++) {
-        if (*s == '"')
-            fputc('"', out);
-        fputc(*s, out);
-    }
-    fputc('"', out);
+    put_quoted(s, '"', out);
 }
 
-/* NaN, Inf and -Inf as Octave's dlmread and Python's float() read them. */
+/* NaN, Inf and -Inf as Octave's dlmread and script parser and Python's float() read them (the CSV
+ * and the .m write numbers alike). */
 static void csv_number(double v, FILE *out)
 {
     if (isnan(v))
@@ -230,24 +237,9 @@ void rt_export_json(const aerolin_document *doc, FILE *out)
 
 static void m_string(const char *s, FILE *out)
 {
-    fputc('\'', out);
-    for (; s && *s; s++) {
-        if (*s == '\'')
-            fputc('\'', out);
-        fputc(*s, out);
-    }
-    fputc('\'', out);
+    put_quoted(s ? s : "", '\'', out);
 }
 
-static void m_number(double v, FILE *out)
-{
-    if (isnan(v))
-        fputs("NaN", out);
-    else if (isinf(v))
-        fputs(v > 0 ? "Inf" : "-Inf", out);
-    else
-        fprintf(out, "%.17g", v);
-}
 
 /* NAME_SUFFIX = {'a'; 'b'};  a cell column, as ss() keeps its names. */
 static void m_cell(const char *name, const char *suffix, const char *const *s, int n, FILE *out)
@@ -281,7 +273,7 @@ static void m_table(const aerolin_table *t, FILE *out)
             for (int j = 0; j < t->cols; j++) {
                 if (j)
                     fputs(", ", out);
-                m_number(entry(t, i, j), out);
+                csv_number(entry(t, i, j), out);
             }
             fputs(";\n", out);
         }

@@ -289,6 +289,23 @@ static void *scratch_create(int n, tf_scratch *w)
     return block;
 }
 
+/* The smallest and largest non-zero pole magnitude (1, 1 when there is none): where G is
+ * sampled. */
+static void pole_range(const aerolin_tf *tf, double *lo, double *hi)
+{
+    *lo = HUGE_VAL;
+    *hi = 0.0;
+    for (int i = 0; i < tf->order; i++) {
+        double mag = hypot(tf->pole_re[i], tf->pole_im[i]);
+        if (mag > 0.0) {
+            *lo = fmin(*lo, mag);
+            *hi = fmax(*hi, mag);
+        }
+    }
+    if (!(*hi > 0.0))
+        *lo = *hi = 1.0;
+}
+
 /* The high-frequency gain: K = G(s) prod(s - p) / prod(s - z) at seven points off the real axis
  * spread over the poles' magnitudes, the median of the estimates. Not beyond every root: where
  * a weak coupling puts a zero far out (F-16, q/dr: 3.8e5 rad/s), G there is dominated by the
@@ -297,16 +314,8 @@ static void *scratch_create(int n, tf_scratch *w)
 #define TF_GAIN_POINTS 7
 static int fit_gain(aerolin_tf *tf, int r, const tf_scratch *w, double d)
 {
-    double lo = HUGE_VAL, hi = 0.0;
-    for (int i = 0; i < tf->order; i++) {
-        double mag = hypot(tf->pole_re[i], tf->pole_im[i]);
-        if (mag > 0.0) {
-            lo = fmin(lo, mag);
-            hi = fmax(hi, mag);
-        }
-    }
-    if (!(hi > 0.0))
-        lo = hi = 1.0;
+    double lo, hi;
+    pole_range(tf, &lo, &hi);
     double k[TF_GAIN_POINTS];
     int nk = 0;
     for (int j = 0; j < TF_GAIN_POINTS; j++) {
@@ -337,16 +346,8 @@ static int fit_gain(aerolin_tf *tf, int r, const tf_scratch *w, double d)
 static double check_error(const aerolin_tf *tf, int n, const double *A, const double *b,
                           const double *c, double d, const tf_scratch *w)
 {
-    double lo = HUGE_VAL, hi = 0.0;
-    for (int i = 0; i < tf->order; i++) {
-        double mag = hypot(tf->pole_re[i], tf->pole_im[i]);
-        if (mag > 0.0) {
-            lo = fmin(lo, mag);
-            hi = fmax(hi, mag);
-        }
-    }
-    if (!(hi > 0.0))
-        lo = hi = 1.0;
+    double lo, hi;
+    pole_range(tf, &lo, &hi);
     lo /= 10.0;
     hi *= 10.0;
     double complex ref[TF_CHECK_POINTS], fac[TF_CHECK_POINTS];

@@ -8,14 +8,9 @@ set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 add_test(NAME exports_writer COMMAND exports_test_writer ${work}/writer)
 set_tests_properties(exports_writer PROPERTIES FIXTURES_SETUP exports_sample)
 
-# The clients: Debian's python3 (numpy, scipy; the python3 first on PATH may lack them) and
-# octave-cli. A missing client makes its tests SKIP (exit 77), never fail: CI installs them all
+# The clients: AEROLIN_CLIENT_PYTHON (the root CMakeLists.txt: Debian's python3 with numpy, scipy)
+# and octave-cli. A missing client makes its tests SKIP (exit 77), never fail: CI installs them all
 # (scripts/setup.sh with AEROLIN_TEST_CLIENTS=1).
-find_program(AEROLIN_CLIENT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT AEROLIN_CLIENT_PYTHON)
-  find_package(Python3 COMPONENTS Interpreter)
-  set(AEROLIN_CLIENT_PYTHON ${Python3_EXECUTABLE})
-endif()
 if(NOT AEROLIN_CLIENT_PYTHON)
   message(STATUS "aerolin: no python3; the export client tests are not registered")
   return()

@@ -3,12 +3,9 @@ add_executable(linear_expm test_expm.c)
 target_link_libraries(linear_expm PRIVATE aerolin_rt aerolin_testkit PkgConfig::LAPACKE m)
 add_test(NAME linear_expm COMMAND linear_expm ${CMAKE_CURRENT_BINARY_DIR}/expm_random.txt)
 
-# The independent references: Debian's interpreter has numpy and scipy (the python3 on PATH may
-# not). A missing numpy is a skip (77), never a pass; on CI it is installed.
-find_program(AEROLIN_SCIPY_PYTHON NAMES python3 HINTS /usr/bin NO_DEFAULT_PATH)
-if(NOT AEROLIN_SCIPY_PYTHON)
-  find_program(AEROLIN_SCIPY_PYTHON NAMES python3)
-endif()
+# The independent references: numpy and scipy through AEROLIN_CLIENT_PYTHON (the root
+# CMakeLists.txt). A missing numpy is a skip (77), never a pass; on CI it is installed.
+set(AEROLIN_SCIPY_PYTHON ${AEROLIN_CLIENT_PYTHON})
 if(AEROLIN_SCIPY_PYTHON)
   add_test(NAME linear_expm_scipy
            COMMAND ${AEROLIN_SCIPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_expm_scipy.py

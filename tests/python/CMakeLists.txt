@@ -10,16 +10,11 @@ endif()
 if(AEROLIN_SANITIZE)
   return()
 endif()
-find_program(AEROLIN_NUMPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH
-             DOC "the Python with numpy and scipy the module's tests run (Debian's python3)")
-if(NOT AEROLIN_NUMPY_PYTHON)
-  find_package(Python3 COMPONENTS Interpreter)
-  if(NOT Python3_Interpreter_FOUND)
-    message(STATUS "aerolin: no python3; the Python module tests are not registered")
-    return()
-  endif()
-  set(AEROLIN_NUMPY_PYTHON ${Python3_EXECUTABLE})
+if(NOT AEROLIN_CLIENT_PYTHON)
+  message(STATUS "aerolin: no python3; the Python module tests are not registered")
+  return()
 endif()
+set(AEROLIN_NUMPY_PYTHON ${AEROLIN_CLIENT_PYTHON}) # the root CMakeLists.txt's Debian python3
 foreach(t layout linearize modes errors compile simulate docs)
   add_test(NAME python_${t}
            COMMAND ${AEROLIN_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python_test.py ${t} $<TARGET_FILE:aerolin>

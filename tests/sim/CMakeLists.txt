@@ -27,7 +27,7 @@ endif()
 # skipped (77) without their client.
 if(TARGET aerolin)
   find_package(Python3 COMPONENTS Interpreter)
-  find_program(AEROLIN_SIM_CLIENT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  set(AEROLIN_SIM_CLIENT_PYTHON ${AEROLIN_CLIENT_PYTHON}) # the root CMakeLists.txt's Debian python3
   set(sim_env "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
   foreach(t bad domain table_domain navion scipy octave)
     if(t STREQUAL "scipy")
