@@ -62,6 +62,10 @@ pkg_check_modules(LIBXML2 IMPORTED_TARGET libxml-2.0)
 # by name); the installed aerolinConfig.cmake makes the same target for a static link of the runtime.
 include(${PROJECT_SOURCE_DIR}/cmake/AerolinSundials.cmake)
 aerolin_find_sundials(REQUIRED)
+# OpenMP (gcc's libgomp on Debian): the runtime's envelope sweeps run their lines on every core
+# (runtime/src/sweep_run.c). The flags go into aerolin.pc for a static link (AerolinInstall.cmake).
+find_package(OpenMP REQUIRED COMPONENTS C)
+string(REPLACE ";" " " AEROLIN_OPENMP_LINK_FLAGS "${OpenMP_C_FLAGS}")
 
 set(AEROLIN_TEMPLATE_DIR ${PROJECT_SOURCE_DIR}/templates)
 set(AEROLIN_GENERATED_DIR ${PROJECT_SOURCE_DIR}/generated)

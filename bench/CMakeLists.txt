@@ -21,3 +21,19 @@ endif()
 add_executable(aerolin_sim_bench sim_bench.c)
 target_link_libraries(aerolin_sim_bench PRIVATE navion_model f16_model aerolin_rt m)
 target_compile_options(aerolin_sim_bench PRIVATE -O2)
+
+# aerolin_sweep_bench: what one envelope-sweep point costs (trim, linearisation, derivatives,
+# modes), cold and warm, against one LAPACKE_dgeev of the same A, and points/s at 1 and 2
+# threads (run by hand; the figures are in README.md, "Sweeps").
+add_executable(aerolin_sweep_bench sweep_bench.c)
+target_link_libraries(aerolin_sweep_bench PRIVATE navion_model f16_model aerolin_rt m)
+if(TARGET PkgConfig::LAPACKE) # the reference dgeev is called directly
+  target_link_libraries(aerolin_sweep_bench PRIVATE PkgConfig::LAPACKE PkgConfig::OPENBLAS)
+endif()
+target_compile_options(aerolin_sweep_bench PRIVATE -O2)
+if(NOT TARGET OpenMP::OpenMP_C)
+  find_package(OpenMP COMPONENTS C)
+endif()
+if(TARGET OpenMP::OpenMP_C)
+  target_link_libraries(aerolin_sweep_bench PRIVATE OpenMP::OpenMP_C)
+endif()

@@ -18,7 +18,7 @@ set(aerolin_path_definitions AEROLIN_BIN_TO_TEMPLATES="${AEROLIN_BIN_TO_TEMPLATE
 
 file(GLOB AEROLIN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 list(REMOVE_ITEM AEROLIN_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.c
-     ${CMAKE_CURRENT_SOURCE_DIR}/helper_main.c)
+     ${CMAKE_CURRENT_SOURCE_DIR}/helper_main.c ${CMAKE_CURRENT_SOURCE_DIR}/sweep_mpi.c)
 add_library(aerolin_cli STATIC ${AEROLIN_CLI_SOURCES})
 target_include_directories(aerolin_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(aerolin_cli PRIVATE ${aerolin_path_definitions}
@@ -49,13 +49,39 @@ foreach(helper gen run)
 endforeach()
 target_compile_definitions(aerolin-gen PRIVATE AEROLIN_HELPER_GEN_ONLY)
 
+# aerolin-mpi: `aerolin sweep` as an MPI job (sweep_mpi.c; main.c runs it instead of aerolin-run
+# when mpirun started the command). Optional: AUTO builds it when Open MPI's (or another) MPI C
+# library is found (Debian: libopenmpi-dev), ON requires it, OFF leaves it out; aerolin-run never
+# links MPI, so the other commands start as fast without it.
+set(AEROLIN_MPI AUTO CACHE STRING "Build aerolin-mpi, the MPI sweep (AUTO, ON, OFF)")
+set_property(CACHE AEROLIN_MPI PROPERTY STRINGS AUTO ON OFF)
+set(aerolin_helpers gen run)
+if(NOT AEROLIN_MPI STREQUAL "OFF")
+  if(AEROLIN_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS C)
+  else()
+    find_package(MPI QUIET COMPONENTS C)
+  endif()
+  if(MPI_C_FOUND)
+    add_executable(aerolin-mpi helper_main.c sweep_mpi.c)
+    target_compile_definitions(aerolin-mpi PRIVATE AEROLIN_HELPER_MPI)
+    target_link_libraries(aerolin-mpi PRIVATE aerolin_cli MPI::MPI_C)
+    set_target_properties(aerolin-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${aerolin_build_libexecdir})
+    list(APPEND aerolin_helpers mpi)
+  endif()
+endif()
+set(AEROLIN_HAVE_MPI ${MPI_C_FOUND} PARENT_SCOPE)
+message(STATUS "aerolin: MPI sweep (aerolin-mpi): ${MPI_C_FOUND}")
+
 add_executable(aerolin main.c paths.c)
 target_compile_definitions(aerolin PRIVATE ${aerolin_path_definitions})
 target_include_directories(aerolin PRIVATE $<TARGET_PROPERTY:aerolin_cli,INTERFACE_INCLUDE_DIRECTORIES>)
 set_target_properties(aerolin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${aerolin_build_bindir}
                       # relinked when a helper changes, so what DEPENDS on aerolin reruns then too
                       LINK_DEPENDS "${aerolin_build_libexecdir}/aerolin-gen;${aerolin_build_libexecdir}/aerolin-run")
-add_dependencies(aerolin aerolin-gen aerolin-run)
+foreach(helper ${aerolin_helpers})
+  add_dependencies(aerolin aerolin-${helper})
+endforeach()
 file(RELATIVE_PATH aerolin_link_target ${PROJECT_BINARY_DIR} ${aerolin_build_bindir}/aerolin)
 add_custom_command(TARGET aerolin POST_BUILD
                    COMMAND ${CMAKE_COMMAND} -E rm -f ${PROJECT_BINARY_DIR}/aerolin
@@ -66,5 +92,7 @@ add_custom_command(TARGET aerolin POST_BUILD
 # none of it; cmake/AerolinInstall.cmake installs the export set aerolinTargets.
 if(AEROLIN_INSTALL)
   install(TARGETS aerolin EXPORT aerolinTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  install(TARGETS aerolin-gen aerolin-run RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/aerolin)
+  foreach(helper ${aerolin_helpers})
+    install(TARGETS aerolin-${helper} RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/aerolin)
+  endforeach()
 endif()

@@ -16,6 +16,8 @@
  *   response.c     response (step, impulse, initial condition of the linear model)
  *   tf.c           tf (transfer functions: factored form, poles, transmission zeros)
  *   verify.c       verify FILE.dml (verify.h)
+ *   plot*.c        plot (pictures of what the commands wrote, drawn by gnuplot; plot.h)
+ *   sweep*.c       sweep (an envelope: trim, linearise and tracked modes at every point; sweep.h)
  * and what they share:
  *   load.c         a model file generated, compiled and loaded (cli_load_model)
  *   cmodule.c      generated C compiled into a shared object and loaded (cmodule.h)
@@ -83,5 +85,11 @@ int cli_simulate(int argc, char **argv);
 extern const char cli_usage_response[], cli_usage_tf[];                    /* response.c, tf.c */
 int cli_response(int argc, char **argv);
 int cli_tf(int argc, char **argv);
+
+extern const char cli_usage_plot[];                                        /* plot.c (plot.h) */
+int cli_plot(int argc, char **argv);
+
+extern const char cli_usage_sweep[];                                       /* sweep.c (sweep.h) */
+int cli_sweep(int argc, char **argv);
 
 #endif /* AEROLIN_CLI_H */

@@ -6,6 +6,7 @@
 
 #include "flight_export.h"
 #include "flight_setup.h"
+#include "plot.h"
 
 enum { CMD_LINEARIZE, CMD_TRIM, CMD_MODES };
 static const char *const command_names[] = {"linearize", "trim", "modes"};
@@ -117,7 +118,7 @@ const char cli_usage_modes[] =
     "                     [--trim KIND [trim options] | --trim-problem NAME]\n"
     "                     [--axes body|stability]\n"
     "                     [--subsystem full|longitudinal|lateral] [--vectors]\n"
-    "                     [--format text|json|csv|m|mat] [-o FILE]\n"
+    "                     [--format text|json|csv|m|mat] [-o FILE] [--plot OUT]\n"
     "\n"
     "Linearises MODEL as `aerolin linearize` does (at a point, or with --trim at an\n"
     "equilibrium) and prints the modes of A, or of a 4x4 subsystem, in the style\n"
@@ -136,6 +137,8 @@ const char cli_usage_modes[] =
     "  --format FORMAT   text (default) or json: the linearize document (schema 4)\n"
     "                    whose \"modes\" are those of --subsystem; csv, m, mat: the\n"
     "                    linearize document of docs/exports.md (-o FILE as there)\n"
+    "  --plot OUT        also draw the mode shapes (a phasor diagram per mode) into\n"
+    "                    OUT.png or OUT.svg with gnuplot, as `aerolin plot --what shape`\n"
     "The header names the axes and their rotation from body axes (0 in body axes;\n"
     "in stability axes atan2(w, u) of the point) and the point's angle of attack.\n"
     "Warnings, the noise floor and the exit status as for `aerolin linearize`.\n";
@@ -197,8 +200,31 @@ static void print_trim_line(const aerolin_trim_report *r, FILE *out)
     fputc('\n', out);
 }
 
-/* The linear model in the asked axes, its flight derivatives and modes, printed. */
-static int print_linear(const cli_flight *a, int cmd)
+/* modes --plot OUT after the output rc: the mode shapes of the CSV document (-o FILE when that
+ * is the CSV, else the document written again to a temporary). */
+static int then_plot(const cli_flight *a, const char *plot, int rc, const aerolin_linear *lin,
+                     const aerolin_report *rep)
+{
+    if (rc || !plot)
+        return rc;
+    if (!strcmp(a->format, "csv") && a->output && strcmp(a->output, "-"))
+        return cli_plot_file(a->cmd, a->output, plot, "shape", NULL);
+    char tmp[4096];
+    if (cli_plot_temporary(a->cmd, tmp, sizeof tmp))
+        return CLI_EXIT_FAIL;
+    cli_flight csv = *a;
+    csv.format = "csv";
+    csv.output = tmp;
+    rc = flight_export_linear(&csv, "modes", lin, rep->flight, rep->modes);
+    if (!rc)
+        rc = cli_plot_file(a->cmd, tmp, plot, "shape", NULL);
+    remove(tmp);
+    return rc;
+}
+
+/* The linear model in the asked axes, its flight derivatives and modes, printed (and for modes
+ * --plot, drawn). */
+static int print_linear(const cli_flight *a, int cmd, const char *plot)
 {
     aerolin_ws *ws = a->ws;
     aerolin_flight *fl = a->fl;
@@ -230,10 +256,12 @@ static int print_linear(const cli_flight *a, int cmd)
         fprintf(stderr, "aerolin linearize: note: no modes: %s\n", aerolin_flight_message(fl));
 
     if (flight_export_format(a->format))
-        return flight_export_linear(a, command_names[cmd], &lin, rep.flight, rep.modes);
+        return then_plot(a, plot, flight_export_linear(a, command_names[cmd], &lin, rep.flight,
+                                                       rep.modes), &lin, &rep);
     if (!strcmp(a->format, "json")) {
         st = aerolin_print_report_json(ws, &lin, &rep, stdout);
-        return st == AEROLIN_OK ? 0 : cli_flight_status(a, st, aerolin_ws_message(ws));
+        return then_plot(a, plot, st == AEROLIN_OK ? 0 : cli_flight_status(a, st,
+                         aerolin_ws_message(ws)), &lin, &rep);
     }
     flight_warnings_print_text(fw, stdout);
     if (cmd == CMD_MODES) {
@@ -253,7 +281,8 @@ static int print_linear(const cli_flight *a, int cmd)
                    aoa * (180.0 / 3.14159265358979323846));
         printf("\n\n");
         st = aerolin_print_modes_text(&modes, a->vectors, stdout);
-        return st == AEROLIN_OK ? 0 : cli_flight_status(a, st, "cannot print the modes");
+        return then_plot(a, plot, st == AEROLIN_OK ? 0 : cli_flight_status(a, st,
+                         "cannot print the modes"), &lin, &rep);
     }
     st = trim ? aerolin_print_trim_text(trim, stdout) : AEROLIN_OK;
     if (trim && st == AEROLIN_OK)
@@ -273,10 +302,26 @@ static int print_linear(const cli_flight *a, int cmd)
 
 /* ---- the three commands ------------------------------------------------------------- */
 
+/* modes' own option: --plot OUT. */
+static int take_plot(void *ud, const char *opt, const char *val, int *used)
+{
+    if (strcmp(opt, "--plot"))
+        return 0;
+    if (!val) {
+        fputs("aerolin modes: option --plot needs a value (see aerolin modes --help)\n", stderr);
+        return -1;
+    }
+    *used = 1;
+    *(const char **)ud = val;
+    return cli_plot_check_output("modes", val) ? -1 : 1;
+}
+
 static int run(int cmd, int argc, char **argv)
 {
     cli_flight a;
-    int rc = cli_flight_parse(&a, command_names[cmd], argc, argv, NULL, NULL);
+    const char *plot = NULL;
+    int rc = cli_flight_parse(&a, command_names[cmd], argc, argv,
+                              cmd == CMD_MODES ? take_plot : NULL, &plot);
     int exported = flight_export_format(a.format);
     if (!rc && a.output && !exported)
         rc = cli_flight_usage_error(&a, "-o %s: text and json go to stdout", a.output);
@@ -304,7 +349,7 @@ static int run(int cmd, int argc, char **argv)
             rc = cli_flight_status(&a, pst, "cannot print the trim report");
     }
     if (!rc && cmd != CMD_TRIM)
-        rc = print_linear(&a, cmd);
+        rc = print_linear(&a, cmd, plot);
     cli_flight_free(&a);
     return rc;
 }

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAX_TABLES 16
+#define MAX_TABLES 20
 
 static const char *const value_col[] = {"value"};
 static const char *const mode_cols[] = {"re", "im", "wn", "zeta", "period", "t_half",
@@ -19,7 +19,9 @@ typedef struct doc_builder {
     aerolin_table t[MAX_TABLES];
     int n;
     double *mode_data, *magnitude, *phase;
+    double *nd_magnitude, *nd_phase; /* the nondimensional mode shapes */
     const char **names; /* derivative, flight-derivative and mode names */
+    const char **nd_names; /* the states' nondimensional names (beta, p_hat, ...) */
 } doc_builder;
 
 static void add(doc_builder *b, aerolin_table t)
@@ -40,7 +42,10 @@ static void builder_free(doc_builder *b)
     free(b->mode_data);
     free(b->magnitude);
     free(b->phase);
+    free(b->nd_magnitude);
+    free(b->nd_phase);
     free(b->names);
+    free(b->nd_names);
 }
 
 static int write_document(const cli_flight *a, const char *kind, doc_builder *b)
@@ -72,8 +77,61 @@ static double applicable(double v)
     return v != 0 ? v : NAN;
 }
 
+/* mode_nd_*: each eigenvector made nondimensional (aerolin_mode_nondim_scales: u/V0, beta,
+ * alpha, p b/2V0, ...) and taken relative to its largest such component, the mode shape a phasor
+ * diagram draws. Left out when the scales cannot be formed (as when modes itself would fail). */
+static int add_nd_modes(doc_builder *b, const aerolin_mode_set *ms, const aerolin_linear *lin,
+                        const char **names)
+{
+    int k = ms->nmodes, n = ms->n;
+    double V0 = 0.0;
+    for (int i = 0; i < lin->nx; i++) {
+        const char *s = lin->model->state_names[i];
+        if (!strcmp(s, "u") || !strcmp(s, "v") || !strcmp(s, "w"))
+            V0 += lin->x[i] * lin->x[i];
+    }
+    double *scale = malloc(sizeof(double) * (size_t)n);
+    b->nd_magnitude = malloc(sizeof(double) * (size_t)(k * n + 1));
+    b->nd_phase = malloc(sizeof(double) * (size_t)(k * n + 1));
+    b->nd_names = malloc(sizeof(char *) * (size_t)n);
+    if (!scale || !b->nd_magnitude || !b->nd_phase || !b->nd_names) {
+        free(scale);
+        return -1;
+    }
+    if (aerolin_mode_nondim_scales(lin->model, lin->p, ms, sqrt(V0), scale) != AEROLIN_OK) {
+        free(scale);
+        return 0;
+    }
+    for (int s = 0; s < n; s++)
+        b->nd_names[s] = aerolin_mode_nondim_name(ms->state_names[s]);
+    for (int i = 0; i < k; i++) {
+        const aerolin_mode *md = &ms->modes[i];
+        int big = 0;
+        for (int s = 0; s < n; s++)
+            if (scale[s] * md->magnitude[s] > scale[big] * md->magnitude[big])
+                big = s;
+        double top = scale[big] * md->magnitude[big];
+        for (int s = 0; s < n; s++) {
+            double ph = md->phase_deg[s] - md->phase_deg[big];
+            ph = ph > 180.0 ? ph - 360.0 : (ph <= -180.0 ? ph + 360.0 : ph);
+            b->nd_magnitude[s + i * n] = top > 0.0 ? scale[s] * md->magnitude[s] / top : 0.0;
+            b->nd_phase[s + i * n] = b->nd_magnitude[s + i * n] > 0.0 ? ph : 0.0;
+        }
+    }
+    free(scale);
+    add(b, (aerolin_table){"mode_nd_magnitude", "|x_hat_i| / max |x_hat| of each mode's "
+                           "nondimensional eigenvector (u/V0, beta, alpha, p b/2V0, q cbar/2V0, "
+                           "r b/2V0, angles; docs/tracking.md)", n, k, b->nd_magnitude,
+                           b->nd_names, names, NULL, NULL});
+    add(b, (aerolin_table){"mode_nd_phase_deg", "arg(x_hat_i) relative to the largest "
+                           "nondimensional component, deg", n, k, b->nd_phase, b->nd_names,
+                           names, NULL, NULL});
+    return 0;
+}
+
 /* modes (one row per mode), and each mode's eigenvector magnitude and phase by state. */
-static int add_modes(doc_builder *b, const aerolin_mode_set *ms, const char **names)
+static int add_modes(doc_builder *b, const aerolin_mode_set *ms, const aerolin_linear *lin,
+                     const char **names)
 {
     int k = ms->nmodes, n = ms->n;
     b->mode_data = malloc(sizeof(double) * (size_t)(k * MODE_COLS + 1));
@@ -102,7 +160,7 @@ static int add_modes(doc_builder *b, const aerolin_mode_set *ms, const char **na
                            b->magnitude, ms->state_names, names, NULL, NULL});
     add(b, (aerolin_table){"mode_phase_deg", "arg(x_i / x_ref) of each mode's eigenvector, deg",
                            n, k, b->phase, ms->state_names, names, NULL, NULL});
-    return 0;
+    return add_nd_modes(b, ms, lin, names);
 }
 
 int flight_export_linear(const cli_flight *a, const char *kind, const aerolin_linear *lin,
@@ -155,7 +213,7 @@ int flight_export_linear(const cli_flight *a, const char *kind, const aerolin_li
     if (fd)
         add_column(&b, "flight_derivatives", "X_u ... N'_dr, CL_alpha ... (docs/json.md)", nf,
                    fvalues, fnames, NULL);
-    if (modes && add_modes(&b, modes, mnames) != 0) {
+    if (modes && add_modes(&b, modes, lin, mnames) != 0) {
         free(fvalues);
         free(dunits);
         builder_free(&b);

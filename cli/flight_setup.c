@@ -283,50 +283,15 @@ static int start_point(const cli_flight *a, const cli_model *lm, aerolin_ws *ws,
     return 0;
 }
 
-/* --free NAME[LO,HI]: a new free variable, or new bounds for one the kind frees. */
-static int add_free(aerolin_trim *t, const char *spec)
+int cli_trim_item_kind(int what)
 {
-    const char *open = strchr(spec, '[');
-    if (!open)
-        return aerolin_trim_add_free_spec(t, spec);
-    char name[128];
-    size_t n = (size_t)(open - spec);
-    while (n > 0 && spec[n - 1] == ' ')
-        n--;
-    const char *comma = strchr(open, ','), *close = strchr(open, ']');
-    if (n == 0 || n >= sizeof name || !comma || !close || comma > close || close[1] != '\0')
-        return aerolin_trim_add_free_spec(t, spec); /* its message says what is wrong */
-    memcpy(name, spec, n);
-    name[n] = '\0';
-    char lo_text[64], hi_text[64];
-    size_t nl = (size_t)(comma - open - 1), nh = (size_t)(close - comma - 1);
-    if (nl >= sizeof lo_text || nh >= sizeof hi_text)
-        return aerolin_trim_add_free_spec(t, spec);
-    memcpy(lo_text, open + 1, nl);
-    lo_text[nl] = '\0';
-    memcpy(hi_text, comma + 1, nh);
-    hi_text[nh] = '\0';
-    double lo = -HUGE_VAL, hi = HUGE_VAL;
-    if (strspn(lo_text, " ") != nl && aerolin_parse_number(lo_text, &lo) != AEROLIN_OK)
-        return aerolin_trim_add_free_spec(t, spec);
-    if (strspn(hi_text, " ") != nh && aerolin_parse_number(hi_text, &hi) != AEROLIN_OK)
-        return aerolin_trim_add_free_spec(t, spec);
-    int st = aerolin_trim_set_bounds(t, name, lo, hi);
-    return st == AEROLIN_ERR_UNKNOWN ? aerolin_trim_add_free_spec(t, spec) : st;
-}
-
-/* --xdot STATE or STATE=VALUE: 0 and the state's name and target, or -1 if malformed. */
-static int parse_xdot(const char *text, char *name, size_t size, double *target)
-{
-    const char *value = split_assignment(text, name, size);
-    *target = 0.0;
-    if (!value) {
-        if (strchr(text, '=') || strlen(text) >= size)
-            return -1;
-        strcpy(name, text);
-        return 0;
+    switch (what) {
+    case CLI_ITEM_FREE: return AEROLIN_TRIM_ITEM_FREE;
+    case CLI_ITEM_XDOT: return AEROLIN_TRIM_ITEM_XDOT;
+    case CLI_ITEM_TARGET: return AEROLIN_TRIM_ITEM_TARGET;
+    case CLI_ITEM_TOL: return AEROLIN_TRIM_ITEM_TOLERANCE;
+    default: return -1;
     }
-    return aerolin_parse_number(value, target) == AEROLIN_OK ? 0 : -1;
 }
 
 /* Sets up and solves the trim. 0 with *report filled (status 0), or an exit status. */
@@ -340,35 +305,20 @@ static int run_trim(const cli_flight *a, aerolin_trim *t, const aerolin_trim_con
         st = aerolin_trim_setup_named(t, a->problem, cond);
     else if (a->kind != AEROLIN_TRIM_GENERAL)
         st = aerolin_trim_setup(t, a->kind, cond);
-    for (int k = 0; st == AEROLIN_OK && k < a->nitems; k++) {
-        const cli_item *it = &a->items[k];
-        if (it->what == CLI_ITEM_FREE)
-            st = add_free(t, it->text);
-        else if (it->what == CLI_ITEM_XDOT) {
-            char name[128];
-            double target;
-            if (parse_xdot(it->text, name, sizeof name, &target) != 0)
-                return cli_flight_usage_error(a, "bad --xdot '%.80s' (expected STATE or STATE=VALUE, VALUE "
-                                      "a decimal number)", it->text);
-            st = aerolin_trim_add_xdot(t, name, target);
+    /* The items in command-line order; the tolerances after every equation exists (those of
+     * the kind and of --xdot/--target). */
+    for (int pass = 0; pass < 2; pass++)
+        for (int k = 0; st == AEROLIN_OK && k < a->nitems; k++) {
+            int what = cli_trim_item_kind(a->items[k].what);
+            if (what < 0 || (what == AEROLIN_TRIM_ITEM_TOLERANCE) != pass)
+                continue;
+            if (!aerolin_trim_item_valid(what, a->items[k].text))
+                return cli_flight_usage_error(a, what == AEROLIN_TRIM_ITEM_XDOT
+                    ? "bad --xdot '%.80s' (expected STATE or STATE=VALUE, VALUE a decimal number)"
+                    : "bad --tolerance '%.80s' (expected EQUATION=TOLERANCE, e.g. der(u)=1e-4)",
+                    a->items[k].text);
+            st = aerolin_trim_apply_item(t, what, a->items[k].text);
         }
-        else if (it->what == CLI_ITEM_TARGET)
-            st = aerolin_trim_add_equation(t, it->text);
-    }
-    /* After every equation exists (those of the kind and of --xdot/--target). */
-    for (int k = 0; st == AEROLIN_OK && k < a->nitems; k++) {
-        const cli_item *it = &a->items[k];
-        char name[128];
-        const char *value = it->what == CLI_ITEM_TOL ? split_assignment(it->text, name, sizeof name)
-                                                  : NULL;
-        double tol;
-        if (it->what != CLI_ITEM_TOL)
-            continue;
-        if (!value || aerolin_parse_number(value, &tol) != AEROLIN_OK)
-            return cli_flight_usage_error(a, "bad --tolerance '%.80s' (expected EQUATION=TOLERANCE, e.g. "
-                                  "der(u)=1e-4)", it->text);
-        st = aerolin_trim_set_tolerance(t, name, tol);
-    }
     if (st != AEROLIN_OK)
         return cli_flight_status(a, st, aerolin_ws_message(ws));
     aerolin_trim_options opts;
@@ -417,7 +367,7 @@ static int trim_step(const cli_flight *a, aerolin_ws *ws, aerolin_trim *t,
 }
 
 
-int cli_flight_setup(cli_flight *a)
+int cli_flight_start(cli_flight *a, aerolin_trim_condition *cond)
 {
     int rc, st = AEROLIN_OK, is_trim = !strcmp(a->cmd, "trim");
     if ((rc = cli_load_model(a->model, &a->lm)) || (rc = resolve_problem(a, a->lm.model)))
@@ -433,8 +383,14 @@ int cli_flight_setup(cli_flight *a)
     if (flight_warn_unused(&a->fw, (const char *const *)a->lm.unused_params,
                            a->lm.nunused_params))
         return cli_flight_status(a, AEROLIN_ERR_NOMEM, "out of memory");
+    return start_point(a, &a->lm, a->ws, cond);
+}
+
+int cli_flight_setup(cli_flight *a)
+{
+    int rc, st = AEROLIN_OK, is_trim = !strcmp(a->cmd, "trim");
     aerolin_trim_condition cond;
-    if ((rc = start_point(a, &a->lm, a->ws, &cond)))
+    if ((rc = cli_flight_start(a, &cond)))
         return rc;
     if (a->kind >= 0) {
         if (!(a->t = aerolin_trim_create(a->ws)))

@@ -63,6 +63,14 @@ int cli_flight_parse(cli_flight *f, const char *cmd, int argc, char **argv,
  * failed trim f->trim_solved is 1 and f->report says why. */
 int cli_flight_setup(cli_flight *f);
 
+/* The first half of cli_flight_setup (what `sweep` uses): loads the model, creates f->ws and
+ * (not for trim) f->fl, applies the point, the trim problem's values and --set, and collects the
+ * trim conditions of --set/--cond into *cond. Returns 0 or an exit status after a message. */
+int cli_flight_start(cli_flight *f, aerolin_trim_condition *cond);
+
+/* The AEROLIN_TRIM_ITEM_* of a CLI_ITEM_* (-1 for --set and --cond). */
+int cli_trim_item_kind(int what);
+
 void cli_flight_free(cli_flight *f);
 
 /* Prints "aerolin CMD: STATUS: message" and returns the exit status for a runtime status. */

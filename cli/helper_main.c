@@ -2,7 +2,8 @@
  *
  * Built twice (cli/CMakeLists.txt): with AEROLIN_HELPER_GEN_ONLY it is aerolin-gen, which links only
  * what gen and explain need (no LAPACKE/OpenBLAS: they are what costs at start-up); otherwise
- * aerolin-run with every subcommand. argv is the command's own: argv[1] is the subcommand. */
+ * aerolin-run with every subcommand. A third time, with AEROLIN_HELPER_MPI, it is aerolin-mpi
+ * (only `sweep`, as an MPI job; built when MPI is found). argv is the command's own: argv[1] is the subcommand. */
 #include <stdio.h>
 #include <string.h>
 
@@ -10,6 +11,9 @@
 #include "explain_cmd.h"
 #ifndef AEROLIN_HELPER_GEN_ONLY
 #include "verify.h"
+#endif
+#ifdef AEROLIN_HELPER_MPI
+#include "sweep.h"
 #endif
 
 /* What every command that loads a compiled model adds to its usage (load.c has the cache). */
@@ -24,6 +28,10 @@ typedef struct command {
 } command;
 
 static const command commands[] = {
+#ifdef AEROLIN_HELPER_MPI
+    /* aerolin-mpi: only the sweep, as an MPI job (sweep_mpi.c) */
+    {"sweep", cli_usage_sweep, cli_sweep_mpi, 1},
+#else
     {"gen", cli_usage_gen, cli_gen, 0},
     {"explain", cli_usage_explain, cli_explain, 0},
 #ifndef AEROLIN_HELPER_GEN_ONLY
@@ -35,7 +43,10 @@ static const command commands[] = {
     {"simulate", cli_usage_simulate, cli_simulate, 1},
     {"response", cli_usage_response, cli_response, 1},
     {"tf", cli_usage_tf, cli_tf, 1},
+    {"sweep", cli_usage_sweep, cli_sweep, 1},
     {"verify", aero_verify_usage, aero_verify_main, 0},
+    {"plot", cli_usage_plot, cli_plot, 0},
+#endif
 #endif
 };
 

@@ -5,11 +5,13 @@
  * This program links libc only, so `aerolin --help` costs well under a millisecond; each subcommand
  * runs in a helper under LIBEXECDIR/aerolin/ (helper_main.c), found relative to this program's real
  * file like the templates: aerolin-gen (gen, explain: no LAPACK/OpenBLAS) and aerolin-run (the
- * commands that load a compiled model, and verify). */
+ * commands that load a compiled model, and verify); `sweep` started by an MPI launcher runs in
+ * aerolin-mpi, the one helper that links MPI (docs/cluster.md). */
 #define _DEFAULT_SOURCE
 #include <errno.h>
 #include <limits.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -35,9 +37,11 @@ static const char *usage_main =
     "  simulate MODEL ...      the nonlinear model under input signals (SUNDIALS CVODE)\n"
     "  response MODEL ...      step, impulse or initial-condition response of the linear model\n"
     "  tf MODEL ...            transfer functions: factored form, poles, transmission zeros\n"
+    "  sweep MODEL --grid ...  trim, linearise and tracked modes over a flight envelope\n"
     "  compile MODEL ...       the compiled model as a shared object (for Python)\n"
     "  explain MODEL ...       the symbolic formula behind each named derivative\n"
     "  verify FILE.dml         run a DAVE-ML file's check cases through generated C\n"
+    "  plot FILE -o OUT.png    draw a sweep, simulation or modes file (gnuplot; PNG or SVG)\n"
     "  help [COMMAND]          this text, or COMMAND's (as `aerolin COMMAND --help`)\n"
     "\n"
     "`aerolin <command> --help` describes each command. `aerolin --version`.\n";
@@ -49,8 +53,22 @@ static const struct {
     {"gen", "aerolin-gen"},       {"explain", "aerolin-gen"}, {"linearize", "aerolin-run"},
     {"trim", "aerolin-run"},      {"modes", "aerolin-run"},   {"check", "aerolin-run"},
     {"verify", "aerolin-run"},    {"compile", "aerolin-run"},   {"simulate", "aerolin-run"},
-    {"response", "aerolin-run"},  {"tf", "aerolin-run"},
+    {"response", "aerolin-run"},  {"tf", "aerolin-run"},     {"plot", "aerolin-run"},
+    {"sweep", "aerolin-run"},
 };
+
+/* Whether an MPI launcher started this process (Open MPI's mpirun, or a PMI/PMIx launcher such as
+ * Slurm's srun): then `sweep` runs in aerolin-mpi, which splits the grid across the ranks. */
+static long mpi_world_size(void)
+{
+    static const char *const vars[] = {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"};
+    for (size_t k = 0; k < sizeof vars / sizeof vars[0]; k++) {
+        const char *v = getenv(vars[k]);
+        if (v && *v)
+            return strtol(v, NULL, 10);
+    }
+    return getenv("PMIX_RANK") || getenv("PMI_RANK") ? 2 : 0;
+}
 
 static const char *helper_of(const char *command)
 {
@@ -118,5 +136,21 @@ int main(int argc, char **argv)
     const char *helper = helper_of(argv[1]);
     if (!helper)
         return unknown_command(argv[1]);
+    long ranks = !strcmp(argv[1], "sweep") ? mpi_world_size() : 0;
+    if (ranks > 0) {
+        char dir[PATH_MAX], path[PATH_MAX + 300];
+        if (cli_exe_dir(dir, sizeof dir) == 0) {
+            snprintf(path, sizeof path, "%s/%s/aerolin-mpi", dir, AEROLIN_BIN_TO_LIBEXEC);
+            if (access(path, X_OK) == 0)
+                return run_helper("aerolin-mpi", argv);
+        }
+        /* Without the MPI helper every rank would run the whole sweep and write the output. */
+        if (ranks > 1) {
+            fprintf(stderr, "aerolin sweep: started as one of %ld MPI ranks, but this aerolin was "
+                    "built without MPI (aerolin-mpi: AEROLIN_MPI=OFF, or no MPI library when it "
+                    "was configured; docs/cluster.md)\n", ranks);
+            return CLI_EXIT_FAIL;
+        }
+    }
     return run_helper(helper, argv);
 }

@@ -5,13 +5,14 @@
 #include <string.h>
 
 #include "flight_setup.h"
+#include "plot.h"
 
 const char cli_usage_simulate[] =
     "usage: aerolin simulate MODEL --input SPEC [--input SPEC ...] --duration T [--dt DT]\n"
     "                        [--linear] [--rtol R] [--atol A] [--limit NAME=LO,HI ...]\n"
     "                        [--table-margin F]\n"
     "                        [--stats] [--point NAME] [--set NAME=VALUE ...] [--trim KIND ...]\n"
-    "                        [--format csv|json|m|mat|text] [-o FILE]\n"
+    "                        [--format csv|json|m|mat|text] [-o FILE] [--plot OUT]\n"
     "Integrates the nonlinear model x' = f(x, x', u) from the point or the trim (its der()\n"
     "terms resolved as linearize does) with SUNDIALS CVODE (BDF, the generated Jacobian),\n"
     "inputs = the point's values plus the signals, and writes one row per output sample\n"
@@ -35,13 +36,15 @@ const char cli_usage_simulate[] =
     "check), or when CVODE fails; the message names what and\n"
     "when. --stats prints what CVODE did (steps, f and Jacobian evaluations) on stderr; the\n"
     "document also holds it as the table 'solver'. Default format csv; mat needs -o FILE;\n"
-    "-o FILE is written atomically. Point and trim options as for linearize (aerolin linearize\n"
+    "-o FILE is written atomically. --plot OUT.png|OUT.svg also draws each state against its\n"
+    "linear model (with --linear) in gnuplot, as `aerolin plot --what time` does.\n"
+    "Point and trim options as for linearize (aerolin linearize\n"
     "--help); --axes and --subsystem do not apply.\n";
 
 typedef struct sim_opts {
     const char **inputs, **limits;
     int ninputs, nlimits, linear, stats;
-    const char *duration, *dt, *rtol, *atol, *table_margin;
+    const char *duration, *dt, *rtol, *atol, *table_margin, *plot;
 } sim_opts;
 
 static int take_option(void *ud, const char *opt, const char *val, int *used)
@@ -52,6 +55,7 @@ static int take_option(void *ud, const char *opt, const char *val, int *used)
                         : !strcmp(opt, "--rtol")   ? &o->rtol
                         : !strcmp(opt, "--atol")   ? &o->atol
                         : !strcmp(opt, "--table-margin") ? &o->table_margin
+                        : !strcmp(opt, "--plot")   ? &o->plot
                                                    : NULL;
     if (!strcmp(opt, "--linear") || !strcmp(opt, "--stats")) {
         *(!strcmp(opt, "--linear") ? &o->linear : &o->stats) = 1;
@@ -225,9 +229,11 @@ static int label_columns(const aerolin_model *m, const aerolin_sim_result *r, in
     return 0;
 }
 
-/* The document: the time table 'simulation' and the table 'solver' (what CVODE did). */
+/* The document: the time table 'simulation' and the table 'solver' (what CVODE did), to path
+ * (NULL: stdout). */
 static int write_document(const cli_flight *f, const aerolin_sim_result *r, int format,
-                          const double *data, int cols, const char **names, const char **units)
+                          const char *path, const double *data, int cols, const char **names,
+                          const char **units)
 {
     static const char *const solver_cols[] = {"t_end", "steps", "rhs_evals", "jac_evals",
                                               "lin_setups", "newton_iters", "error_test_fails",
@@ -246,7 +252,7 @@ static int write_document(const cli_flight *f, const aerolin_sim_result *r, int 
     };
     aerolin_document doc = {f->lin.model->name, "simulate", 2, tables};
     char err[256] = "";
-    int st = aerolin_document_write(&doc, format, f->output, err, sizeof err);
+    int st = aerolin_document_write(&doc, format, path, err, sizeof err);
     return st == AEROLIN_OK ? 0 : cli_flight_status(f, st, err);
 }
 
@@ -270,6 +276,38 @@ static int stopped(const aerolin_sim_result *r, int status)
     fprintf(stderr, "aerolin simulate: stopped by %s (%s), %d rows written: %s\n", why,
             aerolin_status_name(status) ? aerolin_status_name(status) : "?", r->rows, r->message);
     return status < 0 ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
+}
+
+/* --plot OUT: the states against their linear model, drawn from the CSV document (-o FILE when
+ * that is the CSV, else the document written again to a temporary). */
+static int plot_states(const cli_flight *f, const sim_opts *o, const aerolin_sim_result *r,
+                       int format, const double *data, int cols, const char **names,
+                       const char **units)
+{
+    const aerolin_model *m = f->lin.model;
+    size_t len = 1;
+    for (int i = 0; i < m->nx; i++)
+        len += strlen(m->state_names[i]) + 1;
+    char *states = malloc(len), tmp[4096];
+    if (!states) {
+        fprintf(stderr, "aerolin simulate: out of memory\n");
+        return CLI_EXIT_FAIL;
+    }
+    states[0] = '\0';
+    for (int i = 0; i < m->nx; i++)
+        strcat(strcat(states, i ? "," : ""), m->state_names[i]);
+    cli_plot_request req = {.cmd = "simulate", .output = o->plot, .what = "time", .y = states};
+    int own = format != AEROLIN_FORMAT_CSV || !f->output || !strcmp(f->output, "-");
+    int rc = own ? cli_plot_temporary("simulate", tmp, sizeof tmp) : 0, made = own && !rc;
+    if (made)
+        rc = write_document(f, r, AEROLIN_FORMAT_CSV, tmp, data, cols, names, units);
+    req.input = own ? tmp : f->output;
+    if (!rc)
+        rc = cli_plot_render(&req);
+    if (made)
+        remove(tmp);
+    free(states);
+    return rc;
 }
 
 /* Runs the simulation (and the linear model) and writes the table. */
@@ -301,7 +339,9 @@ static int run(cli_flight *f, const sim_opts *o, int format)
             if (ls != AEROLIN_OK)
                 rc = cli_flight_status(f, ls, "the linear model could not be discretised at --dt");
             else
-                rc = write_document(f, &r, format, data, cols, names, names + cols);
+                rc = write_document(f, &r, format, f->output, data, cols, names, names + cols);
+            if (!rc && o->plot && r.rows > 0)
+                rc = plot_states(f, o, &r, format, data, cols, names, names + cols);
         }
         if (o->stats)
             print_stats(&r);
@@ -338,6 +378,8 @@ int cli_simulate(int argc, char **argv)
     if (!rc && (f.axes != AEROLIN_AXES_BODY || f.subsystem != AEROLIN_SUB_FULL))
         rc = cli_flight_usage_error(&f, "the simulation is of the model's own states: --axes and "
                                         "--subsystem do not apply%s", "");
+    if (!rc && o.plot)
+        rc = cli_plot_check_output("simulate", o.plot);
     if (!rc && !o.duration) /* before the model is loaded: the rest needs its names */
         rc = cli_flight_usage_error(&f, "give --duration T (seconds, > 0)%s", "");
     if (!rc)

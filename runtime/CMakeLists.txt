@@ -23,6 +23,8 @@ foreach(rt aerolin_rt aerolin_rt_shared)
   target_link_libraries(${rt} PRIVATE PkgConfig::MATIO)
   # SUNDIALS' CVODE integrates the simulation (sim*.c); aerolin.h names none of its types.
   target_link_libraries(${rt} PRIVATE aerolin::sundials)
+  # OpenMP runs a sweep's lines in parallel (sweep_run.c); aerolin.h names nothing of it.
+  target_link_libraries(${rt} PRIVATE OpenMP::OpenMP_C)
 endforeach()
 set_target_properties(aerolin_rt PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME aerolin_rt_static)
 set_target_properties(aerolin_rt_shared PROPERTIES OUTPUT_NAME aerolin_rt EXPORT_NAME aerolin_rt

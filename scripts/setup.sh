@@ -42,12 +42,16 @@ step() {
 packages=(build-essential cmake pkg-config libginac-dev liblapacke-dev libopenblas-dev
           nettle-dev libxml2-dev clang python3 git
           libsundials-dev libmatio-dev  # simulation (CVODE) and .mat exports
+          libopenmpi-dev openmpi-bin    # aerolin sweep as an MPI job (aerolin-mpi, tests/mpi)
           libclang-rt-14-dev)  # libFuzzer for clang 14, tests/fuzz (scripts/run-fuzz.sh)
 # The real clients the tests hand exports to (scripts/run-tests.sh sets AEROLIN_TEST_CLIENTS=1):
 # Octave with its control package, and Debian's python3 with numpy and scipy.
 if [ -n "${AEROLIN_TEST_CLIENTS:-}" ]; then
   packages+=(octave octave-control python3-numpy python3-scipy)
 fi
+# The pictures (aerolin plot, --plot; docs/plots.md) run gnuplot as a program: any of Debian's
+# gnuplot packages (-nox, -qt, -x11) will do, so gnuplot-nox (no X libraries) only when none is.
+command -v gnuplot >/dev/null 2>&1 || packages+=(gnuplot-nox)
 missing=()
 [ -n "${AEROLIN_SKIP_PACKAGES:-}" ] && packages=()
 for p in "${packages[@]}"; do

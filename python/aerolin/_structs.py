@@ -91,7 +91,8 @@ class aerolin_trim_condition(C.Structure):
 
 
 class aerolin_trim_options(C.Structure):
-    _fields_ = [("max_iterations", C.c_int), ("tolerance", C.c_double), ("log", C.c_void_p)]
+    _fields_ = [("max_iterations", C.c_int), ("tolerance", C.c_double), ("log", C.c_void_p),
+                ("chord", C.c_int)]
 
 
 class aerolin_trim_report(C.Structure):
@@ -113,7 +114,8 @@ class aerolin_trim_report(C.Structure):
                 ("have_linear", C.c_int), ("linear", aerolin_linear),
                 ("problem", C.c_char_p),
                 ("nwarnings", C.c_int), ("warnings", c_char_pp),
-                ("eq_tolerance", c_double_p), ("eq_units", c_char_pp)]
+                ("eq_tolerance", c_double_p), ("eq_units", c_char_pp),
+                ("jacobians", C.c_int)]
 
 
 class aerolin_flight_derivative(C.Structure):

@@ -647,6 +647,27 @@ typedef struct aerolin_trim_options {
     double tolerance;   /* 1e-10 on max_i |r_i| / s_i (the unscaled residuals have
                            their own, aerolin_trim_set_tolerance) */
     FILE *log;          /* NULL, or one line per iteration */
+    int chord;          /* 0 (default): a Jacobian at every accepted iterate (full Newton).
+                           1: chord steps, for warm starts (a sweep point started from its
+                           neighbour's solution). The solve starts from the LU of the Jacobian
+                           kept from the last successful solve on this trim object, when that
+                           solve had the same free variables and equations (by variable and
+                           equation, whatever the targets, bounds, scales and guesses:
+                           re-running aerolin_trim_setup for a new condition keeps it); each
+                           chord step costs a residual evaluation without Jacobians. It keeps
+                           that Jacobian while every step lowers the scaled residual's 2-norm
+                           at least fourfold; a step that does not (or a model failure on it)
+                           takes a fresh Jacobian at the current iterate, and the solve goes
+                           on as full Newton (the Levenberg-Marquardt fallback and the bounds
+                           as without chord). The chord iterate that meets the tolerances is
+                           the solution (no polish: it differs from the full Newton one, which
+                           polishes to rounding, within what the tolerances allow); there
+                           the Jacobian is taken once (condition number, bounds, the next
+                           solve's chord matrix). report.jacobians counts the Jacobians. With
+                           no Jacobian kept, or another problem, chord = 1 is full Newton.
+                           The result depends, within the tolerances, on the kept Jacobian:
+                           for results independent of what the object solved before, start
+                           each sequence with chord = 0 (the sweep does, on each line). */
 } aerolin_trim_options;
 
 void aerolin_trim_options_init(aerolin_trim_options *o);
@@ -671,9 +692,10 @@ typedef struct aerolin_trim_report {
     const double *eq_scale;           /* s_i */
     double max_scaled_residual;       /* max_i |r_i| / s_i */
     int evaluated;                    /* 0: set-up error, eq_value/residual are 0 */
-    int iterations, evaluations;      /* Newton/LM iterations; residual evaluations
-                                         (linearisations), not counting the central
-                                         differences of parameter columns */
+    int iterations, evaluations;      /* Newton/LM (and chord) iterations; residual
+                                         evaluations (linearisations; with chord, the
+                                         chord steps' residuals alone), not counting the
+                                         central differences of parameter columns */
     double condition_number;          /* 2-norm, of the scaled Jacobian S^-1 J D
                                          at the final iterate (dgesvd) */
     const char *message;              /* "" on a clean success, a note (e.g. a
@@ -693,6 +715,12 @@ typedef struct aerolin_trim_report {
                                          (aerolin_trim_set_tolerance, else the default) */
     const char *const *eq_units;      /* each residual's unit: "ft/s^2" for der(u) of a u in
                                          ft/s, an output's unit, rad; "" if unknown */
+    int jacobians;                    /* Jacobians of the residuals taken: full Newton
+                                         one at the start and one per accepted step, the
+                                         polish included (at most iterations + 4); from a
+                                         kept chord Jacobian one at the solution (1 on a
+                                         smooth warm line), or after a refresh one there and
+                                         then full Newton's */
 } aerolin_trim_report;
 
 /* Solves. On success (0) the workspace's current point holds the trim point
@@ -1436,6 +1464,205 @@ int aerolin_sim_set_limit(aerolin_sim *s, const char *name, double lower, double
  * AEROLIN_ERR_NOMEM. */
 int aerolin_sim_run(aerolin_sim *s, const double *x0, const double *u0, const double *p,
                     const aerolin_sim_options *opts, aerolin_sim_result *out);
+
+/* ---- envelope sweeps (issue 12) ----
+ * The same analysis over a grid of flight conditions and parameters (or a list of scattered
+ * points): at every point a trim (or none), the linearisation at it, the flight derivatives and
+ * extra outputs asked for, and the modes of one subsystem; afterwards the modes are tracked
+ * across the points (branch ids, docs/tracking.md). docs/sweep.md is the manual.
+ *
+ * Trim items from text, as the aerolin command's --free, --xdot, --target and --tolerance:
+ *   FREE       "NAME" or "NAME[LO,HI]" (either bound may be empty): a free variable; for a
+ *              variable the set-up frees already, its new bounds
+ *   XDOT       "STATE" or "STATE=VALUE": the equation der(STATE) = VALUE (default 0)
+ *   TARGET     "NAME=VALUE" or "der(s)=VALUE": aerolin_trim_add_equation
+ *   TOLERANCE  "EQUATION=TOL": aerolin_trim_set_tolerance (apply after every equation exists)
+ * aerolin_trim_item_valid checks the text's form alone (1 valid, 0 not; FREE and TARGET are
+ * checked against the problem when applied). aerolin_trim_apply_item returns what the
+ * underlying call returns (message in the workspace); AEROLIN_ERR_VALUE for a malformed item. */
+enum { AEROLIN_TRIM_ITEM_FREE = 0, AEROLIN_TRIM_ITEM_XDOT, AEROLIN_TRIM_ITEM_TARGET,
+       AEROLIN_TRIM_ITEM_TOLERANCE };
+int aerolin_trim_item_valid(int what, const char *text);
+int aerolin_trim_apply_item(aerolin_trim *t, int what, const char *text);
+
+/* Points: the grid in row-major order (the first axis the slowest, the last the fastest), or
+ * the rows of aerolin_sweep_set_points in order; results are always in that order.
+ * Continuation, independent of threads and MPI ranks: the LINE AXIS is the axis with the most
+ * values (ties: the last of them); a LINE is the set of points that differ only in it (a
+ * points list is cut into lines of AEROLIN_SWEEP_POINTS_LINE consecutive rows). Phase 1
+ * (serial): the first point of each line, in line order, each from the previous seed's solution
+ * (seed 0 from the base guess). Phase 2 (lines in parallel, OpenMP): each line from its seed,
+ * point i from point i-1. A start from a neighbour that fails is retried from the base guess
+ * (restarted = 1); a failed neighbour is skipped (its own predecessor's solution is used, the
+ * base guess if none). Every point's computation is thus fixed by the grid: the results are
+ * the same, bit for bit, for any thread count and any split of the lines.
+ * The base guess of a point: the base point with the point's axis values, then the trim's
+ * set-up (which writes its conditions); a continued start then replaces the free variables'
+ * values by the neighbour's solution.
+ * Threads: each has its own workspace, trim, flight workspace and tracking storage, all
+ * allocated (through the base workspace's allocator) before the first point; the per-point
+ * path allocates nothing. OpenBLAS is set to one thread of its own during a parallel run (and
+ * restored after), so dgeev calls from several threads neither race nor oversubscribe. */
+#define AEROLIN_SWEEP_POINTS_LINE 64
+#define AEROLIN_SWEEP_MESSAGE_SIZE 256 /* a point's message, truncated to fit */
+
+typedef struct aerolin_sweep aerolin_sweep;
+
+typedef struct aerolin_sweep_options {
+    int threads;         /* 0: OpenMP's default (OMP_NUM_THREADS, else the cores); 1: serial */
+    int continuation;    /* 1 (default): start from the converged neighbour; 0: base guess */
+    int chord;           /* 1 (default): reuse Jacobians between points (trim option `chord`,
+                            when the runtime has it) */
+    int axes;            /* aerolin_axes of derivatives and modes (default body) */
+    int subsystem;       /* aerolin_subsystem of the modes (default full) */
+    int track;           /* 1 (default): track mode branches in aerolin_sweep_finish */
+    aerolin_trim_options trim; /* log must be NULL with more than one thread */
+    void (*progress)(void *ud, long done, long total); /* from one thread at a time; NULL.
+                            Called with done = 0 after every allocation, then after points,
+                            and with done = total once every point is done. */
+    void *progress_ud;
+} aerolin_sweep_options;
+void aerolin_sweep_options_init(aerolin_sweep_options *o);
+
+/* base: a workspace holding the base point (after the named point, a problem's values and
+ * --set); its point is copied and its allocator used for everything. NULL on out of memory
+ * (base's message set). */
+aerolin_sweep *aerolin_sweep_create(aerolin_ws *base);
+void aerolin_sweep_free(aerolin_sweep *s);
+/* The message of the last error ("" if none). */
+const char *aerolin_sweep_message(const aerolin_sweep *s);
+
+/* The trim at every point: kind -1 = none (linearise at each point), a built-in kind with the
+ * base condition c (may be NULL; copied), or problem != NULL: a named trim problem (its values
+ * must already be in the base point: aerolin_ws_use_trim_values). AEROLIN_ERR_UNKNOWN for an
+ * unknown problem, AEROLIN_ERR_VALUE for a bad kind. */
+int aerolin_sweep_set_trim(aerolin_sweep *s, int kind, const char *problem,
+                           const aerolin_trim_condition *c);
+/* Further trim items (AEROLIN_TRIM_ITEM_*, text copied), applied at every point after the
+ * kind's set-up in order, tolerances last. AEROLIN_ERR_VALUE for a malformed one. */
+int aerolin_sweep_add_trim_item(aerolin_sweep *s, int what, const char *text);
+
+/* A grid axis: "NAME=LO:HI:STEP" (LO, LO+STEP, ... up to HI, included within STEP*1e-9; STEP
+ * may be negative when HI < LO, never 0) or "NAME=V1,V2,..." (a list; a single value is a
+ * one-value axis). Values are decimal numbers, angles of a condition may carry "deg". NAME is
+ * a trim condition (V gamma bank turn_rate n load_factor pitch_rate rho h) when a trim is set
+ * and the name is a condition and no state, input or parameter of the model (rho and h are
+ * conditions either way), as --set decides; otherwise a state, input or parameter.
+ * Call after aerolin_sweep_set_trim. At most 16 axes and 10^8 points.
+ * AEROLIN_ERR_VALUE (malformed, the message says how), AEROLIN_ERR_UNKNOWN (name),
+ * AEROLIN_ERR_ARGUMENT (an axis named twice, points already set). */
+int aerolin_sweep_add_axis(aerolin_sweep *s, const char *spec);
+int aerolin_sweep_add_axis_values(aerolin_sweep *s, const char *name, int n, const double *v);
+/* Scattered points instead of a grid: npoints rows of ncols values (row-major, copied); each
+ * column named as an axis is. */
+int aerolin_sweep_set_points(aerolin_sweep *s, int ncols, const char *const *names,
+                             long npoints, const double *values);
+/* An extra output column per point: a flight derivative by name or key ("L'_p" or "Lp_p",
+ * in the sweep's axes), a named model derivative, an output, a state, an input or a parameter
+ * of the model (searched in that order after the flight derivatives). An unknown name is
+ * AEROLIN_ERR_UNKNOWN when aerolin_sweep_run starts. */
+int aerolin_sweep_add_output(aerolin_sweep *s, const char *name);
+
+long aerolin_sweep_npoints(const aerolin_sweep *s);
+long aerolin_sweep_nlines(const aerolin_sweep *s);
+/* All points (phase 1 then phase 2), then aerolin_sweep_finish. A failed point is not an error
+ * of the run: AEROLIN_OK unless the set-up is wrong (an unknown output, a trim whose set-up
+ * fails at every point the same way: AEROLIN_ERR_*) or memory runs out. */
+int aerolin_sweep_run(aerolin_sweep *s, const aerolin_sweep_options *o);
+/* For MPI: phase 1, then lines [line_begin, line_end) only (no finish). */
+int aerolin_sweep_run_lines(aerolin_sweep *s, const aerolin_sweep_options *o,
+                            long line_begin, long line_end);
+/* The points of a line (their indices, in line order; points NULL: just the count). */
+long aerolin_sweep_line_points(const aerolin_sweep *s, long line, long *points);
+/* One point's result as a flat record (for MPI gathers): the size is fixed once the sweep
+ * has run (or after aerolin_sweep_prepare); pack/unpack need it. */
+size_t aerolin_sweep_record_size(const aerolin_sweep *s);
+int aerolin_sweep_pack(const aerolin_sweep *s, long point, void *record);
+int aerolin_sweep_unpack(aerolin_sweep *s, long point, const void *record);
+/* Allocates the results and per-thread contexts for o without running anything (what run
+ * does first; for a rank that only unpacks). */
+int aerolin_sweep_prepare(aerolin_sweep *s, const aerolin_sweep_options *o);
+/* Tracking post-pass (branch ids, names, events) once every point is present. */
+int aerolin_sweep_finish(aerolin_sweep *s, const aerolin_sweep_options *o);
+
+/* Results (valid until the sweep is freed). */
+typedef struct aerolin_sweep_mode {
+    double re, im, wn, zeta;   /* im > 0: the pair re +- i im */
+    int kind;                  /* the classifier's aerolin_mode_kind at this point */
+    int branch;                /* tracked branch id (index into the branches), -1 untracked */
+} aerolin_sweep_mode;
+typedef struct aerolin_sweep_point {
+    long index;
+    int status;                /* AEROLIN_OK or the failure's status */
+    const char *message;       /* "" or the failure (trim / linearise / modes) */
+    const double *grid;        /* the axis values of this point */
+    const double *free_values; /* the trim's free variables (NaN on failure) */
+    const double *outputs;     /* the extra outputs (NaN on failure) */
+    int iterations, jacobians, restarted; /* restarted: the neighbour start failed */
+    int nmodes;
+    const aerolin_sweep_mode *modes;
+    long predecessor;          /* the point it continued from (tracking), -1 none */
+} aerolin_sweep_point;
+int aerolin_sweep_point_get(const aerolin_sweep *s, long k, aerolin_sweep_point *out);
+/* Names and units of the columns: the axes, the trim's free variables, the outputs. */
+int aerolin_sweep_naxes(const aerolin_sweep *s);
+const char *aerolin_sweep_axis_name(const aerolin_sweep *s, int k, const char **unit);
+int aerolin_sweep_nfree(const aerolin_sweep *s);
+const char *aerolin_sweep_free_name(const aerolin_sweep *s, int k, const char **unit);
+int aerolin_sweep_noutputs(const aerolin_sweep *s);
+const char *aerolin_sweep_output_name(const aerolin_sweep *s, int k, const char **unit);
+/* The threads (contexts) of the last preparation (0 before). */
+int aerolin_sweep_threads(const aerolin_sweep *s);
+/* Counts of the last run: failed points, restarted points. */
+long aerolin_sweep_nfailed(const aerolin_sweep *s);
+long aerolin_sweep_nrestarted(const aerolin_sweep *s);
+
+enum { AEROLIN_BRANCH_START = 0, AEROLIN_BRANCH_COALESCE, AEROLIN_BRANCH_SPLIT,
+       AEROLIN_BRANCH_LOST };
+typedef struct aerolin_sweep_branch {
+    int id;
+    int kind;                  /* the tracked name: aerolin_mode_kind */
+    const char *name;
+    int oscillatory;
+    long first_point, last_point, npoints;
+    int event;                 /* AEROLIN_BRANCH_START, _COALESCE (two real -> one pair),
+                                  _SPLIT (one pair -> two real), _LOST */
+    int parent1, parent2;      /* branch ids it came from, -1 */
+    long event_point;          /* where it began */
+    int end;                   /* how it ended: AEROLIN_BRANCH_START (it did not),
+                                  _COALESCE (with another real branch into child1), _SPLIT
+                                  (into child1 and child2), _LOST (no successor continues it) */
+    long end_point;            /* the first point (by index) of that end, -1 */
+    int child1, child2;        /* the branch ids it became, -1 */
+} aerolin_sweep_branch;
+int aerolin_sweep_nbranches(const aerolin_sweep *s);
+int aerolin_sweep_branch_get(const aerolin_sweep *s, int id, aerolin_sweep_branch *out);
+/* The output table (docs/sweep.md): AEROLIN_FORMAT_CSV, _JSON, or _M, _MAT through
+ * aerolin_document_write. path NULL or "-": out (stdout if out is NULL); a path is written
+ * atomically. AEROLIN_ERR_IO, AEROLIN_ERR_ARGUMENT (MAT without a path). */
+int aerolin_sweep_write(const aerolin_sweep *s, int format, const char *path, FILE *out);
+
+/* ---- mode tracking (issue 12, H2) ----
+ * Nondimensional eigenvectors: what the sweep's mode tracking compares (docs/tracking.md) and
+ * the modes document's mode_nd_* tables show. Per state of a mode set, the factor scale_i that
+ * makes x_i nondimensional (x_hat_i = scale_i x_i):
+ *   u, v, w      1 / V0             (u_hat = u/V0, beta ~ v/V0, alpha ~ w/V0: small perturbations)
+ *   p, r         b / (2 V0)         (p_hat, r_hat)
+ *   q            cbar / (2 V0)      (q_hat)
+ *   anything else (phi, theta, psi, alpha, beta, further states) 1
+ * b is the model's parameter "b", else "span", "bspan" or "b_ref" (the first that exists);
+ * cbar is "cbar", else "c", "chord", "mac" or "c_ref". Values come from p (the point's
+ * parameters; NULL: the model's defaults). Without the parameter (or with m NULL, a hand-built
+ * system) the length is taken as 2 model length units, so that rate's factor is 1 / V0 (the
+ * F-16 model computes b and cbar inside its equations and has no such parameters).
+ * V0 is the trim speed (aerolin_statespace.V0). Errors: AEROLIN_ERR_ARGUMENT (NULL s or scale),
+ * AEROLIN_ERR_VALUE (V0 not positive and finite while a velocity or rate state is present; a
+ * recognised length parameter that is not positive and finite). */
+int aerolin_mode_nondim_scales(const aerolin_model *m, const double *p, const aerolin_mode_set *s,
+                               double V0, double *scale);
+/* The nondimensional name of a state: u -> "u_hat", v -> "beta", w -> "alpha", p -> "p_hat",
+ * q -> "q_hat", r -> "r_hat"; any other state keeps its name (returned as given). */
+const char *aerolin_mode_nondim_name(const char *state);
 
 #ifdef __cplusplus
 }

@@ -52,16 +52,6 @@ int aerolin_axes_parse(const char *text, int *axes)
 
 /* ---- creation -------------------------------------------------------------- */
 
-static void *default_alloc(void *ud, void *ptr, size_t size)
-{
-    (void)ud;
-    if (size == 0) {
-        free(ptr);
-        return NULL;
-    }
-    return malloc(size);
-}
-
 static int find(const char *const *names, int n, const char *name)
 {
     for (int i = 0; names && i < n; i++)
@@ -161,7 +151,7 @@ aerolin_flight *aerolin_flight_create_ex(const aerolin_model *m, aerolin_alloc_f
         }
     }
     if (!alloc)
-        alloc = default_alloc;
+        alloc = rt_default_alloc;
     aerolin_flight probe = {.m = m, .nx = m->nx, .nu = m->nu, .ny = m->ny, .np = m->np,
                             .nd = m->nderiv};
     carver c = {NULL, 0};
@@ -290,6 +280,11 @@ int rt_flight_check_linear(aerolin_flight *fl, const aerolin_linear *in)
                   {"yx", in->yx, 'O', 'S'},  {"yxd", in->yxd, 'O', 'S'}, {"yu", in->yu, 'O', 'I'}};
     for (size_t a = 0; a < sizeof arrays / sizeof arrays[0]; a++) {
         int rows = dim_of(fl, arrays[a].rowk), cols = arrays[a].colk ? dim_of(fl, arrays[a].colk) : 1;
+        double acc = 0.0; /* NaN if any value is NaN or infinite: then find and name it */
+        for (int k = 0; k < rows * cols; k++)
+            acc += arrays[a].v[k] - arrays[a].v[k];
+        if (acc == 0.0)
+            continue;
         for (int j = 0; j < cols; j++)
             for (int i = 0; i < rows; i++) {
                 double v = arrays[a].v[i + j * rows];

@@ -238,11 +238,11 @@ static void sync_directory(const char *path)
     }
 }
 
-/* The temporary's content: the text writer through a stream, or matio by name. */
-static int fill_temporary(const aerolin_document *doc, int format, int fd, const char *tmp,
-                          char *err, size_t errlen)
+/* The temporary's content: fill through a stream, or (doc given) matio by name. */
+static int fill_temporary(const aerolin_document *doc, rt_fill_stream fill, void *ud, int fd,
+                          const char *tmp, char *err, size_t errlen)
 {
-    if (format == AEROLIN_FORMAT_MAT) {
+    if (doc) {
         close(fd);
         int s = rt_export_mat(doc, tmp, err, errlen);
         if (s)
@@ -257,7 +257,7 @@ static int fill_temporary(const aerolin_document *doc, int format, int fd, const
         close(fd);
         return fail(err, errlen, AEROLIN_ERR_IO, "cannot write %s: %s", tmp, strerror(e));
     }
-    write_text(doc, format, out);
+    fill(ud, out);
     int bad = fflush(out) != 0 || ferror(out) || fsync(fileno(out)) != 0;
     int e = errno;
     if (fclose(out) != 0 && !bad) {
@@ -269,8 +269,9 @@ static int fill_temporary(const aerolin_document *doc, int format, int fd, const
     return AEROLIN_OK;
 }
 
-static int write_file(const aerolin_document *doc, int format, const char *path, char *err,
-                      size_t errlen)
+/* path atomically: the .mat of doc, or (doc NULL) what fill writes. */
+static int write_file(const aerolin_document *doc, rt_fill_stream fill, void *ud, const char *path,
+                      char *err, size_t errlen)
 {
     /* The rename would replace whatever path is: a device (/dev/null), a FIFO or a socket
      * would become a regular file. Only a regular file (or nothing) is replaced. */
@@ -284,7 +285,7 @@ static int write_file(const aerolin_document *doc, int format, const char *path,
     if (fd < 0)
         return fail(err, errlen, AEROLIN_ERR_IO, "cannot create a file next to %s: %s", path,
                     strerror(errno));
-    int s = fill_temporary(doc, format, fd, tmp, err, errlen);
+    int s = fill_temporary(doc, fill, ud, fd, tmp, err, errlen);
     if (s == AEROLIN_OK && rename(tmp, path) != 0)
         s = fail(err, errlen, AEROLIN_ERR_IO, "cannot rename %s to %s: %s", tmp, path,
                  strerror(errno));
@@ -294,6 +295,22 @@ static int write_file(const aerolin_document *doc, int format, const char *path,
     }
     sync_directory(path);
     return AEROLIN_OK;
+}
+
+int rt_write_atomic(const char *path, rt_fill_stream fill, void *ud, char *err, size_t errlen)
+{
+    return write_file(NULL, fill, ud, path, err, errlen);
+}
+
+typedef struct text_job {
+    const aerolin_document *doc;
+    int format;
+} text_job;
+
+static void fill_text(void *ud, FILE *out)
+{
+    const text_job *j = ud;
+    write_text(j->doc, j->format, out);
 }
 
 int aerolin_document_write(const aerolin_document *doc, int format, const char *path, char *err,
@@ -314,8 +331,10 @@ int aerolin_document_write(const aerolin_document *doc, int format, const char *
     int s = check_document(doc, err, errlen);
     if (s)
         return s;
+    text_job job = {doc, format};
     if (!to_stdout)
-        return write_file(doc, format, path, err, errlen);
+        return write_file(format == AEROLIN_FORMAT_MAT ? doc : NULL, fill_text, &job, path, err,
+                          errlen);
     write_text(doc, format, stdout);
     if (fflush(stdout) != 0 || ferror(stdout))
         return fail(err, errlen, AEROLIN_ERR_IO, "cannot write to stdout: %s", strerror(errno));

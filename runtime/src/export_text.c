@@ -110,8 +110,8 @@ static void csv_field(const char *s, FILE *out)
 }
 
 /* NaN, Inf and -Inf as Octave's dlmread and script parser and Python's float() read them (the CSV
- * and the .m write numbers alike). */
-static void csv_number(double v, FILE *out)
+ * and the .m write numbers alike; so does the sweep's table). */
+void rt_put_number(double v, FILE *out)
 {
     if (isnan(v))
         fputs("NaN", out);
@@ -161,7 +161,7 @@ void rt_export_csv(const aerolin_document *doc, FILE *out)
                     fputc(',', out);
             }
             for (int j = 0; j < t->cols; j++) {
-                csv_number(entry(t, i, j), out);
+                rt_put_number(entry(t, i, j), out);
                 if (j + 1 < t->cols)
                     fputc(',', out);
             }
@@ -273,7 +273,7 @@ static void m_table(const aerolin_table *t, FILE *out)
             for (int j = 0; j < t->cols; j++) {
                 if (j)
                     fputs(", ", out);
-                csv_number(entry(t, i, j), out);
+                rt_put_number(entry(t, i, j), out);
             }
             fputs(";\n", out);
         }

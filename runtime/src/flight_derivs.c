@@ -224,8 +224,9 @@ int aerolin_flight_derivatives(aerolin_flight *fl, const aerolin_linear *body, i
     } else if (axes != AEROLIN_AXES_BODY) {
         return rt_flight_fail(fl, AEROLIN_ERR_ARGUMENT, "unknown axes %d", axes);
     }
-    aerolin_linear rl;
-    rt_flight_rotate_into(fl, body, angle, &fl->drv, &rl);
+    aerolin_linear rl = *body; /* body axes: read in place (the rotation would copy it) */
+    if (angle != 0.0)
+        rt_flight_rotate_into(fl, body, angle, &fl->drv, &rl);
 
     dctx c = {.fl = fl, .r = &rl, .primed_det = 1.0};
     double vv = 0.0;

@@ -1,5 +1,6 @@
 /* modes.c - eigenvalues and eigenvectors (dgeev) of a linear system, naming of the flight modes from the eigenvectors, damp-style and JSON printers. */
 #include "aerolin.h"
+#include "rt_internal.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -39,6 +40,7 @@ struct aerolin_modal {
     int lwork;
     double *scaled;   /* 2 nmax: real and imaginary parts of one scaled vector */
     int *order;       /* nmax: sort permutation of the eigenvalue indices */
+    int *role;        /* nmax: the naming role of each state (found once per system) */
     modal_slot slot[MODAL_SLOTS];
 };
 
@@ -54,16 +56,6 @@ static int modal_fail(aerolin_modal *mw, int status, const char *fmt, ...)
 const char *aerolin_modal_message(const aerolin_modal *mw)
 {
     return mw ? mw->message : "";
-}
-
-static void *default_alloc(void *ud, void *ptr, size_t size)
-{
-    (void)ud;
-    if (size == 0) {
-        free(ptr);
-        return NULL;
-    }
-    return malloc(size);
 }
 
 /* Optimal dgeev workspace for order n with both eigenvector sides off and the
@@ -106,6 +98,7 @@ static void layout(aerolin_modal *mw, carver *c)
     mw->work = carve(c, (size_t)mw->lwork * d);
     mw->scaled = carve(c, 2 * n * d);
     mw->order = carve(c, n * sizeof(int));
+    mw->role = carve(c, n * sizeof(int));
     for (int k = 0; k < MODAL_SLOTS; k++) {
         modal_slot *s = &mw->slot[k];
         s->modes = carve(c, n * sizeof(aerolin_mode));
@@ -133,7 +126,7 @@ aerolin_modal *aerolin_modal_create_ex(int nmax, aerolin_alloc_fn alloc, void *u
         return NULL;
     }
     if (!alloc)
-        alloc = default_alloc;
+        alloc = rt_default_alloc;
     /* Query once per size used: the full order and the 4x4 subsystems. */
     int lwork = query_lwork(nmax);
     if (lwork > 0 && nmax >= SUBSYSTEM_ORDER) {
@@ -322,7 +315,7 @@ static int load_system(aerolin_modal *mw, const aerolin_statespace *ss)
     for (int i = 0; i < n; i++) {
         if (!ss->state_names[i])
             return modal_fail(mw, AEROLIN_ERR_ARGUMENT, "modes: state %d has no name", i);
-        int r = role_of(ss->state_names[i]);
+        int r = mw->role[i] = role_of(ss->state_names[i]);
         has_velocity |= r == R_U || r == R_V || r == R_W;
     }
     if (has_velocity && !(ss->V0 > 0.0 && isfinite(ss->V0)))
@@ -355,7 +348,7 @@ static void describe_mode(aerolin_modal *mw, const aerolin_statespace *ss, modal
     double total = 0.0;
     int largest = 0;
     for (int i = 0; i < n; i++) {
-        int r = role_of(ss->state_names[i]);
+        int r = mw->role[i];
         double scale = (r == R_U || r == R_V || r == R_W) ? 1.0 / ss->V0 : 1.0;
         xr[i] = vre[i] * scale;
         xi[i] = osc ? vim[i] * scale : 0.0;
@@ -366,7 +359,7 @@ static void describe_mode(aerolin_modal *mw, const aerolin_statespace *ss, modal
     }
     double *share = slot->share + (size_t)k * n;
     for (int i = 0; i < n; i++) {
-        int r = role_of(ss->state_names[i]);
+        int r = mw->role[i];
         double m2 = xr[i] * xr[i] + xi[i] * xi[i];
         share[i] = total > 0.0 ? m2 / total : 0.0;
         if (r == R_OTHER) {
@@ -404,7 +397,7 @@ static void describe_mode(aerolin_modal *mw, const aerolin_statespace *ss, modal
         want = R_PHI;
     int ref = largest;
     for (int i = 0; i < n && want != R_OTHER; i++)
-        if (role_of(ss->state_names[i]) == want &&
+        if (mw->role[i] == want &&
             hypot(xr[i], xi[i]) > REF_NEGLIGIBLE * pr.largest)
             ref = i;
     md->ref = ref;

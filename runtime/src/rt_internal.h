@@ -19,12 +19,15 @@
  *   trim_*.c         condition, trim (the problem), eval, report, solve, kinds, print:
  *                    the order and what each holds are in trim_internal.h
  *   modes.c          eigen-analysis and mode names; knows neither the workspace nor the axes
+ *   track.c, track_resolve.c  mode tracking across sweeps: nondimensional scales, capture,
+ *                    matching; branches (track_internal.h; called by sweep*.c)
  *   axes.c           the flight workspace              then flight_derivs.c, flight_print.c
  *   report.c         the combined text and JSON reports
  *   expm.c, lsim.c, response.c  e^A; exact ZOH discretisation; step/impulse/initial responses
  *   tf_reduce.c, tf.c, tf_format.c  transfer functions: minimal realisation, poles and zeros, text
  *   export*.c        documents as text, CSV, JSON, .m, .mat (order in export_internal.h)
  *   signal*.c, sim*.c  input signals, then the CVODE simulation (order in sim_internal.h)
+ *   sweep*.c         envelope sweeps over everything above (order in sweep_internal.h)
  *   check_main.c     the per-model check program's command line
  *
  * When a lower file needs something of a higher one, move that piece down (here: the default
@@ -76,6 +79,8 @@ struct aerolin_ws {
     double *gecon_work;    /* 4 nx */
     int *gecon_iwork;      /* nx */
     int nw_iterations;     /* of the last aerolin_resolve_xd */
+    int nw_jacobians;      /* jac calls of the last aerolin_resolve_xd */
+    int lu_ok;             /* lu holds the factors of I - nw_fxd (rt_factor_implicit) */
 
     /* numeric Jacobians */
     double *nj_x, *nj_xd, *nj_u;             /* perturbed copies */
@@ -100,10 +105,25 @@ struct aerolin_ws {
 /* aerolin_parse_number on the text [begin, end) (white space around it allowed). */
 RT_HIDDEN int rt_parse_span(const char *begin, const char *end, double *value);
 
+/* ---- export.c, export_text.c: files and numbers every writer shares ---- */
+
+/* Writes everything to out; errors are seen by the caller through ferror(out). */
+typedef void (*rt_fill_stream)(void *ud, FILE *out);
+/* path written atomically: a regular file or nothing there (else refused), a temporary next to
+ * it filled by fill, synced, renamed over path, the directory synced; on any error no file and
+ * AEROLIN_ERR_IO with the reason in err. */
+RT_HIDDEN int rt_write_atomic(const char *path, rt_fill_stream fill, void *ud, char *err,
+                              size_t errlen);
+/* %.17g, and NaN, Inf, -Inf as Octave's dlmread and Python's float() read them. */
+RT_HIDDEN void rt_put_number(double v, FILE *out);
+
 /* ---- rt_util.c ---- */
 
 /* Formats the message into ws->message (what aerolin_ws_message returns); returns status. */
 RT_HIDDEN int rt_fail(aerolin_ws *ws, int status, const char *fmt, ...) RT_PRINTF(3, 4);
+
+/* malloc/free as an aerolin_alloc_fn: the allocator when a caller gives none. */
+RT_HIDDEN void *rt_default_alloc(void *ud, void *ptr, size_t size);
 
 /* Names for messages and labels; "" for a missing unit. */
 RT_HIDDEN const char *rt_unit(const char *const *units, int i);
@@ -153,9 +173,25 @@ RT_HIDDEN const char *rt_trim_problem_invalid(const aerolin_model *m, const aero
 
 /* ---- linearize.c ---- */
 
-/* Factors I - fxd into ws->lu/ws->ipiv; AEROLIN_SINGULAR if it is singular
- * or its reciprocal 1-norm condition number is below n eps. */
+/* Factors I - fxd into ws->lu/ws->ipiv (and copies fxd to ws->nw_fxd: ws->lu_ok);
+ * AEROLIN_SINGULAR if it is singular or its reciprocal 1-norm condition number is below
+ * n eps (no estimate when ||fxd||_1 < 1/2, which bounds it by 1/3). */
 RT_HIDDEN int rt_factor_implicit(aerolin_ws *ws, const double *fxd, const char *context);
+
+/* The reciprocal 1-norm condition number of the n x n matrix of norm anorm whose dgetrf
+ * factors are lu, ipiv, estimated as dgecon does (||A^-1||_1 from below by Hager's method):
+ * up to RT_SMALL_RCOND_MAX with plain triangular solves (dgecon's scaled, overflow-proof ones
+ * cost several times the whole factorisation at these sizes), else by dgecon. work: 4 n,
+ * iwork: n. -1 if dgecon fails. */
+#define RT_SMALL_RCOND_MAX 24 /* and the largest order factored by rt_lu_factor */
+RT_HIDDEN double rt_lu_rcond(int n, const double *lu, const int *ipiv, double anorm,
+                             double *work, int *iwork);
+/* Solves A x = b in place from dgetrf's factors (one right-hand side; dgetrs's arithmetic
+ * without its call overhead, for the small systems of the Newton iterations). */
+RT_HIDDEN void rt_lu_solve(int n, const double *lu, const int *ipiv, double *b);
+/* dgetf2's LU with partial pivoting of the n x n a in place (ipiv 1-based, as LAPACK's),
+ * without the call overhead, for small systems: 0, or k > 0 if U(k,k) is 0. */
+RT_HIDDEN int rt_lu_factor(int n, double *a, int *ipiv);
 
 /* 0 if x, u and p are finite, else AEROLIN_ERR_VALUE naming the variable. */
 RT_HIDDEN int rt_check_args(aerolin_ws *ws, const double *x, const double *u, const double *p);

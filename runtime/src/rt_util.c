@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 int rt_fail(aerolin_ws *ws, int status, const char *fmt, ...)
@@ -127,4 +128,15 @@ void aerolin_print_json_string(const char *s, FILE *out)
         }
     }
     fputc('"', out);
+}
+
+/* The allocator of every *_create without _ex: malloc, and free for size 0 (aerolin_alloc_fn). */
+void *rt_default_alloc(void *ud, void *ptr, size_t size)
+{
+    (void)ud;
+    if (size == 0) {
+        free(ptr);
+        return NULL;
+    }
+    return malloc(size);
 }

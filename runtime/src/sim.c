@@ -82,7 +82,7 @@ int rt_sim_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *user)
     int rc = aerolin_resolve_xd(s->ws, x, s->u, s->p, s->xd);
     s->model_f_calls += s->ws->nw_iterations;
     if (!s->ws->explicit_model)
-        s->model_jac_calls += s->ws->nw_iterations;
+        s->model_jac_calls += s->ws->nw_jacobians;
     if (rc != AEROLIN_OK)
         return rhs_failed(s, t, rc, aerolin_ws_message(s->ws));
     memcpy(s->xd_guess, s->xd, sizeof(double) * (size_t)s->nx);

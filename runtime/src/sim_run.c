@@ -130,7 +130,7 @@ static int record(aerolin_sim *s, int k, double t, const double *x)
         return rt_sim_fail(s, rc, "at t = %.6g s: %s", t, aerolin_ws_message(ws));
     s->model_f_calls += ws->nw_iterations;
     if (!ws->explicit_model)
-        s->model_jac_calls += ws->nw_iterations;
+        s->model_jac_calls += ws->nw_jacobians;
     if (s->ny > 0 &&
         ((rc = rt_call_out(ws, x, s->xd, s->u, s->p, s->yout)) != AEROLIN_OK ||
          (rc = rt_scan(ws, "y", s->yout, RT_ROW_OUTPUT, s->ny, RT_COL_NONE, 1, "at a sample")) !=

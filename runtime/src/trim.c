@@ -88,6 +88,15 @@ static void layout(aerolin_trim *t, carver *c)
     t->gecon_work = DOUBLES(c, 4 * nf);
     t->ipiv = INTS(c, nf);
     t->iwork = INTS(c, nf);
+    t->chord_fkind = INTS(c, nf);
+    t->chord_findex = INTS(c, nf);
+    t->chord_ekind = INTS(c, nf);
+    t->chord_eindex = INTS(c, nf);
+    t->chord_J = DOUBLES(c, nn);
+    t->chord_fscale = DOUBLES(c, nf);
+    t->chord_escale = DOUBLES(c, nf);
+    t->ro_xd = DOUBLES(c, t->nx);
+    t->ro_y = DOUBLES(c, t->ny);
 }
 
 /* dgesvd's workspace for the largest square system, both singular vector sets. */
@@ -273,6 +282,20 @@ static void equation_unit(const aerolin_trim *t, int kind, int index, char *buf,
 
 static int add_equation(aerolin_trim *t, int kind, int index, double target)
 {
+    /* The slot keeps its label and unit from an earlier set-up: re-running the same set-up
+     * (a sweep, point after point) need not print them again. */
+    int i = t->neq, same = i < t->labelled && t->ekind[i] == kind && t->eindex[i] == index;
+    if (same && isfinite(target)) {
+        for (int k = 0; k < i; k++)
+            if (t->ekind[k] == kind && t->eindex[k] == index)
+                return rt_trim_fail(t, AEROLIN_ERR_ARGUMENT, "trim: equation %s is already there",
+                                    t->ename[k]);
+        t->neq++;
+        t->etarget[i] = target;
+        t->escale_user[i] = 0.0;
+        t->etol_user[i] = 0.0;
+        return AEROLIN_OK;
+    }
     char label[RT_MESSAGE_SIZE];
     if (kind == EQ_XDOT)
         snprintf(label, sizeof label, "der(%s)", t->m->state_names[index]);
@@ -281,11 +304,12 @@ static int add_equation(aerolin_trim *t, int kind, int index, double target)
                  kind == EQ_OUTPUT ? t->m->output_names[index] : rt_trim_quantity_names[index]);
     if (!isfinite(target))
         return rt_trim_fail(t, AEROLIN_ERR_VALUE, "trim: target of %s is not finite", label);
-    for (int i = 0; i < t->neq; i++)
-        if (t->ekind[i] == kind && t->eindex[i] == index)
+    for (int k = 0; k < t->neq; k++)
+        if (t->ekind[k] == kind && t->eindex[k] == index)
             return rt_trim_fail(t, AEROLIN_ERR_ARGUMENT, "trim: equation %s is already there",
                                 label);
-    int i = t->neq++;
+    t->neq++;
+    t->labelled = i + 1; /* the slots after this one hold another problem's labels */
     t->ekind[i] = kind;
     t->eindex[i] = index;
     t->etarget[i] = target;

@@ -96,25 +96,51 @@ static void load_point(aerolin_trim *t, const double *z)
     }
 }
 
+/* r = value - target from the point in t->x and its resolved xdot and outputs. */
+static int residuals(aerolin_trim *t, const double *xd, const double *y, double *r)
+{
+    for (int i = 0; i < t->neq; i++) {
+        double value = 0.0;
+        switch (t->ekind[i]) {
+        case EQ_XDOT: value = xd[t->eindex[i]]; break;
+        case EQ_OUTPUT: value = y[t->eindex[i]]; break;
+        default: {
+            int rc = quantity(t, t->eindex[i], t->x, &value, NULL);
+            if (rc != AEROLIN_OK)
+                return rc;
+        }
+        }
+        r[i] = value - t->etarget[i];
+    }
+    return AEROLIN_OK;
+}
+
 /* Residuals r = value - target at z; lin receives the linearisation there. */
 int rt_trim_eval_residual(aerolin_trim *t, const double *z, double *r, aerolin_linear *lin)
 {
     load_point(t, z);
     int rc = aerolin_linearize_at(t->ws, t->x, t->u, t->p, lin);
+    return rc != AEROLIN_OK ? rc : residuals(t, lin->xd, lin->y, r);
+}
+
+int rt_trim_eval_residual_only(aerolin_trim *t, const double *z, double *r)
+{
+    load_point(t, z);
+    aerolin_ws *ws = t->ws;
+    /* xdot from 0, as aerolin_linearize_at resolves it, so that r is the same */
+    memset(t->ro_xd, 0, sizeof(double) * (size_t)t->nx);
+    int rc = aerolin_resolve_xd(ws, t->x, t->u, t->p, t->ro_xd);
     if (rc != AEROLIN_OK)
         return rc;
-    for (int i = 0; i < t->neq; i++) {
-        double value = 0.0;
-        switch (t->ekind[i]) {
-        case EQ_XDOT: value = lin->xd[t->eindex[i]]; break;
-        case EQ_OUTPUT: value = lin->y[t->eindex[i]]; break;
-        default:
-            if ((rc = quantity(t, t->eindex[i], t->x, &value, NULL)) != AEROLIN_OK)
+    for (int i = 0; i < t->neq; i++)
+        if (t->ekind[i] == EQ_OUTPUT) {
+            if ((rc = rt_call_out(ws, t->x, t->ro_xd, t->u, t->p, t->ro_y)) != AEROLIN_OK ||
+                (rc = rt_scan(ws, "y", t->ro_y, RT_ROW_OUTPUT, t->ny, RT_COL_NONE, 1,
+                              "at the resolved point")) != AEROLIN_OK)
                 return rc;
+            break;
         }
-        r[i] = value - t->etarget[i];
-    }
-    return AEROLIN_OK;
+    return residuals(t, t->ro_xd, t->ro_y, r);
 }
 
 /* The Jacobian dr/dz (neq x nfree) at z, whose linearisation lin is current:

@@ -12,6 +12,7 @@
  *   trim_solve.c      the damped Newton / Levenberg-Marquardt solver (aerolin_trim_solve)
  *   trim_kinds.c      level, turn and pull-up set-ups, problems from text and named problems
  *   trim_print.c      text and JSON printers of a report
+ *   trim_items.c      trim items from text (--free NAME[LO,HI], --xdot, --target, --tolerance)
  * trim_problems.c (checking and finding the descriptor's named problems) reads the
  * descriptor only and sits below the workspace, which checks them at creation. */
 
@@ -46,6 +47,7 @@ struct aerolin_trim {
     double *etarget, *escale_user, *escale, *evalue, *eres;
     double *etol_user, *etol;      /* absolute tolerances of the unscaled residuals */
     const char **eunit;            /* each equation's unit ("ft/s^2", "rad", "" if unknown) */
+    int labelled;                  /* equation slots [0, labelled) hold their label and unit */
     char *eunits;
     size_t unit_size;
 
@@ -55,12 +57,22 @@ struct aerolin_trim {
     double *sv, *svd_a, *svd_u, *svd_vt, *svd_work, *gecon_work;
     int svd_lwork;
     int *ipiv, *iwork;
+    /* The chord state (aerolin_trim_options.chord): the LU of a scaled Jacobian in lu/ipiv
+     * (lu_ok), the unscaled J and the scales it was taken with, and the structure of the
+     * problem it belongs to, kept from the last successful solve (chord_ok). */
+    int lu_ok, chord_ok, chord_nfree, chord_neq;
+    int *chord_fkind, *chord_findex, *chord_ekind, *chord_eindex;
+    double *chord_J, *chord_fscale, *chord_escale;
+    double *ro_xd, *ro_y;          /* a residual-only evaluation's xdot and outputs */
     char message[RT_MESSAGE_SIZE];
     char eval_message[RT_MESSAGE_SIZE];
     const char *problem; /* the named problem set up, or NULL */
     int nwarnings;
     const char *warning_ptr[MAX_WARNINGS];
     char warning_text[MAX_WARNINGS][WARNING_SIZE];
+    /* the hits the warning texts were made from (the next solve's are often the same) */
+    aerolin_breakpoint_hit warning_hits[MAX_WARNINGS];
+    int warning_nhits, warning_count;
 };
 
 /* ---- trim_condition.c: the fields of aerolin_trim_condition by name ---- */
@@ -94,6 +106,9 @@ RT_HIDDEN void rt_trim_note_problem(aerolin_trim *t, const char *name);
 RT_HIDDEN void rt_trim_copy_ws_point(aerolin_trim *t);
 RT_HIDDEN int rt_trim_eval_residual(aerolin_trim *t, const double *z, double *r,
                                     aerolin_linear *lin);
+/* The residuals alone at z (xdot resolved, the outputs if an equation needs them; no
+ * Jacobians): the same r as rt_trim_eval_residual, without touching the linearisation. */
+RT_HIDDEN int rt_trim_eval_residual_only(aerolin_trim *t, const double *z, double *r);
 RT_HIDDEN int rt_trim_eval_jacobian(aerolin_trim *t, const double *z, const aerolin_linear *lin,
                                     double *J);
 /* The largest |r_i| / s_i (0 if there is no equation) and, if worst, its index. */

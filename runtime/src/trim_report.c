@@ -134,6 +134,16 @@ void rt_trim_breakpoint_warnings(aerolin_trim *t, const aerolin_linear *lin)
     aerolin_breakpoint_hit hits[MAX_WARNINGS];
     int n = m->breakpoint_hits(lin->x, lin->xd, lin->u, lin->p, hits, MAX_WARNINGS);
     int shown = n > MAX_WARNINGS ? MAX_WARNINGS - 1 : n;
+    /* The same hits as the texts were made from (a sweep, point after point): they stand. */
+    int same = n == t->warning_nhits;
+    for (int k = 0; same && k < shown; k++)
+        same = hits[k].table == t->warning_hits[k].table && hits[k].arg == t->warning_hits[k].arg &&
+               hits[k].value == t->warning_hits[k].value;
+    if (same) {
+        t->nwarnings = t->warning_count;
+        return;
+    }
+    t->warning_nhits = -1; /* until the texts below are complete */
     for (int k = 0; k < shown; k++) {
         const aerolin_breakpoint_hit *h = &hits[k];
         if (h->table < 0 || h->table >= m->ntables)
@@ -150,4 +160,8 @@ void rt_trim_breakpoint_warnings(aerolin_trim *t, const aerolin_linear *lin)
         snprintf(w, WARNING_SIZE, "%d more table arguments lie on breakpoints", n - shown);
         t->warning_ptr[t->nwarnings++] = w;
     }
+    for (int k = 0; k < shown; k++)
+        t->warning_hits[k] = hits[k];
+    t->warning_nhits = n;
+    t->warning_count = t->nwarnings;
 }

@@ -6,16 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void *default_alloc(void *ud, void *ptr, size_t size)
-{
-    (void)ud;
-    if (size == 0) {
-        free(ptr);
-        return NULL;
-    }
-    return malloc(size);
-}
-
 /* ---- descriptor validation ---------------------------------------------- */
 
 static int names_ok(const char *const *names, int n)
@@ -240,7 +230,7 @@ aerolin_ws *aerolin_ws_create_ex(const aerolin_model *m, aerolin_alloc_fn alloc,
     aerolin_ws *ws = NULL;
     if (rc == AEROLIN_OK) {
         if (!alloc)
-            alloc = default_alloc;
+            alloc = rt_default_alloc;
         ws = alloc(ud, NULL, sizeof *ws);
         if (!ws) {
             rc = AEROLIN_ERR_NOMEM;

@@ -1,0 +1,224 @@
+/* sweep_mpi.c - `aerolin sweep` under Open MPI: each rank runs its share of the grid's lines, rank 0 gathers the points and writes the one output.
+ *
+ * Built only into the aerolin-mpi helper (cli/CMakeLists.txt, AEROLIN_MPI), which main.c runs in
+ * place of aerolin-run when the command is started by mpirun. The sweep's continuation depends on
+ * the grid alone (docs/sweep.md: seeds, then lines), so splitting the lines across ranks changes
+ * no number: every rank computes the seeds itself, then lines [L r / K, L (r + 1) / K), and rank 0
+ * unpacks the others' records into its own sweep before the tracking pass and the writer, giving
+ * the output of a single-process run byte for byte.
+ *
+ * Failure without a hang: after the set-up (sweep.h's cli_sweep_setup) every rank, set up or not,
+ * meets the others in one agreement (MPI_Allreduce), and only then do collectives follow.
+ * Command-line errors are the same on every rank: only rank 0 prints them (the others' stderr is
+ * muted until the run starts). */
+#define _POSIX_C_SOURCE 200809L
+#include <mpi.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "aerolin.h"
+#include "cli.h"
+#include "sweep.h"
+
+typedef struct mpi_run {
+    int rank, size;
+    int saved_stderr; /* ranks > 0: the real stderr while muted, else -1 */
+    FILE *muted;      /* ranks > 0: what the set-up wrote to stderr */
+    double t_start;   /* MPI_Wtime after MPI_Init */
+} mpi_run;
+
+/* Ranks > 0 write their set-up messages to a temporary file instead of stderr: identical
+ * command-line errors then appear once (rank 0's), and a rank's own failure is replayed. */
+static void mute(mpi_run *r)
+{
+    r->muted = tmpfile();
+    r->saved_stderr = r->muted ? dup(STDERR_FILENO) : -1;
+    if (r->saved_stderr >= 0) {
+        fflush(stderr);
+        dup2(fileno(r->muted), STDERR_FILENO);
+    }
+}
+
+static void unmute(mpi_run *r)
+{
+    if (r->saved_stderr >= 0) {
+        fflush(stderr);
+        dup2(r->saved_stderr, STDERR_FILENO);
+        close(r->saved_stderr);
+        r->saved_stderr = -1;
+    }
+}
+
+/* Copies what a muted rank wrote to the real stderr (after unmute). */
+static void replay(mpi_run *r)
+{
+    if (!r->muted)
+        return;
+    char buf[4096];
+    size_t n;
+    rewind(r->muted);
+    while ((n = fread(buf, 1, sizeof buf, r->muted)) > 0)
+        fwrite(buf, 1, n, stderr);
+}
+
+/* 1 if every rank is ok, else 0 (every rank calls this exactly once). A rank that failed where
+ * rank 0 did not shows its own messages: they are not rank 0's. */
+static int agree(mpi_run *r, int ok)
+{
+    int all = 0, first = ok;
+    MPI_Allreduce(&ok, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Bcast(&first, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (!ok && first && r->rank != 0) {
+        fprintf(stderr, "aerolin sweep: rank %d could not set up the sweep:\n", r->rank);
+        replay(r);
+    }
+    return all;
+}
+
+static long first_line(long nlines, int rank, int size)
+{
+    return (long)((int64_t)nlines * rank / size);
+}
+
+/* The indices of the points of lines [b, e), in order, into points (room for all of them). */
+static long points_of_lines(const aerolin_sweep *s, long b, long e, long *points)
+{
+    long n = 0;
+    for (long line = b; line < e; line++)
+        n += aerolin_sweep_line_points(s, line, points + n);
+    return n;
+}
+
+/* Gathers every rank's records on rank 0 and unpacks them there. 0, or -1 after a message. */
+static int gather(mpi_run *r, aerolin_sweep *s, long *points, int local_ok)
+{
+    long nlines = aerolin_sweep_nlines(s), npoints = aerolin_sweep_npoints(s);
+    size_t rec = aerolin_sweep_record_size(s);
+    long b = first_line(nlines, r->rank, r->size), e = first_line(nlines, r->rank + 1, r->size);
+    long mine = points ? points_of_lines(s, b, e, points) : 0;
+    unsigned char *sendbuf = malloc(mine > 0 ? (size_t)mine * rec : 1);
+    int ok = sendbuf != NULL && local_ok && mine <= INT32_MAX;
+    for (long k = 0; ok && k < mine; k++)
+        ok = aerolin_sweep_pack(s, points[k], sendbuf + (size_t)k * rec) == AEROLIN_OK;
+    int all_ok = 0;
+    MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (!all_ok) {
+        if (!ok)
+            fprintf(stderr, "aerolin sweep: rank %d: %s\n", r->rank,
+                    sendbuf ? aerolin_sweep_message(s) : "out of memory");
+        free(sendbuf);
+        return -1;
+    }
+    /* Records travel as one MPI type each, so counts stay in records (int) for any sweep size. */
+    MPI_Datatype record;
+    MPI_Type_contiguous((int)rec, MPI_BYTE, &record);
+    MPI_Type_commit(&record);
+    int *counts = NULL, *displs = NULL;
+    unsigned char *recvbuf = NULL;
+    if (r->rank == 0) {
+        counts = malloc(sizeof *counts * (size_t)r->size);
+        displs = malloc(sizeof *displs * (size_t)r->size);
+        recvbuf = malloc((size_t)npoints * rec + 1);
+        long at = 0;
+        for (int k = 0; points && counts && displs && k < r->size; k++) {
+            long bk = first_line(nlines, k, r->size), ek = first_line(nlines, k + 1, r->size);
+            long n = 0;
+            for (long line = bk; line < ek; line++)
+                n += aerolin_sweep_line_points(s, line, points + n);
+            counts[k] = (int)n;
+            displs[k] = (int)at;
+            at += n;
+        }
+        ok = points && counts && displs && recvbuf && at == npoints;
+    }
+    MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (ok)
+        MPI_Gatherv(sendbuf, (int)mine, record, recvbuf, counts, displs, record, 0, MPI_COMM_WORLD);
+    MPI_Type_free(&record);
+    free(sendbuf);
+    if (ok && r->rank == 0) {
+        /* points[] now lists every rank's points in rank order: the order the records arrived. */
+        points_of_lines(s, 0, nlines, points);
+        for (long k = 0; ok && k < npoints; k++)
+            ok = aerolin_sweep_unpack(s, points[k], recvbuf + (size_t)k * rec) == AEROLIN_OK;
+        if (!ok)
+            fprintf(stderr, "aerolin sweep: %s\n", aerolin_sweep_message(s));
+    } else if (!ok && r->rank == 0) {
+        fputs("aerolin sweep: out of memory gathering the points on rank 0\n", stderr);
+    }
+    free(counts);
+    free(displs);
+    free(recvbuf);
+    return ok ? 0 : -1;
+}
+
+/* Runs this rank's lines, gathers on rank 0 and tracks there. 0 or an exit status. */
+static int run_ranks(mpi_run *r, cli_sweep_job *cs)
+{
+    aerolin_sweep *s = cs->s;
+    long nlines = aerolin_sweep_nlines(s), npoints = aerolin_sweep_npoints(s);
+    long b = first_line(nlines, r->rank, r->size), e = first_line(nlines, r->rank + 1, r->size);
+    if (r->rank != 0)
+        cs->o.progress = NULL; /* one progress bar: rank 0's share stands for all */
+    double t0 = MPI_Wtime();
+    int st = aerolin_sweep_run_lines(s, &cs->o, b, e);
+    double t_run = MPI_Wtime() - t0;
+    if (st != AEROLIN_OK)
+        fprintf(stderr, "aerolin sweep: rank %d: %s\n", r->rank, aerolin_sweep_message(s));
+    long *points = malloc(sizeof *points * (size_t)(npoints > 0 ? npoints : 1));
+    double t1 = MPI_Wtime();
+    int rc = gather(r, s, points, st == AEROLIN_OK && points != NULL);
+    double t_gather = MPI_Wtime() - t1, slowest = 0.0;
+    free(points);
+    MPI_Reduce(&t_run, &slowest, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+    if (rc != 0)
+        return CLI_EXIT_FAIL;
+    cs->ranks = r->size;
+    cs->rank_seconds = slowest;
+    cs->gather_seconds = t_gather;
+    cs->startup_seconds = t0 - r->t_start;
+    if (r->rank != 0)
+        return 0;
+    st = aerolin_sweep_finish(s, &cs->o);
+    if (st != AEROLIN_OK) {
+        fprintf(stderr, "aerolin sweep: %s\n", aerolin_sweep_message(s));
+        return CLI_EXIT_FAIL;
+    }
+    return 0;
+}
+
+int cli_sweep_mpi(int argc, char **argv)
+{
+    mpi_run r = {0, 1, -1, NULL, 0.0};
+    int provided = 0;
+    /* Only the main thread calls MPI (OpenMP threads work inside aerolin_sweep_run_lines). */
+    if (MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
+        fputs("aerolin sweep: MPI_Init failed\n", stderr);
+        return CLI_EXIT_FAIL;
+    }
+    r.t_start = MPI_Wtime();
+    MPI_Comm_rank(MPI_COMM_WORLD, &r.rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &r.size);
+    if (r.rank != 0)
+        mute(&r);
+    cli_sweep_job cs;
+    int rc = cli_sweep_setup(&cs, argc, argv);
+    unmute(&r);
+    /* Every rank, set up or not, meets here once, so none waits for a collective that never
+     * comes; a rank that failed said why (rank 0's message stands for identical ones). */
+    if (agree(&r, rc == 0)) {
+        rc = run_ranks(&r, &cs);
+        if (rc == 0 && r.rank == 0)
+            rc = cli_sweep_output(&cs);
+    } else if (rc == 0) {
+        rc = CLI_EXIT_FAIL;
+    }
+    cli_sweep_free(&cs);
+    if (r.muted)
+        fclose(r.muted);
+    MPI_Finalize();
+    return rc;
+}

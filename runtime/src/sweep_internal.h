@@ -1,0 +1,147 @@
+/* sweep_internal.h - the envelope sweep's layout and what the sweep files share (not installed). */
+#ifndef AEROLIN_SWEEP_INTERNAL_H
+#define AEROLIN_SWEEP_INTERNAL_H
+
+#include "trim_internal.h"
+
+/* The sweep files, bottom up (each may call only those above it in this list; all of them sit
+ * above every other runtime file but check_main.c):
+ *   sweep.c        the sweep: creation, trim, trim items, axes, points, outputs, accessors
+ *   sweep_track.c  the bridge to the mode tracker (track_internal.h, issue 12 H2)
+ *   sweep_point.c  one point: set-up, trim, linearisation, derivatives, modes (no allocation)
+ *   sweep_run.c    preparation (every allocation), the two phases, OpenMP, pack/unpack, finish
+ *   sweep_doc.c    the sweep as a document of named matrices (.m, .mat)
+ *   sweep_write.c  CSV and JSON, written atomically; aerolin_sweep_write */
+
+#define SWEEP_MAX_AXES 16
+#define SWEEP_MAX_ITEMS 64
+#define SWEEP_MAX_OUTPUTS 256
+#define SWEEP_NAME_SIZE 64
+#define SWEEP_MAX_POINTS 100000000L
+
+/* What an axis sets at each point. */
+enum { SWEEP_AXIS_CONDITION, SWEEP_AXIS_VARIABLE };
+typedef struct sweep_axis {
+    char name[SWEEP_NAME_SIZE];
+    const char *unit;   /* the model's unit, or the condition's ("" if none) */
+    int target;         /* SWEEP_AXIS_* */
+    int field;          /* CONDITION: index into rt_trim_fields */
+    int kind, index;    /* VARIABLE: aerolin_kind and index in x, u or p */
+    int n;
+    double *values;     /* n (grid axes; NULL for points columns) */
+    char *spec;         /* the values as given, for the CSV comment */
+} sweep_axis;
+
+/* What an extra output reads. */
+enum { SWEEP_OUT_FLIGHT, SWEEP_OUT_DERIV, SWEEP_OUT_OUTPUT, SWEEP_OUT_STATE, SWEEP_OUT_INPUT,
+       SWEEP_OUT_PARAM };
+typedef struct sweep_output {
+    char name[SWEEP_NAME_SIZE];
+    int kind, index;    /* SWEEP_OUT_*, the index (FLIGHT: resolved at each point) */
+    const char *unit;
+} sweep_output;
+
+/* One thread's context: everything a point needs, created before the first point. */
+typedef struct sweep_ctx {
+    aerolin_ws *ws;
+    aerolin_trim *t;
+    aerolin_flight *fl;
+    int flight_hint;    /* the last flight-derivative index found (the table's order is fixed) */
+    void *track;        /* the tracker's scratch (sweep_track.c), or NULL */
+} sweep_ctx;
+
+struct aerolin_sweep {
+    aerolin_ws *base;
+    const aerolin_model *m;
+    aerolin_alloc_fn alloc;
+    void *alloc_ud;
+    char message[RT_MESSAGE_SIZE];
+    double *base_x, *base_u, *base_p;
+
+    /* the trim at every point */
+    int kind;                       /* -1 none */
+    char *problem;
+    aerolin_trim_condition cond;
+    int nitems;
+    int item_what[SWEEP_MAX_ITEMS];
+    char *item_text[SWEEP_MAX_ITEMS];
+
+    /* the points */
+    int naxes;
+    sweep_axis axes[SWEEP_MAX_AXES];
+    int scattered;                  /* aerolin_sweep_set_points */
+    double *point_values;           /* scattered: npoints x naxes, row-major */
+    long npoints;
+    int line_axis;                  /* grid: the axis of the lines (-1: scattered) */
+    long nlines;
+
+    int noutputs;
+    sweep_output outputs[SWEEP_MAX_OUTPUTS];
+
+    /* what aerolin_sweep_prepare found and allocated */
+    int prepared;
+    int threads;                    /* contexts */
+    int axes_kind, subsystem, track;
+    int nfree;
+    const char *free_names[64];
+    int free_kind[64], free_index[64];
+    int nmodes_max;                 /* the subsystem's order */
+    size_t track_size;              /* bytes of the tracker's capture per point */
+    sweep_ctx *ctx;
+    double *grid;                   /* npoints x naxes */
+    int *status, *iterations, *jacobians, *restarted, *nmodes;
+    long *predecessor;
+    char *messages;                 /* npoints x AEROLIN_SWEEP_MESSAGE_SIZE */
+    double *free_values;            /* npoints x nfree */
+    double *output_values;          /* npoints x noutputs */
+    aerolin_sweep_mode *modes;      /* npoints x nmodes_max */
+    unsigned char *capture;         /* npoints x track_size */
+    long nfailed, nrestarted;
+
+    /* the tracker's result (sweep_track.c) */
+    int nbranches;
+    aerolin_sweep_branch *branches;
+};
+
+/* ---- sweep.c ---- */
+
+RT_HIDDEN int rt_sweep_fail(aerolin_sweep *s, int status, const char *fmt, ...) RT_PRINTF(3, 4);
+RT_HIDDEN void *rt_sweep_alloc(aerolin_sweep *s, size_t bytes); /* zeroed; NULL: message set */
+RT_HIDDEN void rt_sweep_release(aerolin_sweep *s, void *p);
+/* The point at position i of line `line` (0 <= i < the line's length). */
+RT_HIDDEN long rt_sweep_line_point(const aerolin_sweep *s, long line, long i);
+RT_HIDDEN long rt_sweep_line_length(const aerolin_sweep *s, long line);
+/* The axis values of point k into v (naxes). */
+RT_HIDDEN void rt_sweep_point_grid(const aerolin_sweep *s, long k, double *v);
+
+/* ---- sweep_track.c ---- */
+
+/* Bytes of one point's capture (0 when the tracker is not there or tracking is off). */
+RT_HIDDEN size_t rt_sweep_track_capture_size(const aerolin_sweep *s);
+/* Per-context scratch (allocated through the sweep; NULL allowed when nothing is needed). */
+RT_HIDDEN int rt_sweep_track_ctx_create(aerolin_sweep *s, sweep_ctx *c);
+RT_HIDDEN void rt_sweep_track_ctx_free(aerolin_sweep *s, sweep_ctx *c);
+/* Captures the modes of point k (no allocation). */
+RT_HIDDEN int rt_sweep_track_capture(const aerolin_sweep *s, sweep_ctx *c, const aerolin_mode_set *ms,
+                                     const aerolin_linear *lin, long k);
+/* Marks point k's capture as failed. */
+RT_HIDDEN void rt_sweep_track_fail(const aerolin_sweep *s, long k);
+/* Branch ids into s->modes[*].branch and s->branches (allocates them). */
+RT_HIDDEN int rt_sweep_track_resolve(aerolin_sweep *s);
+RT_HIDDEN void rt_sweep_track_release(aerolin_sweep *s);
+
+/* ---- sweep_point.c ---- */
+
+/* Computes point k on context c from the free values start (NULL: the base guess), storing its
+ * result. Returns AEROLIN_OK, or the point's failure status (stored with its message). */
+RT_HIDDEN int rt_sweep_compute(aerolin_sweep *s, sweep_ctx *c, const aerolin_sweep_options *o,
+                               long k, const double *start, int fresh_jacobian);
+/* The structure check of the trim at point k on context c: set-up only. */
+RT_HIDDEN int rt_sweep_setup_at(aerolin_sweep *s, sweep_ctx *c, long k);
+
+/* ---- sweep_doc.c ---- */
+
+/* The .m or .mat document of the sweep to path (NULL: stdout; MAT needs a path). */
+RT_HIDDEN int rt_sweep_write_document(aerolin_sweep *s, int format, const char *path);
+
+#endif /* AEROLIN_SWEEP_INTERNAL_H */
