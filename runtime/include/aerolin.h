@@ -809,6 +809,15 @@ typedef struct aerolin_statespace {
     double V0;                      /* trim speed: u v w are divided by it when
                                        modes are named; must be > 0 if the system
                                        has any of u v w */
+    /* Optional (0 = unknown; a hand-built system may leave them out), used only to name modes:
+     * b, cbar are the reference span and chord (p, r are scaled by b/(2 V0), q by
+     * cbar/(2 V0); unknown: 2 length units, so that factor is 1/V0); alpha_stab (rad) is the
+     * angle from these axes to stability axes about y, atan2(w0, u0) of the trim velocity in
+     * them (0: these are stability axes, or unknown). aerolin_flight_subsystem fills all
+     * three from the model's parameters (the names of aerolin_mode_nondim_scales) and the
+     * point. */
+    double b, cbar;
+    double alpha_stab;
 } aerolin_statespace;
 
 /* ---- the flight workspace: one model, one thread at a time --------------
@@ -928,28 +937,40 @@ int aerolin_flight_subsystem(aerolin_flight *fl, const aerolin_linear *lin, int 
  * mode per real eigenvalue or complex pair (stored with im > 0), sorted by
  * |lambda| then real part.
  *
- * Naming. Each eigenvector x is scaled to comparable units (u, v, w divided
- * by V0, angles and rates as they are) and its share per state is
- * |x_i|^2 / sum |x_k|^2. Groups: longitudinal = u w q theta, lateral = v p r
- * phi, other = any further state. A mode is
+ * Naming: the same name in body and stability axes and for any scale of the
+ * states. Each eigenvector x is made nondimensional (u_hat = u/V0, beta = v/V0,
+ * alpha = w/V0, p_hat = p b/2V0, q_hat = q cbar/2V0, r_hat = r b/2V0, angles
+ * as they are; b, cbar and the fallback as in aerolin_statespace) and rotated
+ * by alpha_stab into stability axes ((u, w) and (p, r) as aerolin_axes_rotate
+ * does), so the vector named is the same whichever axes the system is in. The
+ * share of a state is |x_i|^2 / sum |x_k|^2 of that vector. Groups:
+ * longitudinal = u w q theta, lateral = v p r phi, other = any further state.
+ * A mode is
  *   longitudinal if its longitudinal share >= 0.9, lateral if its lateral
  *   share >= 0.9, "other" if the other states' share >= 0.5, else "coupled".
- * Within a group (|x| below is a scaled magnitude, "share(a, b)" the sum of
- * the two states' shares):
- *   short period:    oscillatory, longitudinal, |w| >= 2 |u| (an angle-of-
- *                    attack oscillation at nearly constant speed) and
- *                    share(w, q) >= 0.5
- *   phugoid:         oscillatory, longitudinal, |u| >= 2 |w| (speed and
- *                    attitude at nearly constant angle of attack) and
- *                    share(u, theta) >= 0.8
- *   roll subsidence: real, lateral, |p| >= 2 |r|, |p| >= 2 |v| (rolling with
- *                    little yaw or sideslip) and share(p, phi) >= 0.8
- *   spiral:          real, lateral, phi the largest component, |r| >= |p|
- *                    (turning more than rolling) and share(phi, r) >= 0.8
- *   Dutch roll:      oscillatory, lateral, |v| >= 0.2 and |r| >= 0.1 times the
- *                    largest component (sideslip and yaw take part; a
- *                    roll-spiral oscillation has little sideslip)
- * The frequency or the position in the list is never used.
+ * Within a group (|x| below is a nondimensional stability-axis magnitude,
+ * "share(a, b)" the sum of the two states' shares):
+ *   short period:    oscillatory, longitudinal, |alpha| >= 2 |u_hat| (an
+ *                    angle-of-attack oscillation at nearly constant speed) and
+ *                    share(alpha, q_hat) >= 0.2
+ *   phugoid:         oscillatory, longitudinal, |u_hat| >= 2 |alpha| (speed
+ *                    and attitude at nearly constant angle of attack) and
+ *                    share(u_hat, theta) >= 0.8
+ *   roll subsidence: real, lateral, |p| >= 2 |r| (rolling rather than turning;
+ *                    a ratio of two rates, so free of b) and |beta|^2 <=
+ *                    0.25 (|p_hat|^2 + |phi|^2) (little sideslip)
+ *   spiral:          real, lateral, |r| >= |p| (turning more than rolling),
+ *                    phi the largest component and |beta| <= 0.5 |phi|
+ *   Dutch roll:      oscillatory, lateral, |beta| >= 0.15 |phi| and
+ *                    |beta|^2 >= 0.5 (|p_hat|^2 + |r_hat|^2) (sideslip takes
+ *                    part; a roll-spiral oscillation has little: at the
+ *                    published conditions the real lateral modes of the
+ *                    bundled models have |beta|/|phi| <= 0.11, their Dutch
+ *                    rolls 0.45 (F-16, 500 ft/s) to 1.2 (Navion))
+ * Every quantity compared is unchanged by the rotation (beta, phi, the norm of
+ * (p_hat, r_hat), of (u_hat, alpha)) except |p| vs |r| and |u_hat| vs |alpha|,
+ * which alpha_stab makes exact. The frequency or the position in the list is
+ * never used.
  * A name that two modes of one system qualify for is given to neither. Every
  * other mode is reported by its group and character: "longitudinal real",
  * "longitudinal oscillatory", "lateral real", "lateral oscillatory",
@@ -958,9 +979,9 @@ int aerolin_flight_subsystem(aerolin_flight *fl, const aerolin_linear *lin, int 
  * Per mode: wn = |lambda|, zeta = -re/wn (1 for lambda = 0), period 2 pi/im
  * (0 = real mode), t_half = ln2/|re| if re < 0 else 0, t_double = ln2/re if
  * re > 0 else 0, tau = 1/|re| (the envelope time constant, as MATLAB's damp;
- * 0 if re = 0). Eigenvector: x_i / x_ref in the states' own units, as
+ * 0 if re = 0). Eigenvector: x_i / x_ref in the states' own units and axes, as
  * magnitude and phase (degrees, (-180, 180]); x_ref is theta for longitudinal
- * modes, phi for lateral ones, the largest scaled component otherwise (and
+ * modes, phi for lateral ones, the largest nondimensional component otherwise (and
  * whenever the preferred reference is below 1e-6 of the largest). */
 typedef enum aerolin_mode_kind {
     AEROLIN_MODE_SHORT_PERIOD = 0,
@@ -991,7 +1012,8 @@ typedef struct aerolin_mode {
     int ref;              /* reference state (index into the system's states) */
     const double *magnitude;  /* n: |x_i / x_ref| */
     const double *phase_deg;  /* n: arg(x_i / x_ref) in degrees */
-    const double *share;      /* n: scaled share of each state (sums to 1) */
+    const double *share;      /* n: nondimensional share of each state, in stability
+                                 axes as named (sums to 1) */
     double share_longitudinal, share_lateral, share_other;
 } aerolin_mode;
 

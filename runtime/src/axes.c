@@ -477,9 +477,20 @@ int aerolin_flight_subsystem(aerolin_flight *fl, const aerolin_linear *lin, int 
     for (int r = S_U; r <= S_W; r++)
         if (fl->state[r] >= 0)
             vv += lin->x[fl->state[r]] * lin->x[fl->state[r]];
+    /* What mode naming needs to see every axes' eigenvector the same way (aerolin.h): the
+     * reference lengths (0 = none, or not positive: the fallback) and the angle to stability
+     * axes of lin's own axes. */
+    double b = 0.0, cbar = 0.0, alpha_stab = 0.0;
+    (void)rt_reference_lengths(fl->m, lin->p, &b, &cbar);
+    if (fl->state[S_U] >= 0 && fl->state[S_W] >= 0) {
+        double u0 = lin->x[fl->state[S_U]], w0 = lin->x[fl->state[S_W]];
+        if (u0 != 0.0 || w0 != 0.0)
+            alpha_stab = atan2(w0, u0);
+    }
     *out = (aerolin_statespace){.which = which, .n = n, .nu = nu, .state_names = s->names,
                                 .input_names = nu ? s->inputs : NULL, .states = s->states,
-                                .A = s->A, .B = nu ? s->B : NULL, .V0 = sqrt(vv)};
+                                .A = s->A, .B = nu ? s->B : NULL, .V0 = sqrt(vv), .b = b,
+                                .cbar = cbar, .alpha_stab = alpha_stab};
     return AEROLIN_OK;
 }
 

@@ -15,15 +15,18 @@
 #define SUBSYSTEM_ORDER 4
 #define PI 3.14159265358979323846
 
-/* Naming thresholds (documented in aerolin.h). */
+/* Naming thresholds (documented in aerolin.h), on nondimensional stability-axis eigenvectors. */
 #define GROUP_SHARE 0.9     /* longitudinal / lateral share for a group */
 #define OTHER_SHARE 0.5     /* share of the extra states for "other" */
 #define DOMINANCE 2.0       /* "a dominates b": |a| >= DOMINANCE |b| */
 #define PAIR_SHARE 0.8      /* two named states hold at least this share */
-#define SP_SHARE 0.5        /* w and q hold at least this share of a short period */
-#define DUTCH_MIN_V 0.2     /* Dutch roll: |v| >= this fraction of the largest component */
-#define DUTCH_MIN_R 0.1     /* Dutch roll: |r| >= this fraction of the largest component */
+#define SP_SHARE 0.2        /* alpha and q_hat hold at least this share of a short period */
+#define ROLL_BETA2 0.25     /* roll subsidence: |beta|^2 <= this (|p_hat|^2 + |phi|^2) */
+#define SPIRAL_BETA 0.5     /* spiral: |beta| <= this |phi| */
+#define DUTCH_BETA_PHI 0.15 /* Dutch roll: |beta| >= this |phi| */
+#define DUTCH_BETA2_RATES 0.5 /* Dutch roll: |beta|^2 >= this (|p_hat|^2 + |r_hat|^2) */
 #define REF_NEGLIGIBLE 1e-6 /* a preferred reference below this (relative) is not used */
+#define DEFAULT_LENGTH 2.0  /* an unknown b or cbar: the rate factor becomes 1 / V0 */
 
 typedef struct modal_slot {
     aerolin_mode *modes;      /* nmax */
@@ -41,6 +44,7 @@ struct aerolin_modal {
     double *scaled;   /* 2 nmax: real and imaginary parts of one scaled vector */
     int *order;       /* nmax: sort permutation of the eigenvalue indices */
     int *role;        /* nmax: the naming role of each state (found once per system) */
+    int pair[4];      /* the first u, w, p, r state of the system (-1 if absent) */
     modal_slot slot[MODAL_SLOTS];
 };
 
@@ -220,15 +224,33 @@ static int is_lateral(int role)
     return role == R_V || role == R_P || role == R_R || role == R_PHI;
 }
 
+/* The factor that makes a state nondimensional (aerolin.h, aerolin_mode_nondim_scales, which
+ * uses it too): u v w -> 1/V0, p r -> b/(2 V0), q -> cbar/(2 V0), anything else 1; b or cbar
+ * not positive: DEFAULT_LENGTH. Returns 0 for a velocity or rate when V0 is not positive. */
+double rt_nondim_factor(const char *state, double V0, double b, double cbar)
+{
+    int r = role_of(state);
+    if (r != R_U && r != R_V && r != R_W && r != R_P && r != R_Q && r != R_R)
+        return 1.0;
+    if (!(V0 > 0.0 && isfinite(V0)))
+        return 0.0;
+    double len = r == R_Q ? cbar : b;
+    if (r == R_U || r == R_V || r == R_W)
+        len = 2.0;
+    else if (!(len > 0.0 && isfinite(len)))
+        len = DEFAULT_LENGTH;
+    return len / (2.0 * V0);
+}
+
 /* ---- classification ----------------------------------------------------- */
 
-/* What the naming rules look at: the scaled magnitude of each role's state and
- * the group shares. */
+/* What the naming rules look at: the nondimensional stability-axis magnitude of each role's
+ * state and the group shares. */
 typedef struct profile {
-    double mag[R_OTHER];   /* scaled |x| of u v w p q r phi theta (0 if absent) */
+    double mag[R_OTHER];   /* nondimensional |x| of u v w p q r phi theta (0 if absent) */
     double share[R_OTHER]; /* their shares */
     double lon, lat, other;
-    double largest;        /* largest scaled |x| of any state */
+    double largest;        /* largest nondimensional |x| of any state */
     int oscillatory;
 } profile;
 
@@ -251,18 +273,20 @@ static int classify(const profile *pr)
         return AEROLIN_MODE_LONGITUDINAL_REAL;
     }
     if (pr->lat >= GROUP_SHARE) {
+        double beta2 = m[R_V] * m[R_V], rates2 = m[R_P] * m[R_P] + m[R_R] * m[R_R];
         if (osc) {
-            /* sideslip and yaw take part (a roll-spiral oscillation has little sideslip) */
-            if (m[R_V] >= DUTCH_MIN_V * pr->largest && m[R_R] >= DUTCH_MIN_R * pr->largest)
+            /* sideslip takes part, against bank and against the rates (a roll-spiral
+             * oscillation has almost none) */
+            if (m[R_V] >= DUTCH_BETA_PHI * m[R_PHI] && beta2 >= DUTCH_BETA2_RATES * rates2)
                 return AEROLIN_MODE_DUTCH_ROLL;
             return AEROLIN_MODE_LATERAL_OSCILLATORY;
         }
-        /* rolling with little yaw or sideslip */
-        if (m[R_P] >= DOMINANCE * m[R_R] && m[R_P] >= DOMINANCE * m[R_V] &&
-            s[R_P] + s[R_PHI] >= PAIR_SHARE)
+        /* rolling rather than turning, with little sideslip */
+        if (m[R_P] >= DOMINANCE * m[R_R] &&
+            beta2 <= ROLL_BETA2 * (m[R_P] * m[R_P] + m[R_PHI] * m[R_PHI]))
             return AEROLIN_MODE_ROLL;
         /* a slow bank-angle divergence or convergence: turning (yaw) more than rolling */
-        if (m[R_PHI] >= pr->largest && m[R_R] >= m[R_P] && s[R_PHI] + s[R_R] >= PAIR_SHARE)
+        if (m[R_PHI] >= pr->largest && m[R_R] >= m[R_P] && m[R_V] <= SPIRAL_BETA * m[R_PHI])
             return AEROLIN_MODE_SPIRAL;
         return AEROLIN_MODE_LATERAL_REAL;
     }
@@ -312,11 +336,17 @@ static int load_system(aerolin_modal *mw, const aerolin_statespace *ss)
     if (!ss->A || !ss->state_names)
         return modal_fail(mw, AEROLIN_ERR_ARGUMENT, "modes: missing A or state names");
     int has_velocity = 0;
+    static const int paired[4] = {R_U, R_W, R_P, R_R};
+    for (int k = 0; k < 4; k++)
+        mw->pair[k] = -1;
     for (int i = 0; i < n; i++) {
         if (!ss->state_names[i])
             return modal_fail(mw, AEROLIN_ERR_ARGUMENT, "modes: state %d has no name", i);
         int r = mw->role[i] = role_of(ss->state_names[i]);
         has_velocity |= r == R_U || r == R_V || r == R_W;
+        for (int k = 0; k < 4; k++)
+            if (r == paired[k] && mw->pair[k] < 0)
+                mw->pair[k] = i;
     }
     if (has_velocity && !(ss->V0 > 0.0 && isfinite(ss->V0)))
         return modal_fail(mw, AEROLIN_ERR_VALUE,
@@ -334,6 +364,26 @@ static int load_system(aerolin_modal *mw, const aerolin_statespace *ss)
     return AEROLIN_OK;
 }
 
+/* Rotates the (u, w) and (p, r) components of x = xr + i xi by angle about y, as
+ * aerolin_axes_rotate does: a vector in axes alpha_stab away from stability axes becomes the
+ * stability-axis one. A pair with a member missing stays as it is. */
+static void rotate_to_stability(const aerolin_modal *mw, double angle, double *xr, double *xi)
+{
+    if (angle == 0.0 || !isfinite(angle))
+        return;
+    double c = cos(angle), s = sin(angle);
+    for (int k = 0; k < 4; k += 2) {
+        int a = mw->pair[k], b = mw->pair[k + 1];
+        if (a < 0 || b < 0)
+            continue;
+        double ar = xr[a], ai = xi[a], br = xr[b], bi = xi[b];
+        xr[a] = ar * c + br * s;
+        xi[a] = ai * c + bi * s;
+        xr[b] = -ar * s + br * c;
+        xi[b] = -ai * s + bi * c;
+    }
+}
+
 /* Mode k of the sorted eigenvalues (mw->order): its numbers, its kind by its own
  * eigenvector and the eigenvector relative to its reference state, into slot. */
 static void describe_mode(aerolin_modal *mw, const aerolin_statespace *ss, modal_slot *slot, int k)
@@ -348,10 +398,12 @@ static void describe_mode(aerolin_modal *mw, const aerolin_statespace *ss, modal
     double total = 0.0;
     int largest = 0;
     for (int i = 0; i < n; i++) {
-        int r = mw->role[i];
-        double scale = (r == R_U || r == R_V || r == R_W) ? 1.0 / ss->V0 : 1.0;
+        double scale = rt_nondim_factor(ss->state_names[i], ss->V0, ss->b, ss->cbar);
         xr[i] = vre[i] * scale;
         xi[i] = osc ? vim[i] * scale : 0.0;
+    }
+    rotate_to_stability(mw, ss->alpha_stab, xr, xi);
+    for (int i = 0; i < n; i++) {
         double m2 = xr[i] * xr[i] + xi[i] * xi[i];
         total += m2;
         if (m2 > xr[largest] * xr[largest] + xi[largest] * xi[largest])
@@ -548,7 +600,7 @@ int aerolin_print_modes_text(const aerolin_mode_set *s, int eigenvectors, FILE *
         for (int k = 0; k < s->nmodes; k++) {
             const aerolin_mode *m = &s->modes[k];
             fprintf(out, "\n%s (%.4g%+.4gi): eigenvector relative to %s (magnitude, phase deg, "
-                         "scaled share)\n",
+                         "nondimensional share)\n",
                     m->name, m->re, m->im, s->state_names[m->ref]);
             double mag_max = 0.0;
             for (int i = 0; i < s->n; i++)

@@ -32,30 +32,29 @@ static int length_param(const aerolin_model *m, const double *p, const char *con
     return 0;
 }
 
+int rt_reference_lengths(const aerolin_model *m, const double *p, double *b, double *cbar)
+{
+    *b = *cbar = 0.0;
+    int fb = length_param(m, p, span_names, 4, b), fc = length_param(m, p, chord_names, 5, cbar);
+    if (fb <= 0)
+        *b = 0.0;
+    if (fc <= 0)
+        *cbar = 0.0;
+    return fb < 0 || fc < 0 ? AEROLIN_ERR_VALUE : AEROLIN_OK;
+}
+
 int aerolin_mode_nondim_scales(const aerolin_model *m, const double *p, const aerolin_mode_set *s,
                                double V0, double *scale)
 {
     if (!s || !scale || s->n < 1 || !s->state_names)
         return AEROLIN_ERR_ARGUMENT;
-    /* A missing length is 2 units: its rate factor becomes 1 / V0 (aerolin.h). */
-    double b = 2.0, cbar = 2.0;
-    if (length_param(m, p, span_names, 4, &b) < 0 || length_param(m, p, chord_names, 5, &cbar) < 0)
+    /* A missing length (0 here) is 2 units in rt_nondim_factor: its rate factor becomes 1 / V0. */
+    double b, cbar;
+    if (rt_reference_lengths(m, p, &b, &cbar) != AEROLIN_OK)
         return AEROLIN_ERR_VALUE;
-    int speed_ok = isfinite(V0) && V0 > 0.0;
     for (int i = 0; i < s->n; i++) {
-        const char *name = s->state_names[i] ? s->state_names[i] : "";
-        double f = 1.0;
-        if (!strcmp(name, "u") || !strcmp(name, "v") || !strcmp(name, "w"))
-            f = 1.0 / V0;
-        else if (!strcmp(name, "p") || !strcmp(name, "r"))
-            f = b / (2.0 * V0);
-        else if (!strcmp(name, "q"))
-            f = cbar / (2.0 * V0);
-        else {
-            scale[i] = 1.0;
-            continue;
-        }
-        if (!speed_ok)
+        double f = rt_nondim_factor(s->state_names[i] ? s->state_names[i] : "", V0, b, cbar);
+        if (!(f > 0.0))
             return AEROLIN_ERR_VALUE;
         scale[i] = f;
     }

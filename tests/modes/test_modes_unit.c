@@ -406,8 +406,10 @@ static void test_coupled(aerolin_modal *mw)
                 {"phugoid root", N_EIG_PH, AEROLIN_MODE_COUPLED_OSCILLATORY},
                 {"Dutch-roll root", N_EIG_DR, AEROLIN_MODE_COUPLED_OSCILLATORY},
                 {"spiral root", N_EIG_SPIRAL, AEROLIN_MODE_COUPLED_REAL},
-                /* p is not mixed: the roll mode stays almost pure p-phi (phi share 1.4 %) */
-                {"roll root", N_EIG_ROLL, AEROLIN_MODE_ROLL}};
+                /* p is not mixed, but phi is: in nondimensional states the roll mode is
+                 * mostly bank angle (p_hat = p b/2V0 = lambda b/2V0 phi is below phi; here
+                 * without b, p/V0), so half of it moves into theta and it is coupled too */
+                {"roll root", N_EIG_ROLL, AEROLIN_MODE_COUPLED_REAL}};
     for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
         const aerolin_mode *m = nearest(&set, navion_rows[want[k].row].value,
                                         navion_rows[want[k].row].im);

@@ -1,4 +1,4 @@
-/* test_track_navion.c - the generated Navion trimmed level at V = 100..250 ft/s (and 60..660 where the classifier hesitates): the tracker finds five branches, one per classical mode, each through every point, whichever way the sweep walks. */
+/* test_track_navion.c - the generated Navion trimmed level at V = 100..250 ft/s (and 60..660 ft/s, at whose low end the classifier still calls the phugoid generic): the tracker finds five branches, one per classical mode, each through every point, whichever way the sweep walks. */
 #include "aerolin.h"
 #include "navion.h"
 #include "rt_test.h"
