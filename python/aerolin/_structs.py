@@ -115,7 +115,8 @@ class aerolin_trim_report(C.Structure):
                 ("problem", C.c_char_p),
                 ("nwarnings", C.c_int), ("warnings", c_char_pp),
                 ("eq_tolerance", c_double_p), ("eq_units", c_char_pp),
-                ("jacobians", C.c_int)]
+                ("jacobians", C.c_int),
+                ("nlimits", C.c_int), ("limits", c_char_pp)]
 
 
 class aerolin_flight_derivative(C.Structure):

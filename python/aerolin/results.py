@@ -214,7 +214,8 @@ class TrimResult:
     values, scaled_residuals, tolerances, units (dicts by equation "der(u)", "V", ...);
     max_scaled_residual, iterations, evaluations, condition_number (None if singular), condition (the
     given conditions), warnings (the runtime's notes as strings, and carried-point Warning entries in
-    .warnings_all); point/x/u/p (the trim point); linear (Linearization there, body axes) or None."""
+    .warnings_all); limits (a failure's physical limits in flight terms, the message's first lines);
+    point/x/u/p (the trim point); linear (Linearization there, body axes) or None."""
 
     def __init__(self, model, r, x, u, p):
         lib = model._rt.lib
@@ -249,6 +250,7 @@ class TrimResult:
         self.iterations, self.evaluations = r.iterations, r.evaluations
         self.condition_number = None if math.isinf(r.condition_number) else r.condition_number
         self.warnings = list(_strings(r.warnings, r.nwarnings))
+        self.limits = list(_strings(r.limits, r.nlimits))
         self.warnings_all = []
         self.x, self.u, self.p = _frozen(x), _frozen(u), _frozen(p)
         self.point = dict(zip(model.states, self.x.tolist()))

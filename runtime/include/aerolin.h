@@ -485,7 +485,8 @@ int aerolin_print_linear_json(aerolin_ws *ws, const aerolin_linear *lin, FILE *o
  * tolerances, its value, residual and unit, both tolerances, and the free
  * variables it depends on, e.g. "trim failed: der(q) = 0.31 rad/s^2 did not
  * vanish (residual 0.31 rad/s^2, tolerance 1e-06; scaled residual ...);
- * free variables involved: de, theta"):
+ * free variables involved: de, theta"; before it, one line each, the
+ * physical limits that can be known at the last iterate: report.limits):
  *   AEROLIN_TRIM_BOUND      stopped with a free variable held at a bound
  *   AEROLIN_TRIM_SINGULAR   stopped with a singular Jacobian (reciprocal
  *                           condition below 1e-10); names the variables and
@@ -721,6 +722,15 @@ typedef struct aerolin_trim_report {
                                          kept chord Jacobian one at the solution (1 on a
                                          smooth warm line), or after a refresh one there and
                                          then full Newton's */
+    int nlimits;                      /* a failure: the physical limits hit at the last
+                                         iterate, in flight terms, e.g. "needs CL = 1.92 at
+                                         V = 60 ft/s; the model's largest CL is 1.61 at
+                                         alpha = 18.0 deg (searched -10..30 deg)", "de at its
+                                         lower bound -25 deg", "table CL_table argument alpha
+                                         = 0.9 is beyond its last breakpoint 0.79 (clamped)";
+                                         the message starts with them, one line each, before
+                                         the solver's words (0 on success) */
+    const char *const *limits;
 } aerolin_trim_report;
 
 /* Solves. On success (0) the workspace's current point holds the trim point
@@ -745,7 +755,8 @@ int aerolin_print_trim_text(const aerolin_trim_report *r, FILE *out);
  * target), "scaled_residuals" (equation -> |r| / s), "max_scaled_residual",
  * "iterations", "evaluations", "condition_number" (number, or null if
  * singular), "problem" (the named problem's name, or null), "warnings" (array
- * of strings, the report's warnings). Residual objects are {} when not
+ * of strings, the report's warnings), "tolerances", "units" and "limits" (array of
+ * strings, the report's limits, docs/json.md). Residual objects are {} when not
  * evaluated. Numbers %.17g. */
 int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out);
 

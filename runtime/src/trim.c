@@ -97,6 +97,10 @@ static void layout(aerolin_trim *t, carver *c)
     t->chord_escale = DOUBLES(c, nf);
     t->ro_xd = DOUBLES(c, t->nx);
     t->ro_y = DOUBLES(c, t->ny);
+    const aerolin_model *m = t->m;
+    int ntargs = m->abi_version >= 5 && m->table_arg_values ? m->ntable_args : 0;
+    t->targs = ntargs > 0 ? DOUBLES(c, ntargs) : NULL;
+    t->targs_probe = ntargs > 0 ? DOUBLES(c, ntargs) : NULL;
 }
 
 /* dgesvd's workspace for the largest square system, both singular vector sets. */

@@ -143,6 +143,17 @@ int rt_trim_eval_residual_only(aerolin_trim *t, const double *z, double *r)
     return residuals(t, t->ro_xd, t->ro_y, r);
 }
 
+int rt_trim_eval_point(aerolin_trim *t, const double *z)
+{
+    load_point(t, z);
+    aerolin_ws *ws = t->ws;
+    memset(t->ro_xd, 0, sizeof(double) * (size_t)t->nx);
+    int rc = aerolin_resolve_xd(ws, t->x, t->u, t->p, t->ro_xd);
+    if (rc == AEROLIN_OK && t->ny > 0)
+        rc = rt_call_out(ws, t->x, t->ro_xd, t->u, t->p, t->ro_y);
+    return rc;
+}
+
 /* The Jacobian dr/dz (neq x nfree) at z, whose linearisation lin is current:
  * state and input columns from A, B, C, D and the quantities' gradients,
  * parameter columns by central differences (which overwrite lin). */

@@ -9,6 +9,7 @@
  *   trim.c            the problem: creation, free variables, equations, bounds, scales
  *   trim_eval.c       residuals and their Jacobian at a point (through linearize.c)
  *   trim_report.c     condition number, failure message, the report, breakpoint warnings
+ *   trim_limits.c     a failure in flight terms (CL needed vs the model's largest, bounds, tables)
  *   trim_solve.c      the damped Newton / Levenberg-Marquardt solver (aerolin_trim_solve)
  *   trim_kinds.c      level, turn and pull-up set-ups, problems from text and named problems
  *   trim_print.c      text and JSON printers of a report
@@ -23,6 +24,8 @@ enum { S_U, S_V, S_W, S_P, S_Q, S_R, S_PHI, S_THETA, S_COUNT };
 
 #define MAX_WARNINGS 16    /* breakpoint warnings kept in a report (the last may say "N more") */
 #define WARNING_SIZE 192
+#define MAX_LIMITS 8       /* flight-terms lines of a failure (trim_limits.c) */
+#define LIMIT_SIZE 224
 
 struct aerolin_trim {
     aerolin_ws *ws;
@@ -64,7 +67,11 @@ struct aerolin_trim {
     int *chord_fkind, *chord_findex, *chord_ekind, *chord_eindex;
     double *chord_J, *chord_fscale, *chord_escale;
     double *ro_xd, *ro_y;          /* a residual-only evaluation's xdot and outputs */
-    char message[RT_MESSAGE_SIZE];
+    double *targs, *targs_probe;   /* lookup arguments at a point (ABI 5; NULL without) */
+    char message[RT_MESSAGE_SIZE * 3]; /* room for the flight-terms lines before the solver's */
+    int nlimits;
+    const char *limit_ptr[MAX_LIMITS];
+    char limit_text[MAX_LIMITS][LIMIT_SIZE];
     char eval_message[RT_MESSAGE_SIZE];
     const char *problem; /* the named problem set up, or NULL */
     int nwarnings;
@@ -109,6 +116,9 @@ RT_HIDDEN int rt_trim_eval_residual(aerolin_trim *t, const double *z, double *r,
 /* The residuals alone at z (xdot resolved, the outputs if an equation needs them; no
  * Jacobians): the same r as rt_trim_eval_residual, without touching the linearisation. */
 RT_HIDDEN int rt_trim_eval_residual_only(aerolin_trim *t, const double *z, double *r);
+/* The point z into t->x/u/p, its resolved xdot into t->ro_xd and its outputs into t->ro_y
+ * (no residuals, no linearisation): what trim_limits.c probes. */
+RT_HIDDEN int rt_trim_eval_point(aerolin_trim *t, const double *z);
 RT_HIDDEN int rt_trim_eval_jacobian(aerolin_trim *t, const double *z, const aerolin_linear *lin,
                                     double *J);
 /* The largest |r_i| / s_i (0 if there is no equation) and, if worst, its index. */
@@ -129,5 +139,11 @@ RT_HIDDEN void rt_trim_describe_failure(aerolin_trim *t, int status, double cond
 RT_HIDDEN void rt_trim_fill_report(aerolin_trim *t, int status, int evaluated, int iterations,
                                    int evaluations, double cond, aerolin_trim_report *out);
 RT_HIDDEN void rt_trim_breakpoint_warnings(aerolin_trim *t, const aerolin_linear *lin);
+
+/* ---- trim_limits.c: a failure in flight terms ---- */
+
+/* After rt_trim_describe_failure: the physical limits that can be known at the last iterate
+ * (t->fval, t->fat set) into t->limit_text, and put first in t->message (one line each). */
+RT_HIDDEN void rt_trim_describe_limits(aerolin_trim *t, double tol);
 
 #endif /* AEROLIN_TRIM_INTERNAL_H */

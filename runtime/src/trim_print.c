@@ -2,6 +2,7 @@
 #include "trim_internal.h"
 
 #include <math.h>
+#include <string.h>
 
 static const char *unit_of(const aerolin_model *m, int kind, int index)
 {
@@ -44,8 +45,13 @@ int aerolin_print_trim_text(const aerolin_trim_report *r, FILE *out)
     if (r->evaluated)
         fprintf(out, ", max scaled residual %.3g", r->max_scaled_residual);
     fputc('\n', out);
-    if (r->message && r->message[0])
-        fprintf(out, "  %s\n", r->message);
+    /* each line of the message indented (a failure's flight-terms lines come first) */
+    for (const char *line = r->message; line && line[0];) {
+        const char *end = strchr(line, '\n');
+        int n = end ? (int)(end - line) : (int)strlen(line);
+        fprintf(out, "  %.*s\n", n, line);
+        line = end ? end + 1 : line + n;
+    }
     for (int k = 0; k < r->nwarnings; k++)
         fprintf(out, "  warning: %s\n", r->warnings[k]);
     fprintf(out, "  %-14s %22s %22s %12s %12s  %s\n", "free variable", "initial", "final", "lower",
@@ -168,6 +174,11 @@ int aerolin_print_trim_json(const aerolin_trim_report *r, FILE *out)
         fputs(": ", out);
         aerolin_print_json_string(r->eq_units[i], out);
     }
-    fputs("}}", out);
+    fputs("}, \"limits\": [", out);
+    for (int k = 0; k < r->nlimits; k++) {
+        fputs(k ? ", " : "", out);
+        aerolin_print_json_string(r->limits[k], out);
+    }
+    fputs("]}", out);
     return ferror(out) ? AEROLIN_ERR_IO : AEROLIN_OK;
 }

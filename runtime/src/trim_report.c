@@ -120,7 +120,8 @@ void rt_trim_fill_report(aerolin_trim *t, int status, int evaluated, int iterati
         .evaluated = evaluated, .iterations = iterations, .evaluations = evaluations,
         .condition_number = cond, .message = t->message, .have_linear = 0,
         .problem = t->problem, .nwarnings = 0, .warnings = t->warning_ptr,
-        .eq_tolerance = t->etol, .eq_units = t->eunit};
+        .eq_tolerance = t->etol, .eq_units = t->eunit, .nlimits = t->nlimits,
+        .limits = t->limit_ptr};
 }
 
 /* The warnings about the trim point lin: lookup arguments on a breakpoint where a

@@ -478,6 +478,7 @@ int aerolin_trim_solve(aerolin_trim *t, const aerolin_trim_options *opts, aeroli
     int n = t->nfree, rc, converged = 0, stalled = 0;
     t->message[0] = '\0';
     t->eval_message[0] = '\0';
+    t->nlimits = 0;
     int chord = opts->chord && chord_usable(t);
     t->chord_ok = 0; /* kept again only by a success */
     if ((rc = start(t, &sv, out, chord)) != AEROLIN_OK)
@@ -563,6 +564,7 @@ int aerolin_trim_solve(aerolin_trim *t, const aerolin_trim_options *opts, aeroli
                      : stalled && sv.eval_status != AEROLIN_OK ? sv.eval_status
                                                               : AEROLIN_TRIM_NOT_CONVERGED;
         rt_trim_describe_failure(t, status, cond, sv.tol, sv.iterations);
+        rt_trim_describe_limits(t, sv.tol);
         rt_fail(t->ws, status, "%s", t->message);
         fill_report(t, &sv, status, 1, cond, out);
         return status;

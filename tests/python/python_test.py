@@ -237,10 +237,18 @@ def t_modes(aerolin, src, work, ae):
 # ---- errors ------------------------------------------------------------------------------------
 
 def cli_error(aerolin, args, cmd):
-    """The runtime's part of the CLI's message: stderr's line 'aerolin CMD: ...' without the prefix."""
+    """The runtime's part of the CLI's message: stderr's line 'aerolin CMD: ...' without the prefix,
+    with the lines that continue it (a failed trim's flight-terms lines come before the solver's)."""
     _, _, err = cli(aerolin, args, expect=None)
-    lines = [l for l in err.splitlines() if l.startswith("aerolin %s: " % cmd)]
-    return lines[0][len("aerolin %s: " % cmd):] if lines else err.strip()
+    lines = err.splitlines()
+    prefix = "aerolin %s: " % cmd
+    first = [k for k, l in enumerate(lines) if l.startswith(prefix)]
+    if not first:
+        return err.strip()
+    end = first[0] + 1
+    while end < len(lines) and not lines[end].startswith(("aerolin ", "warning", " ")):
+        end += 1
+    return "\n".join([lines[first[0]][len(prefix):]] + lines[first[0] + 1:end])
 
 
 def expect_error(what, fn, cls, status_name, text):
@@ -288,6 +296,10 @@ def t_errors(aerolin, src, work, ae):
         check(e.report.at_bound == j["trim"]["at_bound"] and dict_close(e.report.free, j["trim"]["free"]) and
               not e.report.converged, "its report holds the CLI's last iterate and the variable at its bound %s"
               % e.report.at_bound)
+        check(e.report.limits == j["trim"]["limits"] and e.report.limits == ["thrust at its upper bound 400 lbf"]
+              and e.report.message.startswith(e.report.limits[0] + "\n"),
+              "its limits are the CLI's JSON limits, the bound in flight terms, first in the message %s"
+              % e.report.limits)
     text = cli_error(aerolin, ["trim", navion, "--kind", "level", "--set", "V=176", "--max-iter", "1"], "trim")
     expect_error("one iteration only", lambda: m.trim("level", V=176, max_iter=1), ae.TrimError,
                  "AEROLIN_TRIM_NOT_CONVERGED", text)
