@@ -7,5 +7,6 @@ if(TARGET aerolin AND TARGET navion_model AND TARGET f16_model)
   add_executable(trim_limits test_trim_limits.c)
   target_link_libraries(trim_limits PRIVATE navion_model f16_model trim_limits_powjump_model
                         aerolin_rt m)
+  target_include_directories(trim_limits PRIVATE ${PROJECT_SOURCE_DIR}/tests/runtime) # rt_test.h
   add_test(NAME trim_limits COMMAND trim_limits)
 endif()

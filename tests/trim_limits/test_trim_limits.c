@@ -1,5 +1,6 @@
 /* test_trim_limits.c - failed trims said in flight terms: required CL vs the model's largest (Navion), a control at its bound, a clamped table (F-16), a jumping engine state, and no line where none applies. */
 #include "aerolin.h"
+#include "rt_test.h"
 #include "f16.h"
 #include "navion.h"
 #include "powjump.h"
@@ -8,19 +9,6 @@
 #include <stdio.h>
 #include <string.h>
 
-static int passed, failed;
-
-#define CHECK(cond, ...)                                             \
-    do {                                                             \
-        if (cond) {                                                  \
-            passed++;                                                \
-        } else {                                                     \
-            failed++;                                                \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);              \
-            printf(__VA_ARGS__);                                     \
-            printf("\n");                                            \
-        }                                                            \
-    } while (0)
 
 #define DEG (3.14159265358979323846 / 180.0)
 
@@ -53,13 +41,13 @@ static void check_layout(const aerolin_trim_report *r, const char *what)
     const char *msg = r->message;
     for (int k = 0; k < r->nlimits; k++) {
         size_t n = strlen(r->limits[k]);
-        CHECK(!strstr(r->limits[k], "nan") && !strstr(r->limits[k], "inf"), "%s: '%s'", what,
+        EXPECT(!strstr(r->limits[k], "nan") && !strstr(r->limits[k], "inf"), "%s: '%s'", what,
               r->limits[k]);
-        CHECK(!strncmp(msg, r->limits[k], n) && msg[n] == '\n', "%s: line %d first: '%s'", what,
+        EXPECT(!strncmp(msg, r->limits[k], n) && msg[n] == '\n', "%s: line %d first: '%s'", what,
               k, r->message);
         msg += n + (msg[n] == '\n');
     }
-    CHECK(!strncmp(msg, "trim failed: ", 13), "%s: solver words after the lines: '%s'", what, msg);
+    EXPECT(!strncmp(msg, "trim failed: ", 13), "%s: solver words after the lines: '%s'", what, msg);
 }
 
 /* The JSON's last key is "limits" with the report's lines. */
@@ -68,7 +56,7 @@ static void check_json(const aerolin_trim_report *r, const char *what)
     static char buf[16384];
     FILE *f = tmpfile();
     size_t n = 0;
-    CHECK(f && aerolin_print_trim_json(r, f) == AEROLIN_OK, "%s: JSON printed", what);
+    EXPECT(f && aerolin_print_trim_json(r, f) == AEROLIN_OK, "%s: JSON printed", what);
     if (f) {
         rewind(f);
         n = fread(buf, 1, sizeof buf - 1, f);
@@ -76,15 +64,15 @@ static void check_json(const aerolin_trim_report *r, const char *what)
     }
     buf[n] = '\0';
     const char *key = strstr(buf, ", \"limits\": [");
-    CHECK(key != NULL, "%s: JSON has limits: %s", what, buf);
+    EXPECT(key != NULL, "%s: JSON has limits: %s", what, buf);
     if (key) {
         const char *end = buf + strlen(buf);
-        CHECK(end[-1] == '}' && end[-2] == ']' && !strchr(key + 13, '{'),
+        EXPECT(end[-1] == '}' && end[-2] == ']' && !strchr(key + 13, '{'),
               "%s: limits is the last key: %s", what, key);
         if (r->nlimits == 0)
-            CHECK(!strcmp(key, ", \"limits\": []}"), "%s: empty limits: %s", what, key);
+            EXPECT(!strcmp(key, ", \"limits\": []}"), "%s: empty limits: %s", what, key);
         else
-            CHECK(strstr(key, r->limits[0] + 10) != NULL, "%s: limits hold the lines: %s", what,
+            EXPECT(strstr(key, r->limits[0] + 10) != NULL, "%s: limits hold the lines: %s", what,
                   key);
     }
 }
@@ -95,7 +83,7 @@ static aerolin_trim_report level(aerolin_ws *ws, aerolin_trim *t, double V, int 
     aerolin_trim_condition_init(&c);
     c.V = V;
     aerolin_ws_use_point(ws, "reference");
-    CHECK(aerolin_trim_setup(t, AEROLIN_TRIM_LEVEL, &c) == AEROLIN_OK, "level set-up at V = %g", V);
+    EXPECT(aerolin_trim_setup(t, AEROLIN_TRIM_LEVEL, &c) == AEROLIN_OK, "level set-up at V = %g", V);
     aerolin_trim_options o;
     aerolin_trim_options_init(&o);
     if (max_iter > 0)
@@ -114,7 +102,7 @@ static void navion_lift(void)
     aerolin_trim *t = aerolin_trim_create(ws);
     aerolin_trim_report r = level(ws, t, 60.0, 0);
     double alpha60 = atan2(free_value(&r, "w"), free_value(&r, "u"));
-    CHECK(r.status == AEROLIN_OK && alpha60 > 30 * DEG && r.nlimits == 0,
+    EXPECT(r.status == AEROLIN_OK && alpha60 > 30 * DEG && r.nlimits == 0,
           "no stall in the model: V = 60 trims (status %d) at alpha %.1f deg", r.status,
           alpha60 / DEG);
 
@@ -127,9 +115,9 @@ static void navion_lift(void)
     memcpy(x0, aerolin_ws_x(ws), sizeof(double) * (size_t)navion_model.nx);
     memcpy(u0, aerolin_ws_u(ws), sizeof(double) * (size_t)navion_model.nu);
     aerolin_trim_solve(t, NULL, &r);
-    CHECK(r.status != AEROLIN_OK && r.nlimits >= 1, "V = 20 fails with a limit (status %d, %d)",
+    EXPECT(r.status != AEROLIN_OK && r.nlimits >= 1, "V = 20 fails with a limit (status %d, %d)",
           r.status, r.nlimits);
-    CHECK(!memcmp(x0, aerolin_ws_x(ws), sizeof(double) * (size_t)navion_model.nx) &&
+    EXPECT(!memcmp(x0, aerolin_ws_x(ws), sizeof(double) * (size_t)navion_model.nx) &&
               !memcmp(u0, aerolin_ws_u(ws), sizeof(double) * (size_t)navion_model.nu),
           "the probe leaves the workspace's point as the failed trim leaves it");
     double need, V, best, at;
@@ -138,16 +126,16 @@ static void navion_lift(void)
                                  "CL is %lf at alpha = %lf deg (searched %d..%d deg",
                                  &need, &V, &best, &at, &lo, &hi)
                         : 0;
-    CHECK(got == 6, "the CL line: '%s'", r.nlimits ? r.limits[0] : "");
+    EXPECT(got == 6, "the CL line: '%s'", r.nlimits ? r.limits[0] : "");
     double need_ref = NAV_M * NAV_G / (0.5 * NAV_RHO * 20.0 * 20.0 * NAV_S);
     double best_ref = NAV_CL0 + NAV_CL_ALPHA * 30 * DEG + NAV_CL_DE * free_value(&r, "de");
     if (got == 6) {
-        CHECK(relclose(need, need_ref, 5e-3), "needs CL %g, W/(qbar S) = %g", need, need_ref);
-        CHECK(V == 20.0, "at V = %g", V);
-        CHECK(relclose(best, best_ref, 5e-3), "largest CL %g, CL(30 deg, de) = %g", best, best_ref);
-        CHECK(fabs(at - 30.0) < 0.05 && lo == -10 && hi == 30, "at alpha %g in %d..%d", at,
+        EXPECT(relclose(need, need_ref, 5e-3), "needs CL %g, W/(qbar S) = %g", need, need_ref);
+        EXPECT(V == 20.0, "at V = %g", V);
+        EXPECT(relclose(best, best_ref, 5e-3), "largest CL %g, CL(30 deg, de) = %g", best, best_ref);
+        EXPECT(fabs(at - 30.0) < 0.05 && lo == -10 && hi == 30, "at alpha %g in %d..%d", at,
               lo, hi);
-        CHECK(need > best, "the need exceeds the largest");
+        EXPECT(need > best, "the need exceeds the largest");
     }
     check_layout(&r, "navion V = 20");
     check_json(&r, "navion V = 20");
@@ -165,21 +153,21 @@ static void navion_de_bound(void)
     c.V = 100.0;
     aerolin_ws_use_point(ws, "reference");
     aerolin_trim_setup(t, AEROLIN_TRIM_LEVEL, &c);
-    CHECK(aerolin_trim_set_bounds(t, "de", -0.1, 0.1) == AEROLIN_OK, "de bounds");
+    EXPECT(aerolin_trim_set_bounds(t, "de", -0.1, 0.1) == AEROLIN_OK, "de bounds");
     aerolin_trim_report r;
     aerolin_trim_solve(t, NULL, &r);
-    CHECK(r.status == AEROLIN_TRIM_BOUND, "status %d", r.status);
+    EXPECT(r.status == AEROLIN_TRIM_BOUND, "status %d", r.status);
     int found = 0;
     for (int k = 0; k < r.nlimits; k++) {
         double v;
         if (sscanf(r.limits[k], "de at its lower bound %lf deg", &v) == 1) {
             found = 1;
-            CHECK(relclose(v, -0.1 / DEG, 1e-3), "bound %g deg, -0.1 rad = %g deg", v, -0.1 / DEG);
+            EXPECT(relclose(v, -0.1 / DEG, 1e-3), "bound %g deg, -0.1 rad = %g deg", v, -0.1 / DEG);
         }
-        CHECK(strncmp(r.limits[k], "needs CL", 8) != 0, "the lift suffices at 100 ft/s: '%s'",
+        EXPECT(strncmp(r.limits[k], "needs CL", 8) != 0, "the lift suffices at 100 ft/s: '%s'",
               r.limits[k]);
     }
-    CHECK(found, "names de at its lower bound: '%s'", r.message);
+    EXPECT(found, "names de at its lower bound: '%s'", r.message);
     check_layout(&r, "navion de bound");
     aerolin_trim_free(t);
     aerolin_ws_free(ws);
@@ -210,7 +198,7 @@ static void f16_table(void)
     aerolin_trim_add_target(t, "V", 100.0);
     aerolin_trim_report r;
     aerolin_trim_solve(t, NULL, &r);
-    CHECK(r.status != AEROLIN_OK, "F-16 at 100 ft/s fails (status %d)", r.status);
+    EXPECT(r.status != AEROLIN_OK, "F-16 at 100 ft/s fails (status %d)", r.status);
     double alpha = atan2(free_value(&r, "w"), free_value(&r, "u")) / DEG;
     int found = 0, throttle = 0;
     for (int k = 0; k < r.nlimits; k++) {
@@ -220,14 +208,14 @@ static void f16_table(void)
             sscanf(at, "argument aero_ALPHA1 = %lf is beyond its last breakpoint %lf (clamped",
                    &v, &last) == 2) {
             found = 1;
-            CHECK(fabs(v - alpha) < 0.01 * fabs(alpha) && v > F16_ALPHA_LAST,
+            EXPECT(fabs(v - alpha) < 0.01 * fabs(alpha) && v > F16_ALPHA_LAST,
                   "alpha %g deg (the iterate's %g)", v, alpha);
-            CHECK(last == F16_ALPHA_LAST, "last breakpoint %g", last);
+            EXPECT(last == F16_ALPHA_LAST, "last breakpoint %g", last);
         }
         throttle |= !strcmp(r.limits[k], "throttle at its upper bound 100 pct");
     }
-    CHECK(found, "names the alpha table clamped: '%s'", r.message);
-    CHECK(throttle == (free_value(&r, "throttle") == 100.0), "throttle line iff at 100: '%s'",
+    EXPECT(found, "names the alpha table clamped: '%s'", r.message);
+    EXPECT(throttle == (free_value(&r, "throttle") == 100.0), "throttle line iff at 100: '%s'",
           r.message);
     check_layout(&r, "f16 V = 100");
     check_json(&r, "f16 V = 100");
@@ -245,7 +233,7 @@ static void engine_jump(void)
     aerolin_trim_add_xdot(t, "pow", 0.0);
     aerolin_trim_report r;
     aerolin_trim_solve(t, NULL, &r);
-    CHECK(r.status != AEROLIN_OK && r.nlimits == 1, "fails with one line (status %d, %d)",
+    EXPECT(r.status != AEROLIN_OK && r.nlimits == 1, "fails with one line (status %d, %d)",
           r.status, r.nlimits);
     double from, to, at;
     int got = r.nlimits ? sscanf(r.limits[0], "state pow cannot reach equilibrium: der(pow) jumps "
@@ -253,7 +241,7 @@ static void engine_jump(void)
                                  &from, &to, &at)
                         : 0;
     /* (60 - 50) / 0.5 and (40 - 50) / 0.5 on either side of 50 */
-    CHECK(got == 3 && fabs(from - 20.0) < 1e-3 && fabs(to + 20.0) < 1e-3 && fabs(at - 50.0) < 1e-3,
+    EXPECT(got == 3 && fabs(from - 20.0) < 1e-3 && fabs(to + 20.0) < 1e-3 && fabs(at - 50.0) < 1e-3,
           "the jump: '%s'", r.nlimits ? r.limits[0] : "");
     check_layout(&r, "powjump");
 
@@ -268,7 +256,7 @@ static void engine_jump(void)
                              "%lf pct/s there", &held, &der)
                     : 0;
     /* at pow = 45 the commanded power is 60: (60 - 45) / 0.5 */
-    CHECK(r.status != AEROLIN_OK && got == 2 && held == 45.0 && fabs(der - 30.0) < 1e-9,
+    EXPECT(r.status != AEROLIN_OK && got == 2 && held == 45.0 && fabs(der - 30.0) < 1e-9,
           "held pow: '%s'", r.nlimits ? r.limits[0] : r.message);
     check_layout(&r, "powjump held");
     aerolin_trim_free(t);
@@ -282,11 +270,11 @@ static void no_limit(void)
     aerolin_ws *ws = aerolin_ws_create(&navion_model);
     aerolin_trim *t = aerolin_trim_create(ws);
     aerolin_trim_report r = level(ws, t, 176.0, 1);
-    CHECK(r.status == AEROLIN_TRIM_NOT_CONVERGED && r.nlimits == 0, "status %d, %d lines",
+    EXPECT(r.status == AEROLIN_TRIM_NOT_CONVERGED && r.nlimits == 0, "status %d, %d lines",
           r.status, r.nlimits);
     char eq[64], unit[32];
     double value, residual;
-    CHECK(sscanf(r.message, "trim failed: %63s = %lf %31s did not vanish (residual %lf", eq,
+    EXPECT(sscanf(r.message, "trim failed: %63s = %lf %31s did not vanish (residual %lf", eq,
                  &value, unit, &residual) == 4 &&
               !strchr(r.message, '\n') && strstr(r.message, "; free variables involved: "),
           "the old format: '%s'", r.message);
@@ -302,6 +290,5 @@ int main(void)
     f16_table();
     engine_jump();
     no_limit();
-    printf("trim_limits: %d passed, %d failed\n", passed, failed);
-    return failed ? 1 : 0;
+    return rt_test_finish();
 }

@@ -1,5 +1,6 @@
 /* test_trim_warm.c - warm starts with chord steps (aerolin_trim_options.chord) against full Newton solves: Navion and F-16 level trims over a range of V, far starts, changed problems, the jacobians count. */
 #include "aerolin.h"
+#include "rt_test.h"
 #include "f16.h"
 #include "navion.h"
 
@@ -7,19 +8,6 @@
 #include <stdio.h>
 #include <string.h>
 
-static int passed, failed;
-
-#define CHECK(cond, ...)                                             \
-    do {                                                             \
-        if (cond) {                                                  \
-            passed++;                                                \
-        } else {                                                     \
-            failed++;                                                \
-            printf("FAIL %s:%d: ", __FILE__, __LINE__);              \
-            printf(__VA_ARGS__);                                     \
-            printf("\n");                                            \
-        }                                                            \
-    } while (0)
 
 #define DEG (3.14159265358979323846 / 180.0)
 #define MAX_FREE 32
@@ -136,7 +124,7 @@ static void line(const subject *s, double v0, double v1, double dv, counts *chor
                *ww = aerolin_ws_create(s->m);
     aerolin_trim *tn = aerolin_trim_create(wn), *tc = aerolin_trim_create(wc),
                  *tw = aerolin_trim_create(ww);
-    CHECK(tn && tc && tw, "%s: workspaces", s->m->name);
+    EXPECT(tn && tc && tw, "%s: workspaces", s->m->name);
     if (!tn || !tc || !tw)
         return;
     base_guess(wc, s);
@@ -149,7 +137,7 @@ static void line(const subject *s, double v0, double v1, double dv, counts *chor
         int sn = solve(tn, s, V, 0, &rn);
         int sc = solve(tc, s, V, 1, &rc_);
         int sw = solve(tw, s, V, 0, &rw);
-        CHECK(sn == AEROLIN_OK && sc == AEROLIN_OK && sw == AEROLIN_OK,
+        EXPECT(sn == AEROLIN_OK && sc == AEROLIN_OK && sw == AEROLIN_OK,
               "%s V=%g: newton %d, chord %d, warm newton %d (%s)", s->m->name, V, sn, sc, sw,
               aerolin_ws_message(wc));
         if (sn != AEROLIN_OK || sc != AEROLIN_OK || sw != AEROLIN_OK) {
@@ -165,23 +153,23 @@ static void line(const subject *s, double v0, double v1, double dv, counts *chor
         double allowed = 2.0 * TOL * rn.condition_number * n;
         worst_diff = d > worst_diff ? d : worst_diff;
         worst_allowed = allowed > worst_allowed ? allowed : worst_allowed;
-        CHECK(d <= allowed, "%s V=%g: chord and Newton differ by %.3g (allowed %.3g)",
+        EXPECT(d <= allowed, "%s V=%g: chord and Newton differ by %.3g (allowed %.3g)",
               s->m->name, V, d, allowed);
         double eq = 0.0;
-        CHECK(equilibrium(wc, &rc_, &eq),
+        EXPECT(equilibrium(wc, &rc_, &eq),
               "%s V=%g: the chord solution is an equilibrium (worst residual / tolerance %.3g)",
               s->m->name, V, eq);
         /* from a kept Jacobian: one per refresh and the one at the solution (the first
          * point has none kept and solves as full Newton does) */
-        CHECK(V == v0 || (rc_.jacobians >= 1 && rc_.jacobians <= rc_.iterations + 1),
+        EXPECT(V == v0 || (rc_.jacobians >= 1 && rc_.jacobians <= rc_.iterations + 1),
               "%s V=%g: chord jacobians %d, iterations %d", s->m->name, V, rc_.jacobians,
               rc_.iterations);
-        CHECK(rn.jacobians >= 1 && rn.jacobians <= rn.iterations + 4,
+        EXPECT(rn.jacobians >= 1 && rn.jacobians <= rn.iterations + 4,
               "%s V=%g: Newton jacobians %d, iterations %d (+ at most 3 polish steps)",
               s->m->name, V, rn.jacobians, rn.iterations);
         /* the report's linearisation is the one at the trim point */
         aerolin_linear lin;
-        CHECK(rc_.have_linear && aerolin_linearize(wc, &lin) == AEROLIN_OK &&
+        EXPECT(rc_.have_linear && aerolin_linearize(wc, &lin) == AEROLIN_OK &&
                   difference(rc_.linear.A, lin.A, s->m->nx * s->m->nx) <= 1e-12 &&
                   difference(rc_.linear.x, lin.x, s->m->nx) == 0.0,
               "%s V=%g: the report's linearisation is at the trim point", s->m->name, V);
@@ -198,7 +186,7 @@ static void line(const subject *s, double v0, double v1, double dv, counts *chor
            "(%ld points); largest chord - Newton difference %.3g (allowed at most %.3g)\n",
            s->m->name, v0, v1, dv, chord_n->jacobians, chord_n->iterations, warm_n->jacobians,
            warm_n->iterations, chord_n->points, worst_diff, worst_allowed);
-    CHECK(bad || chord_n->jacobians < warm_n->jacobians,
+    EXPECT(bad || chord_n->jacobians < warm_n->jacobians,
           "%s: chord takes fewer Jacobians on a warm line (%ld) than Newton (%ld)", s->m->name,
           chord_n->jacobians, warm_n->jacobians);
     aerolin_trim_free(tn);
@@ -221,15 +209,15 @@ static void far_start(const subject *s, double v_from, double v_to)
     int st0 = solve(t, s, v_from, 1, &r); /* no kept Jacobian yet: full Newton */
     int st1 = solve(t, s, v_to, 1, &r);   /* kept from v_from, started at v_from's solution */
     int stn = solve(tn, s, v_to, 0, &rn);
-    CHECK(st0 == AEROLIN_OK && st1 == AEROLIN_OK && stn == AEROLIN_OK,
+    EXPECT(st0 == AEROLIN_OK && st1 == AEROLIN_OK && stn == AEROLIN_OK,
           "%s: chord from V=%g to V=%g converges (%d %d %d: %s)", s->m->name, v_from, v_to, st0,
           st1, stn, aerolin_ws_message(ws));
     if (st1 == AEROLIN_OK && stn == AEROLIN_OK) {
-        CHECK(r.jacobians >= 2, "%s: the far chord start refreshed its Jacobian (%d Jacobians)",
+        EXPECT(r.jacobians >= 2, "%s: the far chord start refreshed its Jacobian (%d Jacobians)",
               s->m->name, r.jacobians);
         double d = difference(r.free_value, rn.free_value, r.nfree);
         double allowed = 2.0 * TOL * rn.condition_number * r.nfree;
-        CHECK(d <= allowed, "%s: far chord and Newton differ by %.3g (allowed %.3g)", s->m->name,
+        EXPECT(d <= allowed, "%s: far chord and Newton differ by %.3g (allowed %.3g)", s->m->name,
               d, allowed);
     }
     aerolin_trim_free(t);
@@ -255,7 +243,7 @@ static void changed_problem(void)
     aerolin_ws_use_point(ws, "reference");
     int st = aerolin_trim_setup(t, AEROLIN_TRIM_LEVEL, &c);
     st = st == AEROLIN_OK ? aerolin_trim_solve(t, &chord, &r) : st;
-    CHECK(st == AEROLIN_OK, "navion: level trim at 176 ft/s (%s)", aerolin_ws_message(ws));
+    EXPECT(st == AEROLIN_OK, "navion: level trim at 176 ft/s (%s)", aerolin_ws_message(ws));
     /* the same start for both: the level solution */
     memcpy(aerolin_ws_x(wn), aerolin_ws_x(ws), sizeof(double) * (size_t)navion_model.nx);
     memcpy(aerolin_ws_u(wn), aerolin_ws_u(ws), sizeof(double) * (size_t)navion_model.nu);
@@ -265,9 +253,9 @@ static void changed_problem(void)
     int s2 = aerolin_trim_setup(tn, AEROLIN_TRIM_TURN, &c);
     s1 = s1 == AEROLIN_OK ? aerolin_trim_solve(t, &chord, &r) : s1;
     s2 = s2 == AEROLIN_OK ? aerolin_trim_solve(tn, &plain, &rn) : s2;
-    CHECK(s1 == AEROLIN_OK && s2 == AEROLIN_OK, "navion: turn after level (%d %d)", s1, s2);
+    EXPECT(s1 == AEROLIN_OK && s2 == AEROLIN_OK, "navion: turn after level (%d %d)", s1, s2);
     if (s1 == AEROLIN_OK && s2 == AEROLIN_OK) {
-        CHECK(r.nfree == rn.nfree && r.iterations == rn.iterations &&
+        EXPECT(r.nfree == rn.nfree && r.iterations == rn.iterations &&
                   r.jacobians == rn.jacobians &&
                   memcmp(r.free_value, rn.free_value, sizeof(double) * (size_t)r.nfree) == 0,
               "navion: a changed problem ignores the kept Jacobian (iterations %d / %d, "
@@ -315,7 +303,7 @@ static void bounded(void)
     memcpy(aerolin_ws_u(wn), aerolin_ws_u(ws), sizeof(double) * (size_t)navion_model.nu);
     s1 = s1 == AEROLIN_OK ? aerolin_trim_solve(t, &chord, &r) : s1;
     s2 = s2 == AEROLIN_OK ? aerolin_trim_solve(tn, &plain, &rn) : s2;
-    CHECK(s1 == s2 && s1 == AEROLIN_TRIM_BOUND,
+    EXPECT(s1 == s2 && s1 == AEROLIN_TRIM_BOUND,
           "navion: an unreachable bound fails as AEROLIN_TRIM_BOUND with and without chord "
           "(%d, %d: %s)",
           s1, s2, r.message);
@@ -323,7 +311,7 @@ static void bounded(void)
     for (int j = 0; j < r.nfree; j++)
         if (strcmp(r.free_names[j], "de") == 0)
             at = r.free_at_bound[j];
-    CHECK(at == -1, "navion: de is reported at its lower bound (%d)", at);
+    EXPECT(at == -1, "navion: de is reported at its lower bound (%d)", at);
     aerolin_trim_free(t);
     aerolin_trim_free(tn);
     aerolin_ws_free(ws);
@@ -341,6 +329,5 @@ int main(void)
     far_start(&f16, 350.0, 800.0);
     changed_problem();
     bounded();
-    printf("%d passed, %d failed\n", passed, failed);
-    return failed != 0;
+    return rt_test_finish();
 }
